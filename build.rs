@@ -1,0 +1,140 @@
+//! Reads `modelDescription/modelDescription.xml`, the one source of truth for the FMU's
+//! variables, and generates the Rust variable table; runs cbindgen on the FMI boundary so that
+//! the exported C header is always the one the code implies.
+
+use serde::Deserialize;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+#[derive(Deserialize)]
+struct Fmd {
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+}
+
+#[derive(Deserialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    vars: Vec<ScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    vr: u32,
+    #[serde(rename = "@causality")]
+    causality: String,
+    #[serde(rename = "@variability")]
+    variability: String,
+    #[serde(rename = "@description", default)]
+    description: String,
+    #[serde(rename = "Real")]
+    real: Option<TypeAttrs>,
+    #[serde(rename = "Integer")]
+    integer: Option<TypeAttrs>,
+}
+
+#[derive(Deserialize)]
+struct TypeAttrs {
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+    #[serde(rename = "@start")]
+    start: Option<f64>,
+    #[serde(rename = "@min")]
+    min: Option<f64>,
+    #[serde(rename = "@max")]
+    max: Option<f64>,
+}
+
+fn const_name(name: &str) -> String {
+    name.replace('.', "_").to_uppercase()
+}
+
+fn lit(x: f64) -> String {
+    if x.is_infinite() {
+        if x > 0.0 { "f64::INFINITY".into() } else { "f64::NEG_INFINITY".into() }
+    } else {
+        format!("{x:?}_f64")
+    }
+}
+
+fn main() {
+    println!("cargo:rerun-if-changed=modelDescription/modelDescription.xml");
+    println!("cargo:rerun-if-changed=src/fmi/ffi.rs");
+    println!("cargo:rerun-if-changed=src/fmi/types.rs");
+    println!("cargo:rerun-if-changed=cbindgen.toml");
+    let xml = std::fs::read_to_string("modelDescription/modelDescription.xml")
+        .expect("modelDescription/modelDescription.xml must exist");
+    let fmd: Fmd = quick_xml::de::from_str(&xml).expect("modelDescription.xml does not parse");
+
+    let mut out = String::new();
+    writeln!(out, "/// GUID of modelDescription.xml, checked by fmi2Instantiate.").unwrap();
+    writeln!(out, "pub const GUID: &str = {:?};", fmd.guid).unwrap();
+    let mut table = String::new();
+    let (mut params, mut inputs, mut outputs) = (String::new(), String::new(), String::new());
+    let (mut np, mut ni, mut no) = (0usize, 0usize, 0usize);
+    for v in &fmd.model_variables.vars {
+        let (kind, t) = match (&v.real, &v.integer) {
+            (Some(t), None) => ("VarKind::Real", t),
+            (None, Some(t)) => ("VarKind::Integer", t),
+            _ => panic!("variable {} must be Real or Integer", v.name),
+        };
+        let (causality, index) = match v.causality.as_str() {
+            "parameter" => {
+                writeln!(params, "    pub const {}: usize = {np};", const_name(&v.name)).unwrap();
+                np += 1;
+                ("Causality::Parameter", np - 1)
+            }
+            "input" => {
+                writeln!(inputs, "    pub const {}: usize = {ni};", const_name(&v.name)).unwrap();
+                ni += 1;
+                ("Causality::Input", ni - 1)
+            }
+            "output" => {
+                writeln!(outputs, "    pub const {}: usize = {no};", const_name(&v.name)).unwrap();
+                no += 1;
+                ("Causality::Output", no - 1)
+            }
+            other => panic!("unsupported causality {other} of {}", v.name),
+        };
+        writeln!(
+            table,
+            "    Variable {{ name: {:?}, vr: {}, kind: {kind}, causality: {causality}, index: {index}, tunable: {}, start: {}, min: {}, max: {}, unit: {:?}, description: {:?} }},",
+            v.name,
+            v.vr,
+            v.variability == "tunable",
+            lit(t.start.unwrap_or(0.0)),
+            lit(t.min.unwrap_or(f64::NEG_INFINITY)),
+            lit(t.max.unwrap_or(f64::INFINITY)),
+            t.unit.clone().unwrap_or_default(),
+            v.description
+        )
+        .unwrap();
+    }
+    writeln!(out, "pub const N_PARAMS: usize = {np};").unwrap();
+    writeln!(out, "pub const N_INPUTS: usize = {ni};").unwrap();
+    writeln!(out, "pub const N_OUTPUTS: usize = {no};").unwrap();
+    writeln!(out, "/// Every variable of modelDescription.xml, in its order.").unwrap();
+    writeln!(out, "pub static VARIABLES: &[Variable] = &[\n{table}];").unwrap();
+    writeln!(out, "/// Index of each parameter in `Parameters`.\npub mod param {{\n{params}}}").unwrap();
+    writeln!(out, "/// Index of each input.\npub mod input {{\n{inputs}}}").unwrap();
+    writeln!(out, "/// Index of each output.\npub mod output {{\n{outputs}}}").unwrap();
+
+    let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    std::fs::write(out_dir.join("variables.rs"), out).unwrap();
+
+    let header = out_dir.join("HydroWave_fmi2.h");
+    let config = cbindgen::Config::from_file("cbindgen.toml").expect("cbindgen.toml");
+    cbindgen::Builder::new()
+        .with_config(config)
+        .with_src("src/fmi/types.rs")
+        .with_src("src/fmi/ffi.rs")
+        .generate()
+        .expect("cbindgen could not read the FMI boundary")
+        .write_to_file(&header);
+    println!("cargo:rustc-env=HYDROWAVE_FMI2_HEADER={}", header.display());
+}

@@ -1,0 +1,337 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d80}"
+  description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, 50/30 mm double-rod cylinder, PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
+  author="HydroWave" version="0.1.0" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HydroWave" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1.0000000000000001e-05"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="L/min" factor="60000"/>
+    </Unit>
+    <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
+    <Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit>
+    <Unit name="m/V">
+      <BaseUnit kg="-1" m="-1" s="3" A="1"/>
+      <DisplayUnit name="mm/V" factor="1000"/>
+    </Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.295779513082323"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="L" factor="1000"/>
+    </Unit>
+    <Unit name="m3/(s.Pa)"><BaseUnit kg="-1" m="4" s="1"/></Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+      <DisplayUnit name="kW" factor="0.001"/>
+    </Unit>
+    <Unit name="V/m"><BaseUnit kg="1" m="1" s="-3" A="-1"/></Unit>
+    <Unit name="V/(m.s)"><BaseUnit kg="1" m="1" s="-4" A="-1"/></Unit>
+    <Unit name="V.s/m"><BaseUnit kg="1" m="1" s="-2" A="-1"/></Unit>
+    <Unit name="1"><BaseUnit/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Physical events: cavitation floor reached, end stop hit, command saturated"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusError" description="Errors: rejected calls and values"/>
+    <Category name="logStatusFatal" description="Fatal errors"/>
+    <Category name="logSolver" description="Integrator statistics per step"/>
+    <Category name="logCalls" description="Every FMI call"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="30.0" tolerance="1e-06" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- 1 --><ScalarVariable name="fluid.density" valueReference="1" causality="parameter" variability="fixed" description="Oil density rho (ISO VG46 mineral oil)">
+      <Real unit="kg/m3" start="870" min="500" max="1500"/>
+    </ScalarVariable>
+    <!-- 2 --><ScalarVariable name="fluid.bulk_modulus" valueReference="2" causality="parameter" variability="fixed" description="Effective bulk modulus beta of oil and hoses">
+      <Real unit="Pa" displayUnit="bar" start="1200000000" min="10000000" max="5000000000"/>
+    </ScalarVariable>
+    <!-- 3 --><ScalarVariable name="fluid.air_fraction" valueReference="3" causality="parameter" variability="fixed" description="Entrained air: volume ratio of air to liquid at atmospheric pressure (effect, 0 = off)">
+      <Real start="0" min="0" max="0.5"/>
+    </ScalarVariable>
+    <!-- 4 --><ScalarVariable name="supply.model" valueReference="4" causality="parameter" variability="fixed" description="Supply model: 0 = ideal constant pressure, 1 = gear pump with relief valve and line volume">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 5 --><ScalarVariable name="supply.pressure" valueReference="5" causality="parameter" variability="tunable" description="Supply pressure (model 0) or relief valve setting (model 1)">
+      <Real unit="Pa" displayUnit="bar" start="10000000" min="100000" max="35000000"/>
+    </ScalarVariable>
+    <!-- 6 --><ScalarVariable name="supply.tank_pressure" valueReference="6" causality="parameter" variability="fixed" description="Tank (return) pressure p_T">
+      <Real unit="Pa" displayUnit="bar" start="0" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 7 --><ScalarVariable name="supply.pump_flow" valueReference="7" causality="parameter" variability="fixed" description="Pump delivery (model 1); 24 L/min gear pump">
+      <Real unit="m3/s" displayUnit="L/min" start="0.00040000000000000002" min="0" max="0.002"/>
+    </ScalarVariable>
+    <!-- 8 --><ScalarVariable name="supply.line_volume" valueReference="8" causality="parameter" variability="fixed" description="Volume of the supply line between pump and valve (model 1)">
+      <Real unit="m3" start="0.001" min="9.9999999999999995e-07" max="1"/>
+    </ScalarVariable>
+    <!-- 9 --><ScalarVariable name="supply.relief_conductance" valueReference="9" causality="parameter" variability="fixed" description="Relief valve flow per pressure above its setting (model 1)">
+      <Real unit="m3/(s.Pa)" start="1.0000000000000001e-09" min="9.9999999999999998e-13" max="9.9999999999999995e-07"/>
+    </ScalarVariable>
+    <!-- 10 --><ScalarVariable name="valve.gain" valueReference="10" causality="parameter" variability="fixed" description="Spool stroke per command volt k_s">
+      <Real unit="m/V" start="0.0001" min="9.9999999999999995e-07" max="0.01"/>
+    </ScalarVariable>
+    <!-- 11 --><ScalarVariable name="valve.omega_n" valueReference="11" causality="parameter" variability="fixed" description="Natural frequency of the spool dynamics">
+      <Real unit="rad/s" start="535" min="1" max="10000"/>
+    </ScalarVariable>
+    <!-- 12 --><ScalarVariable name="valve.zeta" valueReference="12" causality="parameter" variability="fixed" description="Damping ratio of the spool dynamics">
+      <Real start="0.52000000000000002" min="0.01" max="5"/>
+    </ScalarVariable>
+    <!-- 13 --><ScalarVariable name="valve.max_stroke" valueReference="13" causality="parameter" variability="fixed" description="Spool stroke limit used by the orifice areas">
+      <Real unit="m" displayUnit="mm" start="0.001" min="1.0000000000000001e-05" max="0.01"/>
+    </ScalarVariable>
+    <!-- 14 --><ScalarVariable name="valve.command_limit" valueReference="14" causality="parameter" variability="fixed" description="Command clamp of the valve electronics">
+      <Real unit="V" start="10" min="0.10000000000000001" max="100"/>
+    </ScalarVariable>
+    <!-- 15 --><ScalarVariable name="valve.dead_time" valueReference="15" causality="parameter" variability="fixed" description="Pure delay between command and spool (effect, 0 = off)">
+      <Real unit="s" start="0" min="0" max="0.10000000000000001"/>
+    </ScalarVariable>
+    <!-- 16 --><ScalarVariable name="valve.overlap" valueReference="16" causality="parameter" variability="fixed" description="Spool overlap: dead band of each metering edge (effect, 0 = off)">
+      <Real unit="m" displayUnit="mm" start="0" min="0" max="0.00050000000000000001"/>
+    </ScalarVariable>
+    <!-- 17 --><ScalarVariable name="valve.discharge_coefficient" valueReference="17" causality="parameter" variability="fixed" description="Orifice discharge coefficient C_d">
+      <Real start="0.67800000000000005" min="0.10000000000000001" max="1"/>
+    </ScalarVariable>
+    <!-- 18 --><ScalarVariable name="valve.notch_width" valueReference="18" causality="parameter" variability="fixed" description="Width w of the metering notch (area slope for openings below notch_length)">
+      <Real unit="m" displayUnit="mm" start="0.0028" min="0.0001" max="0.02"/>
+    </ScalarVariable>
+    <!-- 19 --><ScalarVariable name="valve.notch_length" valueReference="19" causality="parameter" variability="fixed" description="Opening s1 at which the chamfers begin">
+      <Real unit="m" displayUnit="mm" start="0.00040000000000000002" min="0" max="0.0050000000000000001"/>
+    </ScalarVariable>
+    <!-- 20 --><ScalarVariable name="valve.chamfer_angle" valueReference="20" causality="parameter" variability="fixed" description="Chamfer angle phi (55 deg)">
+      <Real unit="rad" displayUnit="deg" start="0.95993110000000004" min="0" max="1.5"/>
+    </ScalarVariable>
+    <!-- 21 --><ScalarVariable name="valve.spool_diameter" valueReference="21" causality="parameter" variability="fixed" description="Spool diameter d_s (leak area pi d_s c_r)">
+      <Real unit="m" displayUnit="mm" start="0.0060000000000000001" min="0.001" max="0.050000000000000003"/>
+    </ScalarVariable>
+    <!-- 22 --><ScalarVariable name="valve.radial_clearance" valueReference="22" causality="parameter" variability="fixed" description="Radial clearance c_r between spool and sleeve">
+      <Real unit="m" displayUnit="mm" start="1.9999999999999999e-06" min="0" max="5.0000000000000002e-05"/>
+    </ScalarVariable>
+    <!-- 23 --><ScalarVariable name="valve.transition_pressure" valueReference="23" causality="parameter" variability="fixed" description="Pressure drop of the laminar-turbulent transition of the orifice flow">
+      <Real unit="Pa" displayUnit="bar" start="30000" min="1" max="1000000"/>
+    </ScalarVariable>
+    <!-- 24 --><ScalarVariable name="cylinder.bore" valueReference="24" causality="parameter" variability="fixed" description="Cylinder bore">
+      <Real unit="m" displayUnit="mm" start="0.050000000000000003" min="0.0050000000000000001" max="0.5"/>
+    </ScalarVariable>
+    <!-- 25 --><ScalarVariable name="cylinder.rod" valueReference="25" causality="parameter" variability="fixed" description="Rod diameter (double rod, both sides)">
+      <Real unit="m" displayUnit="mm" start="0.029999999999999999" min="0" max="0.48999999999999999"/>
+    </ScalarVariable>
+    <!-- 26 --><ScalarVariable name="cylinder.stroke" valueReference="26" causality="parameter" variability="fixed" description="Stroke L; the piston moves in [-L/2, L/2]">
+      <Real unit="m" displayUnit="mm" start="0.5" min="0.01" max="5"/>
+    </ScalarVariable>
+    <!-- 27 --><ScalarVariable name="cylinder.dead_volume" valueReference="27" causality="parameter" variability="fixed" description="Oil volume of each chamber at its end of stroke (ports and hoses)">
+      <Real unit="m3" start="0.0001" min="9.9999999999999995e-08" max="0.10000000000000001"/>
+    </ScalarVariable>
+    <!-- 28 --><ScalarVariable name="cylinder.internal_leakage" valueReference="28" causality="parameter" variability="fixed" description="Leakage conductance across the piston G_i">
+      <Real unit="m3/(s.Pa)" start="1e-13" min="0" max="1e-08"/>
+    </ScalarVariable>
+    <!-- 29 --><ScalarVariable name="cylinder.external_leakage" valueReference="29" causality="parameter" variability="fixed" description="Leakage conductance of each chamber to the outside G_e">
+      <Real unit="m3/(s.Pa)" start="0" min="0" max="1e-08"/>
+    </ScalarVariable>
+    <!-- 30 --><ScalarVariable name="cylinder.end_stop_stiffness" valueReference="30" causality="parameter" variability="fixed" description="Stiffness of the end stops">
+      <Real unit="N/m" start="100000000" min="1000" max="100000000000"/>
+    </ScalarVariable>
+    <!-- 31 --><ScalarVariable name="cylinder.end_stop_damping" valueReference="31" causality="parameter" variability="fixed" description="Damping of the end stops">
+      <Real unit="N.s/m" start="20000" min="0" max="10000000"/>
+    </ScalarVariable>
+    <!-- 32 --><ScalarVariable name="load.mass" valueReference="32" causality="parameter" variability="fixed" description="Moving mass (both rods, piston, coupling)">
+      <Real unit="kg" start="25" min="0.01" max="10000"/>
+    </ScalarVariable>
+    <!-- 33 --><ScalarVariable name="load.viscous_friction" valueReference="33" causality="parameter" variability="fixed" description="Viscous friction coefficient f_v">
+      <Real unit="N.s/m" start="1500" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 34 --><ScalarVariable name="friction.coulomb" valueReference="34" causality="parameter" variability="fixed" description="Coulomb friction force F_C (effect, 0 = off)">
+      <Real unit="N" start="0" min="0" max="100000"/>
+    </ScalarVariable>
+    <!-- 35 --><ScalarVariable name="friction.static" valueReference="35" causality="parameter" variability="fixed" description="Static (breakaway) friction force F_S (effect, 0 = off)">
+      <Real unit="N" start="0" min="0" max="100000"/>
+    </ScalarVariable>
+    <!-- 36 --><ScalarVariable name="friction.stribeck_velocity" valueReference="36" causality="parameter" variability="fixed" description="Stribeck velocity v_S">
+      <Real unit="m/s" start="0.01" min="1.0000000000000001e-05" max="1"/>
+    </ScalarVariable>
+    <!-- 37 --><ScalarVariable name="friction.smoothing_velocity" valueReference="37" causality="parameter" variability="fixed" description="Velocity v_eps of the tanh regularisation of friction">
+      <Real unit="m/s" start="0.0001" min="9.9999999999999995e-08" max="0.10000000000000001"/>
+    </ScalarVariable>
+    <!-- 38 --><ScalarVariable name="pto.damping" valueReference="38" causality="parameter" variability="tunable" description="PTO damper coefficient">
+      <Real unit="N.s/m" start="10000" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 39 --><ScalarVariable name="pto.stiffness" valueReference="39" causality="parameter" variability="tunable" description="PTO spring stiffness">
+      <Real unit="N/m" start="0" min="0" max="100000000"/>
+    </ScalarVariable>
+    <!-- 40 --><ScalarVariable name="controller.mode" valueReference="40" causality="parameter" variability="fixed" description="0 = open loop (input valve_command), 1 = discrete PID position loop">
+      <Integer start="1" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 41 --><ScalarVariable name="controller.sample_time" valueReference="41" causality="parameter" variability="fixed" description="Sample time Ts of the PID loop">
+      <Real unit="s" start="0.001" min="1.0000000000000001e-05" max="0.10000000000000001"/>
+    </ScalarVariable>
+    <!-- 42 --><ScalarVariable name="controller.kp" valueReference="42" causality="parameter" variability="tunable" description="Proportional gain">
+      <Real unit="V/m" start="500" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 43 --><ScalarVariable name="controller.ki" valueReference="43" causality="parameter" variability="tunable" description="Integral gain">
+      <Real unit="V/(m.s)" start="100" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 44 --><ScalarVariable name="controller.kd" valueReference="44" causality="parameter" variability="tunable" description="Derivative gain">
+      <Real unit="V.s/m" start="0" min="0" max="10000"/>
+    </ScalarVariable>
+    <!-- 45 --><ScalarVariable name="controller.derivative_filter" valueReference="45" causality="parameter" variability="fixed" description="Time constant T_f of the derivative filter">
+      <Real unit="s" start="0.0050000000000000001" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 46 --><ScalarVariable name="controller.feedforward" valueReference="46" causality="parameter" variability="tunable" description="Velocity feed-forward gain k_ff">
+      <Real unit="V.s/m" start="60" min="-10000" max="10000"/>
+    </ScalarVariable>
+    <!-- 47 --><ScalarVariable name="reference.kind" valueReference="47" causality="parameter" variability="fixed" description="Reference: 0 = input position_reference, 1 = step, 2 = regular wave, 3 = irregular sea">
+      <Integer start="2" min="0" max="3"/>
+    </ScalarVariable>
+    <!-- 48 --><ScalarVariable name="reference.step_size" valueReference="48" causality="parameter" variability="fixed" description="Step height (reference.kind = 1)">
+      <Real unit="m" displayUnit="mm" start="0.37" min="-5" max="5"/>
+    </ScalarVariable>
+    <!-- 49 --><ScalarVariable name="reference.step_time" valueReference="49" causality="parameter" variability="fixed" description="Step time (reference.kind = 1)">
+      <Real unit="s" start="0.10000000000000001" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 50 --><ScalarVariable name="wave.height" valueReference="50" causality="parameter" variability="fixed" description="Wave height H (regular) or significant height Hs (irregular), full scale">
+      <Real unit="m" displayUnit="mm" start="0.80000000000000004" min="0" max="30"/>
+    </ScalarVariable>
+    <!-- 51 --><ScalarVariable name="wave.period" valueReference="51" causality="parameter" variability="fixed" description="Wave period T (regular) or peak period Tp (irregular), full scale">
+      <Real unit="s" start="8" min="0.5" max="30"/>
+    </ScalarVariable>
+    <!-- 52 --><ScalarVariable name="wave.gamma" valueReference="52" causality="parameter" variability="fixed" description="JONSWAP peak enhancement (1 = Pierson-Moskowitz)">
+      <Real start="3.2999999999999998" min="1" max="10"/>
+    </ScalarVariable>
+    <!-- 53 --><ScalarVariable name="wave.scale" valueReference="53" causality="parameter" variability="fixed" description="Froude scale factor: lengths / scale, times / sqrt(scale)">
+      <Real start="5" min="1" max="1000"/>
+    </ScalarVariable>
+    <!-- 54 --><ScalarVariable name="wave.components" valueReference="54" causality="parameter" variability="fixed" description="Number of cosine components of the irregular sea">
+      <Integer start="200" min="1" max="5000"/>
+    </ScalarVariable>
+    <!-- 55 --><ScalarVariable name="wave.seed" valueReference="55" causality="parameter" variability="fixed" description="Seed of the random phases of the irregular sea">
+      <Integer start="1" min="0" max="2147483647"/>
+    </ScalarVariable>
+    <!-- 56 --><ScalarVariable name="wave.ramp_time" valueReference="56" causality="parameter" variability="fixed" description="Cosine ramp time at model scale (0 = no ramp)">
+      <Real unit="s" start="10" min="0" max="10000"/>
+    </ScalarVariable>
+    <!-- 57 --><ScalarVariable name="initial.position" valueReference="57" causality="parameter" variability="fixed" description="Rod position at t = 0 (0 = mid-stroke)">
+      <Real unit="m" displayUnit="mm" start="0" min="-2.5" max="2.5"/>
+    </ScalarVariable>
+    <!-- 58 --><ScalarVariable name="initial.pressure_a" valueReference="58" causality="parameter" variability="fixed" description="Chamber A pressure at t = 0">
+      <Real unit="Pa" displayUnit="bar" start="5000000" min="-99000" max="100000000"/>
+    </ScalarVariable>
+    <!-- 59 --><ScalarVariable name="initial.pressure_b" valueReference="59" causality="parameter" variability="fixed" description="Chamber B pressure at t = 0">
+      <Real unit="Pa" displayUnit="bar" start="5000000" min="-99000" max="100000000"/>
+    </ScalarVariable>
+    <!-- 60 --><ScalarVariable name="valve_command" valueReference="101" causality="input" variability="continuous" description="Valve command voltage (controller.mode = 0)">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <!-- 61 --><ScalarVariable name="position_reference" valueReference="102" causality="input" variability="continuous" description="Position reference (reference.kind = 0)">
+      <Real unit="m" displayUnit="mm" start="0.0"/>
+    </ScalarVariable>
+    <!-- 62 --><ScalarVariable name="pto_force" valueReference="103" causality="input" variability="continuous" description="Load force of a co-simulated PTO, positive opposes positive motion">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- 63 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 64 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 65 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 66 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <!-- 67 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <!-- 68 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <!-- 69 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <!-- 70 --><ScalarVariable name="flow_a" valueReference="208" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber A">
+      <Real unit="m3/s" displayUnit="L/min"/>
+    </ScalarVariable>
+    <!-- 71 --><ScalarVariable name="flow_b" valueReference="209" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber B">
+      <Real unit="m3/s" displayUnit="L/min"/>
+    </ScalarVariable>
+    <!-- 72 --><ScalarVariable name="piston_force" valueReference="210" causality="output" variability="continuous" initial="calculated" description="Hydraulic force A_p (p_B - p_A)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 73 --><ScalarVariable name="command" valueReference="211" causality="output" variability="continuous" initial="calculated" description="Valve command applied on the current sample interval">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <!-- 74 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r (closed loop)">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 75 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error r - y (closed loop)">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 76 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- 77 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
+      <Real unit="W"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

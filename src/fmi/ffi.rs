@@ -1,0 +1,668 @@
+//! The C boundary: every exported fmi2 function checks its pointers, runs the safe
+//! [`Instance`] method inside one panic boundary ([`boundary`]) and forwards the messages to
+//! the importer's logger. Nothing here knows any physics.
+
+use super::instance::{Category, FmiError, FmiResult, Instance};
+use super::types::*;
+use crate::model::params::{VarKind, GUID};
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+const COMPONENT_MAGIC: u64 = 0x4859_4452_4f57_4156; // "HYDROWAV"
+const STATE_MAGIC: u64 = 0x4859_4457_5354_4154;
+/// Larger arrays than this are certainly a caller's mistake (the FMU has ~80 variables).
+const MAX_ARRAY: usize = 1 << 20;
+
+struct Component {
+    magic: u64,
+    instance: Instance,
+    logger: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+}
+
+struct StateBox {
+    magic: u64,
+    bytes: Vec<u8>,
+}
+
+fn status_of(cat: Category) -> fmi2Status {
+    match cat {
+        Category::Error => FMI2_ERROR,
+        Category::Fatal => FMI2_FATAL,
+        Category::Warning => FMI2_WARNING,
+        _ => FMI2_OK,
+    }
+}
+
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).unwrap_or_default()
+}
+
+fn emit(logger: fmi2CallbackLogger, env: fmi2ComponentEnvironment, name: &str, cat: Category, msg: &str) {
+    if let Some(log) = logger {
+        let (name, category, msg) = (c_string(name), c_string(cat.name()), c_string(msg));
+        // SAFETY: the importer gave this logger in fmi2Instantiate; "%s" keeps the message from
+        // being read as a format string.
+        unsafe {
+            log(env, name.as_ptr(), status_of(cat), category.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+        }
+    }
+}
+
+fn flush_log(comp: &mut Component) {
+    for (cat, msg) in std::mem::take(&mut comp.instance.pending_log) {
+        emit(comp.logger, comp.environment, &comp.instance.name, cat, &msg);
+    }
+}
+
+fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Checks the component pointer, runs `f` behind the panic boundary, logs and maps the result.
+fn boundary(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance) -> FmiResult<()>) -> fmi2Status {
+    if c.is_null() {
+        return FMI2_ERROR;
+    }
+    // SAFETY: a non-null component is one this library returned from fmi2Instantiate and the
+    // importer has not freed (the standard's contract); the magic catches some misuse.
+    let comp = unsafe { &mut *(c as *mut Component) };
+    if comp.magic != COMPONENT_MAGIC {
+        return FMI2_ERROR;
+    }
+    if comp.instance.enabled.contains(&Category::Calls) {
+        comp.instance.log(Category::Calls, function.to_string());
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| f(&mut comp.instance)));
+    let status = match result {
+        Ok(Ok(())) => FMI2_OK,
+        Ok(Err(FmiError { discard, message })) => {
+            let cat = if discard { Category::Warning } else { Category::Error };
+            comp.instance.pending_log.push((cat, format!("{function}: {message}")));
+            if discard {
+                FMI2_DISCARD
+            } else {
+                FMI2_ERROR
+            }
+        }
+        Err(p) => {
+            comp.instance.pending_log.push((Category::Error, format!("{function}: internal error: {}", panic_message(&p))));
+            FMI2_ERROR
+        }
+    };
+    flush_log(comp);
+    status
+}
+
+/// # Safety
+/// `p` is null or a NUL-terminated string.
+unsafe fn str_arg(p: fmi2String) -> Option<String> {
+    if p.is_null() {
+        None
+    } else {
+        Some(CStr::from_ptr(p).to_string_lossy().into_owned())
+    }
+}
+
+/// Checks an (array pointer, length) pair; `n == 0` accepts a null pointer.
+fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult<()> {
+    if n > MAX_ARRAY {
+        return Err(FmiError::error(format!("{what}: n = {n} is larger than any array this FMU takes")));
+    }
+    if n > 0 && p.is_null() {
+        return Err(FmiError::error(format!("{what} is a null pointer with n = {n}")));
+    }
+    Ok(())
+}
+
+/// # Safety
+/// `p` points to `n` valid values when `n > 0` (checked non-null by `check_array`).
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+    if n == 0 {
+        &[]
+    } else {
+        std::slice::from_raw_parts(p, n)
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let made = catch_unwind(|| {
+        let (logger, env) = if functions.is_null() {
+            (None, std::ptr::null_mut())
+        } else {
+            ((*functions).logger, (*functions).component_environment)
+        };
+        let name = str_arg(instanceName);
+        let refuse = |msg: &str| {
+            emit(logger, env, name.as_deref().unwrap_or("HydroWave"), Category::Error, msg);
+            std::ptr::null_mut()
+        };
+        let Some(name) = name.clone() else { return refuse("fmi2Instantiate: instanceName is null") };
+        if fmuType != FMI2_CO_SIMULATION {
+            return refuse(&format!("fmi2Instantiate: fmuType = {fmuType}; this FMU supports Co-Simulation (1) only"));
+        }
+        match str_arg(fmuGUID) {
+            Some(g) if g == GUID => {}
+            Some(g) => return refuse(&format!("fmi2Instantiate: GUID {g} does not match this FMU's {GUID}")),
+            None => return refuse("fmi2Instantiate: fmuGUID is null"),
+        }
+        let resources = str_arg(fmuResourceLocation).unwrap_or_default();
+        let comp = Box::new(Component {
+            magic: COMPONENT_MAGIC,
+            instance: Instance::new(&name, &resources, loggingOn != FMI2_FALSE),
+            logger,
+            environment: env,
+        });
+        Box::into_raw(comp) as fmi2Component
+    });
+    made.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is null or a live component of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let comp = c as *mut Component;
+    if (*comp).magic != COMPONENT_MAGIC {
+        return;
+    }
+    (*comp).magic = 0;
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(comp))));
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    boundary(c, "fmi2SetDebugLogging", |inst| {
+        check_array(categories, nCategories, "categories")?;
+        let names = slice(categories, nCategories)
+            .iter()
+            .map(|&p| str_arg(p).ok_or_else(|| FmiError::error("a category name is null")))
+            .collect::<FmiResult<Vec<_>>>()?;
+        inst.set_debug_logging(loggingOn != FMI2_FALSE, &names)
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    boundary(c, "fmi2SetupExperiment", |inst| {
+        inst.setup_experiment(
+            (toleranceDefined != FMI2_FALSE).then_some(tolerance),
+            startTime,
+            (stopTimeDefined != FMI2_FALSE).then_some(stopTime),
+        )
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    boundary(c, "fmi2EnterInitializationMode", |inst| inst.enter_initialization_mode())
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    boundary(c, "fmi2ExitInitializationMode", |inst| inst.exit_initialization_mode())
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    boundary(c, "fmi2Terminate", |inst| inst.terminate())
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    boundary(c, "fmi2Reset", |inst| {
+        inst.reset();
+        Ok(())
+    })
+}
+
+/// # Safety
+/// `vr` and `value` point to `nvr` elements.
+unsafe fn get_numbers<T: Copy>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    kind: VarKind,
+    convert: fn(f64) -> T,
+) -> fmi2Status {
+    boundary(c, function, |inst| {
+        check_array(vr, nvr, "vr")?;
+        check_array(value as *const T, nvr, "value")?;
+        let vals = inst.get_values(slice(vr, nvr), kind, function)?;
+        for (i, v) in vals.into_iter().enumerate() {
+            *value.add(i) = convert(v);
+        }
+        Ok(())
+    })
+}
+
+/// # Safety
+/// `vr` and `value` point to `nvr` elements.
+unsafe fn set_numbers<T: Copy>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    kind: VarKind,
+    convert: fn(T) -> f64,
+) -> fmi2Status {
+    boundary(c, function, |inst| {
+        check_array(vr, nvr, "vr")?;
+        check_array(value, nvr, "value")?;
+        let vals: Vec<f64> = slice(value, nvr).iter().map(|&v| convert(v)).collect();
+        inst.set_values(slice(vr, nvr), &vals, kind, function)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+    get_numbers(c, "fmi2GetReal", vr, nvr, value, VarKind::Real, |v| v)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+    get_numbers(c, "fmi2GetInteger", vr, nvr, value, VarKind::Integer, |v| v as fmi2Integer)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+    set_numbers(c, "fmi2SetReal", vr, nvr, value, VarKind::Real, |v| v)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+    set_numbers(c, "fmi2SetInteger", vr, nvr, value, VarKind::Integer, |v| v as f64)
+}
+
+/// The FMU has no Boolean or String variables: only empty calls succeed.
+fn no_variables_of_type(inst: &mut Instance, function: &str, vr: *const fmi2ValueReference, nvr: usize) -> FmiResult<()> {
+    check_array(vr, nvr, "vr")?;
+    inst.require(
+        function,
+        &[
+            super::instance::Phase::Instantiated,
+            super::instance::Phase::InitializationMode,
+            super::instance::Phase::StepComplete,
+            super::instance::Phase::StepFailed,
+            super::instance::Phase::Terminated,
+        ],
+    )?;
+    if nvr > 0 {
+        // SAFETY: checked non-null with nvr > 0.
+        let first = unsafe { *vr };
+        return Err(FmiError::error(format!("{function}: unknown value reference {first}: this FMU has no variables of this type")));
+    }
+    Ok(())
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2Boolean) -> fmi2Status {
+    boundary(c, "fmi2GetBoolean", |inst| no_variables_of_type(inst, "fmi2GetBoolean", vr, nvr))
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2Boolean) -> fmi2Status {
+    boundary(c, "fmi2SetBoolean", |inst| no_variables_of_type(inst, "fmi2SetBoolean", vr, nvr))
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2String) -> fmi2Status {
+    boundary(c, "fmi2GetString", |inst| no_variables_of_type(inst, "fmi2GetString", vr, nvr))
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2String) -> fmi2Status {
+    boundary(c, "fmi2SetString", |inst| no_variables_of_type(inst, "fmi2SetString", vr, nvr))
+}
+
+/// # Safety
+/// `state` is null or a state this library made.
+unsafe fn state_box<'a>(state: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
+    if state.is_null() {
+        return Err(FmiError::error("FMUstate is null"));
+    }
+    let b = &mut *(state as *mut StateBox);
+    if b.magic != STATE_MAGIC {
+        return Err(FmiError::error("FMUstate was not made by this FMU or was freed"));
+    }
+    Ok(b)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    boundary(c, "fmi2GetFMUstate", |inst| {
+        if FMUstate.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        let bytes = inst.serialize();
+        if (*FMUstate).is_null() {
+            *FMUstate = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, bytes })) as fmi2FMUstate;
+        } else {
+            state_box(*FMUstate)?.bytes = bytes;
+        }
+        Ok(())
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    boundary(c, "fmi2SetFMUstate", |inst| {
+        let b = state_box(FMUstate)?;
+        inst.deserialize(&b.bytes)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    boundary(c, "fmi2FreeFMUstate", |_| {
+        if FMUstate.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        if (*FMUstate).is_null() {
+            return Ok(());
+        }
+        let b = state_box(*FMUstate)?;
+        b.magic = 0;
+        drop(Box::from_raw(b as *mut StateBox));
+        *FMUstate = std::ptr::null_mut();
+        Ok(())
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    boundary(c, "fmi2SerializedFMUstateSize", |_| {
+        if size.is_null() {
+            return Err(FmiError::error("size pointer is null"));
+        }
+        *size = state_box(FMUstate)?.bytes.len();
+        Ok(())
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
+    boundary(c, "fmi2SerializeFMUstate", |_| {
+        let b = state_box(FMUstate)?;
+        check_array(serializedState as *const fmi2Byte, size, "serializedState")?;
+        if size < b.bytes.len() {
+            return Err(FmiError::error(format!("serializedState has {size} bytes; the state needs {}", b.bytes.len())));
+        }
+        std::ptr::copy_nonoverlapping(b.bytes.as_ptr(), serializedState as *mut u8, b.bytes.len());
+        Ok(())
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    boundary(c, "fmi2DeSerializeFMUstate", |_| {
+        if FMUstate.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        if size > (1 << 28) {
+            return Err(FmiError::error(format!("serialized state of {size} bytes is far larger than this FMU writes")));
+        }
+        check_array(serializedState, size, "serializedState")?;
+        let bytes = slice(serializedState as *const u8, size).to_vec();
+        super::state::decode(&bytes).map_err(FmiError::error)?;
+        if (*FMUstate).is_null() {
+            *FMUstate = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, bytes })) as fmi2FMUstate;
+        } else {
+            state_box(*FMUstate)?.bytes = bytes;
+        }
+        Ok(())
+    })
+}
+
+fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
+    boundary(c, function, |_| Err(FmiError::error(format!("not supported: {why}"))))
+}
+
+const ME_ONLY: &str = "a Model Exchange function; this FMU is Co-Simulation only";
+
+#[no_mangle]
+pub extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    unsupported(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false (inputs are held)")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    boundary(c, "fmi2DoStep", |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2CancelStep", "fmi2DoStep never returns fmi2Pending")
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+    boundary(c, "fmi2GetStatus", |inst| {
+        if value.is_null() {
+            return Err(FmiError::error("value pointer is null"));
+        }
+        match s {
+            FMI2_DO_STEP_STATUS => {
+                *value = if inst.phase == super::instance::Phase::StepFailed { FMI2_DISCARD } else { FMI2_OK };
+                Ok(())
+            }
+            _ => Err(FmiError::error(format!("fmi2GetStatus: status kind {s} is not available (only fmi2DoStepStatus)"))),
+        }
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+    boundary(c, "fmi2GetRealStatus", |inst| {
+        if value.is_null() {
+            return Err(FmiError::error("value pointer is null"));
+        }
+        match s {
+            FMI2_LAST_SUCCESSFUL_TIME => {
+                *value = inst.last_successful_time;
+                Ok(())
+            }
+            _ => Err(FmiError::error(format!("fmi2GetRealStatus: status kind {s} is not available (only fmi2LastSuccessfulTime)"))),
+        }
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+    unsupported(c, "fmi2GetIntegerStatus", &format!("no integer status (kind {s})"))
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+    boundary(c, "fmi2GetBooleanStatus", |inst| {
+        if value.is_null() {
+            return Err(FmiError::error("value pointer is null"));
+        }
+        match s {
+            FMI2_TERMINATED => {
+                *value = FMI2_FALSE;
+                let _ = inst;
+                Ok(())
+            }
+            _ => Err(FmiError::error(format!("fmi2GetBooleanStatus: status kind {s} is not available (only fmi2Terminated)"))),
+        }
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+    unsupported(c, "fmi2GetStringStatus", &format!("no string status (kind {s})"))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2EnterEventMode", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+    unsupported(c, "fmi2NewDiscreteStates", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2EnterContinuousTimeMode", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    _enterEventMode: *mut fmi2Boolean,
+    _terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsupported(c, "fmi2CompletedIntegratorStep", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
+    unsupported(c, "fmi2SetTime", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
+    unsupported(c, "fmi2SetContinuousStates", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetDerivatives(c: fmi2Component, _derivatives: *mut fmi2Real, _nx: usize) -> fmi2Status {
+    unsupported(c, "fmi2GetDerivatives", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _eventIndicators: *mut fmi2Real, _ni: usize) -> fmi2Status {
+    unsupported(c, "fmi2GetEventIndicators", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
+    unsupported(c, "fmi2GetContinuousStates", ME_ONLY)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, _x_nominal: *mut fmi2Real, _nx: usize) -> fmi2Status {
+    unsupported(c, "fmi2GetNominalsOfContinuousStates", ME_ONLY)
+}
+

@@ -1,0 +1,443 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine, value references, start values
+//! and the stepping of the simulator. Safe Rust; `ffi.rs` turns C calls into these methods.
+//!
+//! Refused calls (wrong state, bad arguments, values out of range) return an error and leave the
+//! instance exactly as it was, so the importer may correct the call and continue.
+
+use super::state::{decode, encode};
+use crate::model::params::{
+    check_value, variable_by_vr, Causality, VarKind, Variable, N_INPUTS, N_OUTPUTS, VARIABLES,
+};
+use crate::model::{Parameters, Rig};
+use crate::simulator::{EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
+
+/// The states of FMI 2.0 section 4.2.4 this FMU can be in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "Instantiated",
+            Phase::InitializationMode => "InitializationMode",
+            Phase::StepComplete => "StepComplete",
+            Phase::StepFailed => "StepFailed",
+            Phase::Terminated => "Terminated",
+        }
+    }
+
+    pub fn code(self) -> u8 {
+        match self {
+            Phase::Instantiated => 0,
+            Phase::InitializationMode => 1,
+            Phase::StepComplete => 2,
+            Phase::StepFailed => 3,
+            Phase::Terminated => 4,
+        }
+    }
+
+    pub fn from_code(c: u8) -> Option<Phase> {
+        Some(match c {
+            0 => Phase::Instantiated,
+            1 => Phase::InitializationMode,
+            2 => Phase::StepComplete,
+            3 => Phase::StepFailed,
+            4 => Phase::Terminated,
+            _ => return None,
+        })
+    }
+}
+
+/// Log categories of modelDescription.xml.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    Events,
+    Warning,
+    Error,
+    Fatal,
+    Solver,
+    Calls,
+}
+
+pub const CATEGORIES: [(&str, Category); 6] = [
+    ("logEvents", Category::Events),
+    ("logStatusWarning", Category::Warning),
+    ("logStatusError", Category::Error),
+    ("logStatusFatal", Category::Fatal),
+    ("logSolver", Category::Solver),
+    ("logCalls", Category::Calls),
+];
+
+impl Category {
+    pub fn name(self) -> &'static str {
+        CATEGORIES.iter().find(|(_, c)| *c == self).map(|(n, _)| *n).unwrap_or("logAll")
+    }
+}
+
+/// Outcome of a refused or partly failed call.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmiError {
+    pub discard: bool,
+    pub message: String,
+}
+
+impl FmiError {
+    pub fn error(message: impl Into<String>) -> Self {
+        FmiError { discard: false, message: message.into() }
+    }
+}
+
+pub type FmiResult<T> = Result<T, FmiError>;
+
+/// What the experiment set-up gave.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub tolerance: Option<f64>,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+}
+
+impl Default for Experiment {
+    fn default() -> Self {
+        Experiment { tolerance: None, start_time: 0.0, stop_time: None }
+    }
+}
+
+/// Everything a get/set FMU state must carry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    pub phase: Phase,
+    pub params: Parameters,
+    pub inputs: [f64; N_INPUTS],
+    pub experiment: Experiment,
+    pub sim: Option<crate::simulator::SimState>,
+    pub last_successful_time: f64,
+}
+
+pub struct Instance {
+    pub name: String,
+    pub resource_location: String,
+    pub phase: Phase,
+    pub params: Parameters,
+    pub inputs: [f64; N_INPUTS],
+    pub experiment: Experiment,
+    pub sim: Option<Simulator>,
+    pub last_successful_time: f64,
+    /// Categories switched on by fmi2SetDebugLogging (errors are always reported).
+    pub enabled: Vec<Category>,
+    pub logging_on: bool,
+    /// Messages for the logger, drained by the C boundary after each call.
+    pub pending_log: Vec<(Category, String)>,
+}
+
+const COMM_POINT_TOLERANCE: f64 = 1e-9;
+
+impl Instance {
+    pub fn new(name: &str, resource_location: &str, logging_on: bool) -> Self {
+        Instance {
+            name: name.to_string(),
+            resource_location: resource_location.to_string(),
+            phase: Phase::Instantiated,
+            params: Parameters::default(),
+            inputs: [0.0; N_INPUTS],
+            experiment: Experiment::default(),
+            sim: None,
+            last_successful_time: 0.0,
+            enabled: if logging_on { CATEGORIES.iter().map(|c| c.1).collect() } else { vec![] },
+            logging_on,
+            pending_log: vec![],
+        }
+    }
+
+    pub fn log(&mut self, cat: Category, msg: impl Into<String>) {
+        if matches!(cat, Category::Error | Category::Fatal) || self.enabled.contains(&cat) {
+            self.pending_log.push((cat, msg.into()));
+        }
+    }
+
+    pub fn require(&self, function: &str, allowed: &[Phase]) -> FmiResult<()> {
+        if allowed.contains(&self.phase) {
+            Ok(())
+        } else {
+            Err(FmiError::error(format!(
+                "{function} is not allowed in state {}; allowed in: {}",
+                self.phase.name(),
+                allowed.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
+            )))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> FmiResult<()> {
+        let mut chosen = vec![];
+        for c in categories {
+            match CATEGORIES.iter().find(|(n, _)| n == c) {
+                Some((_, cat)) => chosen.push(*cat),
+                None => {
+                    return Err(FmiError::error(format!(
+                        "unknown log category '{c}'; known: {}",
+                        CATEGORIES.map(|c| c.0).join(", ")
+                    )))
+                }
+            }
+        }
+        if categories.is_empty() {
+            chosen = CATEGORIES.iter().map(|c| c.1).collect();
+        }
+        self.logging_on = on;
+        for c in chosen {
+            self.enabled.retain(|e| *e != c);
+            if on {
+                self.enabled.push(c);
+            }
+        }
+        Ok(())
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> FmiResult<()> {
+        self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
+        if let Some(t) = tolerance {
+            if !(t > 0.0 && t < 1.0) {
+                return Err(FmiError::error(format!("tolerance = {t} must be in (0, 1)")));
+            }
+        }
+        if !start.is_finite() {
+            return Err(FmiError::error(format!("startTime = {start} is not finite")));
+        }
+        if let Some(s) = stop {
+            if !(s.is_finite() && s >= start) {
+                return Err(FmiError::error(format!("stopTime = {s} must be finite and not before startTime = {start}")));
+            }
+        }
+        self.experiment = Experiment { tolerance, start_time: start, stop_time: stop };
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> FmiResult<()> {
+        self.require("fmi2EnterInitializationMode", &[Phase::Instantiated])?;
+        self.phase = Phase::InitializationMode;
+        Ok(())
+    }
+
+    fn build_simulator(&self) -> FmiResult<Simulator> {
+        Simulator::new(
+            self.params.clone(),
+            self.inputs,
+            self.experiment.start_time,
+            self.experiment.tolerance.unwrap_or(DEFAULT_TOLERANCE),
+        )
+        .map_err(|e| FmiError::error(format!("initialisation failed: {e}")))
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> FmiResult<()> {
+        self.require("fmi2ExitInitializationMode", &[Phase::InitializationMode])?;
+        let sim = self.build_simulator()?;
+        self.last_successful_time = sim.time();
+        self.sim = Some(sim);
+        self.phase = Phase::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> FmiResult<()> {
+        self.require("fmi2Terminate", &[Phase::StepComplete, Phase::StepFailed])?;
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        let fresh = Instance::new(&self.name, &self.resource_location, self.logging_on);
+        let enabled = std::mem::take(&mut self.enabled);
+        let log = std::mem::take(&mut self.pending_log);
+        *self = Instance { enabled, pending_log: log, ..fresh };
+    }
+
+    fn lookup(&self, vr: u32, kind: VarKind, function: &str) -> FmiResult<&'static Variable> {
+        match variable_by_vr(vr) {
+            Some(v) if v.kind == kind => Ok(v),
+            Some(v) => Err(FmiError::error(format!(
+                "{function}: value reference {vr} is '{}', a {:?} variable",
+                v.name, v.kind
+            ))),
+            None => Err(FmiError::error(format!("{function}: unknown value reference {vr}"))),
+        }
+    }
+
+    /// Outputs at the current time (computed once per get call).
+    fn outputs(&self) -> FmiResult<[f64; N_OUTPUTS]> {
+        match &self.sim {
+            Some(s) => Ok(s.outputs()),
+            None => Ok(self.build_simulator()?.outputs()),
+        }
+    }
+
+    fn current_params(&self) -> &Parameters {
+        self.sim.as_ref().map(|s| &s.rig.params).unwrap_or(&self.params)
+    }
+
+    pub fn get_values(&self, vrs: &[u32], kind: VarKind, function: &str) -> FmiResult<Vec<f64>> {
+        self.require(
+            function,
+            &[Phase::InitializationMode, Phase::StepComplete, Phase::StepFailed, Phase::Terminated],
+        )?;
+        let vars = vrs.iter().map(|&vr| self.lookup(vr, kind, function)).collect::<FmiResult<Vec<_>>>()?;
+        let outputs = if vars.iter().any(|v| v.causality == Causality::Output) {
+            Some(self.outputs()?)
+        } else {
+            None
+        };
+        Ok(vars
+            .iter()
+            .map(|v| match v.causality {
+                Causality::Parameter => self.current_params().get(v.index),
+                Causality::Input => self.inputs[v.index],
+                Causality::Output => outputs.map(|o| o[v.index]).unwrap_or(0.0),
+            })
+            .collect())
+    }
+
+    /// Sets values atomically: every value is checked before any is stored.
+    pub fn set_values(&mut self, vrs: &[u32], values: &[f64], kind: VarKind, function: &str) -> FmiResult<()> {
+        self.require(function, &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete])?;
+        let running = self.phase == Phase::StepComplete;
+        let mut params = self.params.clone();
+        let mut inputs = self.inputs;
+        let mut rig: Option<Rig> = self.sim.as_ref().map(|s| s.rig.clone());
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.lookup(vr, kind, function)?;
+            match v.causality {
+                Causality::Output => {
+                    return Err(FmiError::error(format!("{function}: '{}' is an output and cannot be set", v.name)))
+                }
+                Causality::Input => {
+                    check_value(v, value).map_err(|e| FmiError::error(format!("{function}: input {e}")))?;
+                    inputs[v.index] = value;
+                }
+                Causality::Parameter => {
+                    if running {
+                        let r = rig.as_mut().ok_or_else(|| FmiError::error("no simulator"))?;
+                        r.set_tunable(v.index, value).map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+                    }
+                    params.set(v.index, value).map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+                }
+            }
+        }
+        self.params = params;
+        self.inputs = inputs;
+        if let (Some(sim), Some(r)) = (self.sim.as_mut(), rig) {
+            sim.rig = r;
+            for (i, &u) in inputs.iter().enumerate() {
+                // Values were checked above, so this cannot fail.
+                let _ = sim.set_input(i, u);
+            }
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<()> {
+        self.require("fmi2DoStep", &[Phase::StepComplete])?;
+        let sim = self.sim.as_mut().ok_or_else(|| FmiError::error("fmi2DoStep: not initialised"))?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FmiError::error(format!("fmi2DoStep: communicationStepSize = {h} must be positive and finite")));
+        }
+        let now = sim.time();
+        if !t.is_finite() || (t - now).abs() > COMM_POINT_TOLERANCE * now.abs().max(1.0) {
+            return Err(FmiError::error(format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} s but the FMU is at t = {now} s"
+            )));
+        }
+        let t_end = t + h;
+        if let Some(stop) = self.experiment.stop_time {
+            if t_end > stop + COMM_POINT_TOLERANCE * stop.abs().max(1.0) {
+                return Err(FmiError::error(format!(
+                    "fmi2DoStep: step to t = {t_end} s goes past stopTime = {stop} s"
+                )));
+            }
+        }
+        let before_events = sim.s.events;
+        let before = sim.s.clone();
+        match sim.step_to(t_end) {
+            Ok(()) => {
+                self.last_successful_time = t_end;
+                let after = sim.s.events;
+                let stats = sim.s.stats;
+                self.report_events(before_events, after, t_end);
+                self.log(Category::Solver, format!("t = {t_end} s: {} steps, {} rejected in total", stats.steps, stats.rejected));
+                Ok(())
+            }
+            Err(e) => {
+                sim.s = before;
+                self.last_successful_time = t;
+                self.phase = Phase::StepFailed;
+                let discard = matches!(e, SimError::Solver(_));
+                Err(FmiError { discard, message: format!("fmi2DoStep from t = {t} s: {e}; state kept at t = {t} s") })
+            }
+        }
+    }
+
+    fn report_events(&mut self, before: EventCounts, after: EventCounts, t: f64) {
+        if after.cavitation_floor > before.cavitation_floor {
+            self.log(Category::Events, format!("t = {t} s: a chamber pressure reached the vapour floor (-0.99 bar gauge)"));
+        }
+        if after.end_stop > before.end_stop {
+            self.log(Category::Events, format!("t = {t} s: the piston is on an end stop"));
+        }
+        if after.command_saturated > before.command_saturated {
+            self.log(Category::Events, format!("t = {t} s: the controller command is saturated at the valve's limit"));
+        }
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            phase: self.phase,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            experiment: self.experiment,
+            sim: self.sim.as_ref().map(|s| s.s.clone()),
+            last_successful_time: self.last_successful_time,
+        }
+    }
+
+    /// Restores a snapshot; the instance is unchanged if it does not fit this FMU.
+    pub fn restore(&mut self, snap: &Snapshot) -> FmiResult<()> {
+        let sim = match &snap.sim {
+            None => None,
+            Some(s) => {
+                let mut sim = Simulator::new(
+                    snap.params.clone(),
+                    snap.inputs,
+                    s.start_time,
+                    snap.experiment.tolerance.unwrap_or(DEFAULT_TOLERANCE),
+                )
+                .map_err(|e| FmiError::error(format!("the FMU state does not fit: {e}")))?;
+                sim.s = s.clone();
+                Some(sim)
+            }
+        };
+        self.phase = snap.phase;
+        self.params = snap.params.clone();
+        self.inputs = snap.inputs;
+        self.experiment = snap.experiment;
+        self.sim = sim;
+        self.last_successful_time = snap.last_successful_time;
+        Ok(())
+    }
+
+    pub fn serialize(&self) -> Vec<u8> {
+        encode(&self.snapshot())
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8]) -> FmiResult<()> {
+        let snap = decode(bytes).map_err(FmiError::error)?;
+        self.restore(&snap)
+    }
+}
+
+/// Names of all variables, for messages.
+pub fn variable_count() -> usize {
+    VARIABLES.len()
+}

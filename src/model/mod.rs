@@ -1,0 +1,242 @@
+//! The valve-cylinder model of `spec/model.md`, plain safe Rust: parameters, components, the
+//! state layout, the right-hand side and the outputs. It knows nothing of FMI or of the solver.
+
+pub mod chamber;
+pub mod controller;
+pub mod orifice;
+pub mod params;
+pub mod rod;
+pub mod supply;
+pub mod valve;
+pub mod waves;
+
+use chamber::{floor_rate, floored, Chambers, Fluid, P_FLOOR_PA};
+use controller::Pid;
+use orifice::{Orifices, ValveFlows};
+pub use params::{param, ModelError, Parameters};
+use rod::{Pto, Rod};
+use supply::{Supply, SupplyModel};
+use valve::Valve;
+use waves::Reference;
+
+/// Continuous state layout.
+pub mod state {
+    pub const SPOOL_POSITION: usize = 0;
+    pub const SPOOL_VELOCITY: usize = 1;
+    pub const PRESSURE_A: usize = 2;
+    pub const PRESSURE_B: usize = 3;
+    pub const POSITION: usize = 4;
+    pub const VELOCITY: usize = 5;
+    /// A state only with `supply.model = 1`; constant otherwise.
+    pub const SUPPLY_PRESSURE: usize = 6;
+}
+pub const N_STATES: usize = 7;
+pub type State = [f64; N_STATES];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControllerMode {
+    OpenLoop,
+    ClosedLoop,
+}
+
+/// What drives the continuous dynamics between two breakpoints.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    /// The delayed, clamped command u_d, V.
+    pub command_v: f64,
+    /// The co-simulated PTO force, N.
+    pub pto_force_n: f64,
+}
+
+/// Everything the right-hand side computes, for the outputs and the balances.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Evaluation {
+    pub p_s: f64,
+    pub p_t: f64,
+    pub p_a: f64,
+    pub p_b: f64,
+    pub flows: ValveFlows,
+    pub internal_leak: f64,
+    pub external_leak_a: f64,
+    pub external_leak_b: f64,
+    pub volume_a: f64,
+    pub volume_b: f64,
+    pub beta_a: f64,
+    pub beta_b: f64,
+    pub piston_force: f64,
+    pub pto_load: f64,
+    pub friction: f64,
+    pub end_stop: f64,
+    pub derivative: State,
+}
+
+/// The configured rig: every component with its constants precomputed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rig {
+    pub params: Parameters,
+    pub valve: Valve,
+    pub orifices: Orifices,
+    pub fluid: Fluid,
+    pub chambers: Chambers,
+    pub rod: Rod,
+    pub pto: Pto,
+    pub supply: Supply,
+    pub pid: Pid,
+    pub reference: Reference,
+    pub mode: ControllerMode,
+}
+
+/// Parameters that may change between communication steps (model.md section 10).
+pub const TUNABLE: [usize; 7] = [
+    param::CONTROLLER_KP,
+    param::CONTROLLER_KI,
+    param::CONTROLLER_KD,
+    param::CONTROLLER_FEEDFORWARD,
+    param::PTO_DAMPING,
+    param::PTO_STIFFNESS,
+    param::SUPPLY_PRESSURE,
+];
+
+impl Rig {
+    pub fn new(params: Parameters) -> Result<Self, ModelError> {
+        params.check_consistency()?;
+        Ok(Rig {
+            valve: Valve::new(&params),
+            orifices: Orifices::new(&params),
+            fluid: Fluid::new(&params),
+            chambers: Chambers::new(&params),
+            rod: Rod::new(&params),
+            pto: Pto::new(&params),
+            supply: Supply::new(&params),
+            pid: Pid::new(&params),
+            reference: Reference::new(&params),
+            mode: if params.get(param::CONTROLLER_MODE) == 1.0 {
+                ControllerMode::ClosedLoop
+            } else {
+                ControllerMode::OpenLoop
+            },
+            params,
+        })
+    }
+
+    /// Changes a tunable parameter; the rig is unchanged on error.
+    pub fn set_tunable(&mut self, index: usize, value: f64) -> Result<(), ModelError> {
+        let info = params::parameter_info(index);
+        if !TUNABLE.contains(&index) {
+            return Err(ModelError::Inconsistent(format!(
+                "parameter '{}' is fixed after initialisation; only {} may change during a run",
+                info.name,
+                TUNABLE.map(|i| params::parameter_info(i).name).join(", ")
+            )));
+        }
+        let mut p = self.params.clone();
+        p.set(index, value)?;
+        p.check_consistency()?;
+        *self = Rig { params: p.clone(), pid: Pid::new(&p), pto: Pto::new(&p), supply: Supply::new(&p), ..self.clone() };
+        Ok(())
+    }
+
+    /// The state at t = 0 (model.md section 8).
+    pub fn initial_state(&self) -> State {
+        let p = &self.params;
+        let mut x = [0.0; N_STATES];
+        x[state::POSITION] = p.get(param::INITIAL_POSITION);
+        x[state::PRESSURE_A] = p.get(param::INITIAL_PRESSURE_A);
+        x[state::PRESSURE_B] = p.get(param::INITIAL_PRESSURE_B);
+        x[state::SUPPLY_PRESSURE] = self.supply.pressure_pa;
+        x
+    }
+
+    /// Supply pressure as the equations see it.
+    pub fn supply_pressure(&self, x: &State) -> f64 {
+        match self.supply.model {
+            SupplyModel::Ideal => self.supply.pressure_pa,
+            SupplyModel::Pump => floored(x[state::SUPPLY_PRESSURE]),
+        }
+    }
+
+    /// Evaluates every equation at state `x`.
+    pub fn evaluate(&self, x: &State, drive: &Drive) -> Evaluation {
+        use state::*;
+        let p_s = self.supply_pressure(x);
+        let p_t = self.supply.tank_pressure_pa;
+        let p_a = floored(x[PRESSURE_A]);
+        let p_b = floored(x[PRESSURE_B]);
+        let (y, v) = (x[POSITION], x[VELOCITY]);
+        let opening = self.valve.opening(x[SPOOL_POSITION]);
+        let flows = self.orifices.valve_flows(opening, p_s, p_t, p_a, p_b);
+        let ch = &self.chambers;
+        let (volume_a, volume_b) = ch.volumes(y);
+        let internal_leak = ch.internal_leak(p_a, p_b);
+        let (external_leak_a, external_leak_b) = (ch.external_leak(p_a), ch.external_leak(p_b));
+        let (beta_a, beta_b) = (self.fluid.effective_bulk_modulus(p_a), self.fluid.effective_bulk_modulus(p_b));
+        let a_p = ch.piston_area_m2;
+        let piston_force = a_p * (p_b - p_a);
+        let pto_load = self.pto.load(y, v, drive.pto_force_n);
+        let friction = self.rod.friction(v);
+        let end_stop = self.rod.end_stop(y, v);
+
+        let mut dx = [0.0; N_STATES];
+        dx[SPOOL_POSITION] = x[SPOOL_VELOCITY];
+        dx[SPOOL_VELOCITY] = self.valve.spool_acceleration(drive.command_v, x[SPOOL_POSITION], x[SPOOL_VELOCITY]);
+        let dpa = beta_a / volume_a * (flows.q_a() + a_p * v + internal_leak - external_leak_a);
+        let dpb = beta_b / volume_b * (flows.q_b() - a_p * v - internal_leak - external_leak_b);
+        dx[PRESSURE_A] = floor_rate(x[PRESSURE_A], dpa);
+        dx[PRESSURE_B] = floor_rate(x[PRESSURE_B], dpb);
+        dx[POSITION] = v;
+        dx[VELOCITY] = (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop) / self.rod.mass_kg;
+        let dps = self.supply.pressure_rate(p_s, flows.q_pa + flows.q_pb);
+        dx[SUPPLY_PRESSURE] = match self.supply.model {
+            SupplyModel::Ideal => 0.0,
+            SupplyModel::Pump => floor_rate(x[SUPPLY_PRESSURE], dps),
+        };
+        Evaluation {
+            p_s,
+            p_t,
+            p_a,
+            p_b,
+            flows,
+            internal_leak,
+            external_leak_a,
+            external_leak_b,
+            volume_a,
+            volume_b,
+            beta_a,
+            beta_b,
+            piston_force,
+            pto_load,
+            friction,
+            end_stop,
+            derivative: dx,
+        }
+    }
+
+    /// Pressure states below the vapour floor are lifted back onto it; returns whether any was.
+    pub fn project_to_floor(&self, x: &mut State) -> bool {
+        let mut changed = false;
+        let pump = self.supply.model == SupplyModel::Pump;
+        for i in [state::PRESSURE_A, state::PRESSURE_B, state::SUPPLY_PRESSURE] {
+            if (i != state::SUPPLY_PRESSURE || pump) && x[i] < P_FLOOR_PA {
+                x[i] = P_FLOOR_PA;
+                changed = true;
+            }
+        }
+        changed
+    }
+}
+
+/// The rig with one drive, as the integrator sees it.
+pub struct DrivenRig<'a> {
+    pub rig: &'a Rig,
+    pub drive: Drive,
+}
+
+impl crate::solver::OdeSystem<N_STATES> for DrivenRig<'_> {
+    fn rhs(&self, x: &State, dx: &mut State) {
+        *dx = self.rig.evaluate(x, &self.drive).derivative;
+    }
+
+    fn project(&self, x: &mut State) -> bool {
+        self.rig.project_to_floor(x)
+    }
+}

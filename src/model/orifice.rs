@@ -1,0 +1,108 @@
+//! Orifice areas (model.md section 2, paper eq. 9-11, Fig. 6) and regularised orifice flow
+//! (model.md section 3, paper eq. 2-8, 12).
+//!
+//!     A_g(s) = 0                                  s <= 0
+//!            = w s                                0 < s <= s1
+//!            = w s + (s - s1)^2 tan(phi)          s > s1
+//!     A(s)   = A_g(s) + A_leak,   A_leak = pi d_s c_r
+//!     Q(A, dp) = C_d A sqrt(2 / rho) dp / (dp^2 + dp_tr^2)^(1/4)
+
+use super::params::{param, Parameters};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orifices {
+    pub overlap_m: f64,
+    pub notch_width_m: f64,
+    pub notch_length_m: f64,
+    tan_phi: f64,
+    pub leak_area_m2: f64,
+    /// C_d sqrt(2 / rho), the constant of every edge.
+    flow_constant: f64,
+    dp_tr_sq: f64,
+}
+
+/// The four metering-edge flows, each positive in its nominal direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ValveFlows {
+    pub q_pa: f64,
+    pub q_at: f64,
+    pub q_pb: f64,
+    pub q_bt: f64,
+}
+
+impl ValveFlows {
+    /// Net flow into chamber A.
+    pub fn q_a(&self) -> f64 {
+        self.q_pa - self.q_at
+    }
+    /// Net flow into chamber B.
+    pub fn q_b(&self) -> f64 {
+        self.q_pb - self.q_bt
+    }
+}
+
+impl Orifices {
+    pub fn new(p: &Parameters) -> Self {
+        let cd = p.get(param::VALVE_DISCHARGE_COEFFICIENT);
+        let rho = p.get(param::FLUID_DENSITY);
+        let dp_tr = p.get(param::VALVE_TRANSITION_PRESSURE);
+        Orifices {
+            overlap_m: p.get(param::VALVE_OVERLAP),
+            notch_width_m: p.get(param::VALVE_NOTCH_WIDTH),
+            notch_length_m: p.get(param::VALVE_NOTCH_LENGTH),
+            tan_phi: p.get(param::VALVE_CHAMFER_ANGLE).tan(),
+            leak_area_m2: std::f64::consts::PI
+                * p.get(param::VALVE_SPOOL_DIAMETER)
+                * p.get(param::VALVE_RADIAL_CLEARANCE),
+            flow_constant: cd * (2.0 / rho).sqrt(),
+            dp_tr_sq: dp_tr * dp_tr,
+        }
+    }
+
+    /// Geometric area A_g of an edge with opening `s` (m), before the leak area.
+    pub fn geometric_area(&self, s: f64) -> f64 {
+        if s <= 0.0 {
+            0.0
+        } else if s <= self.notch_length_m {
+            self.notch_width_m * s
+        } else {
+            let c = s - self.notch_length_m;
+            self.notch_width_m * s + c * c * self.tan_phi
+        }
+    }
+
+    /// Area of an edge with opening `s`, leak included.
+    pub fn area(&self, s: f64) -> f64 {
+        self.geometric_area(s) + self.leak_area_m2
+    }
+
+    /// Areas (A_PA, A_AT, A_PB, A_BT) at the clamped opening `x`.
+    pub fn areas(&self, x: f64) -> [f64; 4] {
+        let pos = self.area(x - self.overlap_m);
+        let neg = self.area(-x - self.overlap_m);
+        [neg, pos, pos, neg]
+    }
+
+    /// Regularised orifice flow through area `a` under pressure drop `dp`.
+    pub fn flow(&self, a: f64, dp: f64) -> f64 {
+        self.flow_constant * a * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
+    }
+
+    /// d Q / d dp of `flow`, for the Jacobian.
+    pub fn flow_ddp(&self, a: f64, dp: f64) -> f64 {
+        let s = dp * dp + self.dp_tr_sq;
+        let r = s.sqrt().sqrt();
+        self.flow_constant * a * (1.0 / r - 0.5 * dp * dp / (r * s))
+    }
+
+    /// Flows of the four edges with (clamped) opening `x`, pressures already floored.
+    pub fn valve_flows(&self, x: f64, p_s: f64, p_t: f64, p_a: f64, p_b: f64) -> ValveFlows {
+        let [a_pa, a_at, a_pb, a_bt] = self.areas(x);
+        ValveFlows {
+            q_pa: self.flow(a_pa, p_s - p_a),
+            q_at: self.flow(a_at, p_a - p_t),
+            q_pb: self.flow(a_pb, p_s - p_b),
+            q_bt: self.flow(a_bt, p_b - p_t),
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! Every parameter of model.md section 8: name, unit, default, valid range and description come
+//! from `modelDescription/modelDescription.xml` (generated table), so the FMU, the CLI and the
+//! diagnosis all check the same limits.
+
+use std::fmt;
+
+/// Real or Integer FMI type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarKind {
+    Real,
+    Integer,
+}
+
+/// FMI causality of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+/// One row of the variable table.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub kind: VarKind,
+    pub causality: Causality,
+    /// Index among the variables of the same causality.
+    pub index: usize,
+    pub tunable: bool,
+    pub start: f64,
+    pub min: f64,
+    pub max: f64,
+    pub unit: &'static str,
+    pub description: &'static str,
+}
+
+include!(concat!(env!("OUT_DIR"), "/variables.rs"));
+
+/// A rejected parameter or model configuration, with what the user needs to fix it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    UnknownParameter(String),
+    NotFinite { name: &'static str, value: f64 },
+    OutOfRange { name: &'static str, value: f64, min: f64, max: f64, unit: &'static str },
+    NotInteger { name: &'static str, value: f64 },
+    Inconsistent(String),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::UnknownParameter(n) => write!(f, "unknown parameter '{n}'"),
+            ModelError::NotFinite { name, value } => {
+                write!(f, "parameter '{name}' = {value} is not a finite number")
+            }
+            ModelError::OutOfRange { name, value, min, max, unit } => write!(
+                f,
+                "parameter '{name}' = {value} {unit} is outside its physical range [{min}, {max}] {unit}"
+            ),
+            ModelError::NotInteger { name, value } => {
+                write!(f, "parameter '{name}' = {value} must be an integer")
+            }
+            ModelError::Inconsistent(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// The variable-table row of parameter `index`.
+pub fn parameter_info(index: usize) -> &'static Variable {
+    VARIABLES
+        .iter()
+        .find(|v| v.causality == Causality::Parameter && v.index == index)
+        .expect("generated table holds every parameter index")
+}
+
+/// Looks a variable up by its canonical name.
+pub fn variable_by_name(name: &str) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.name == name)
+}
+
+/// Looks a variable up by its value reference.
+pub fn variable_by_vr(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.vr == vr)
+}
+
+/// Parameter values, indexed by `param::*`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters {
+    values: [f64; N_PARAMS],
+}
+
+impl Default for Parameters {
+    fn default() -> Self {
+        let mut values = [0.0; N_PARAMS];
+        for v in VARIABLES.iter().filter(|v| v.causality == Causality::Parameter) {
+            values[v.index] = v.start;
+        }
+        Parameters { values }
+    }
+}
+
+impl Parameters {
+    pub fn get(&self, index: usize) -> f64 {
+        self.values[index]
+    }
+
+    /// Value of a parameter by canonical name.
+    pub fn get_by_name(&self, name: &str) -> Result<f64, ModelError> {
+        match variable_by_name(name) {
+            Some(v) if v.causality == Causality::Parameter => Ok(self.values[v.index]),
+            _ => Err(ModelError::UnknownParameter(name.to_string())),
+        }
+    }
+
+    /// Checks `value` against the range of parameter `index` and stores it; on error nothing changes.
+    pub fn set(&mut self, index: usize, value: f64) -> Result<(), ModelError> {
+        check_value(parameter_info(index), value)?;
+        self.values[index] = value;
+        Ok(())
+    }
+
+    pub fn set_by_name(&mut self, name: &str, value: f64) -> Result<(), ModelError> {
+        match variable_by_name(name) {
+            Some(v) if v.causality == Causality::Parameter => self.set(v.index, value),
+            _ => Err(ModelError::UnknownParameter(name.to_string())),
+        }
+    }
+
+    /// Relations between parameters that no single range expresses.
+    pub fn check_consistency(&self) -> Result<(), ModelError> {
+        use param::*;
+        let g = |i| self.values[i];
+        if g(CYLINDER_ROD) >= g(CYLINDER_BORE) {
+            return Err(ModelError::Inconsistent(format!(
+                "cylinder.rod = {} m must be smaller than cylinder.bore = {} m",
+                g(CYLINDER_ROD),
+                g(CYLINDER_BORE)
+            )));
+        }
+        if g(VALVE_OVERLAP) >= g(VALVE_MAX_STROKE) {
+            return Err(ModelError::Inconsistent(format!(
+                "valve.overlap = {} m must be smaller than valve.max_stroke = {} m (the valve would never open)",
+                g(VALVE_OVERLAP),
+                g(VALVE_MAX_STROKE)
+            )));
+        }
+        let half = g(CYLINDER_STROKE) / 2.0;
+        if g(INITIAL_POSITION).abs() > half {
+            return Err(ModelError::Inconsistent(format!(
+                "initial.position = {} m is outside the stroke [-{half}, {half}] m (cylinder.stroke = {} m)",
+                g(INITIAL_POSITION),
+                g(CYLINDER_STROKE)
+            )));
+        }
+        if g(SUPPLY_TANK_PRESSURE) >= g(SUPPLY_PRESSURE) {
+            return Err(ModelError::Inconsistent(format!(
+                "supply.tank_pressure = {} Pa must be below supply.pressure = {} Pa",
+                g(SUPPLY_TANK_PRESSURE),
+                g(SUPPLY_PRESSURE)
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Range and type check of one value for one variable.
+pub fn check_value(v: &'static Variable, value: f64) -> Result<(), ModelError> {
+    if !value.is_finite() {
+        return Err(ModelError::NotFinite { name: v.name, value });
+    }
+    if v.kind == VarKind::Integer && value.fract() != 0.0 {
+        return Err(ModelError::NotInteger { name: v.name, value });
+    }
+    if value < v.min || value > v.max {
+        return Err(ModelError::OutOfRange {
+            name: v.name,
+            value,
+            min: v.min,
+            max: v.max,
+            unit: v.unit,
+        });
+    }
+    Ok(())
+}

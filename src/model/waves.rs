@@ -1,0 +1,155 @@
+//! Position references (model.md section 7): step, regular wave and irregular sea from a JONSWAP
+//! spectrum, given at full scale and Froude-scaled to the rig, with a cosine ramp.
+//!
+//! Froude scaling by `wave.scale` = s: lengths / s, times / sqrt(s).
+//! Ramp: g(t) = (1 - cos(pi t / T_r)) / 2 for t < T_r, else 1 (T_r at model scale).
+//!
+//! Irregular-sea discretisation (the implementation's choice, model.md section 7): the band
+//! [0.5 f_p, 3.5 f_p] is cut into `wave.components` equal bins; each component sits at a uniformly
+//! random point inside its bin (so the record does not repeat with period 1 / df) and has a
+//! uniformly random phase; both are drawn, in that order per component, from ChaCha8 seeded with
+//! `wave.seed`. Amplitudes a_i = sqrt(2 S(f_i) df) are then scaled so that sum a_i^2 / 2 equals
+//! Hs^2 / 16 exactly: the synthesised elevation has Hm0 = 4 sqrt(m0) = Hs.
+
+use super::params::{param, Parameters};
+use rand::{Rng, SeedableRng};
+use std::f64::consts::PI;
+
+/// Lower and upper edges of the synthesised band, as multiples of the peak frequency.
+pub const BAND_LOW_FP: f64 = 0.5;
+pub const BAND_HIGH_FP: f64 = 3.5;
+
+/// JONSWAP spectral density S(f) in m^2/Hz for significant height `hs` (m), peak period `tp`
+/// (s) and peak enhancement `gamma` (IEC 62600-2 form; gamma = 1 gives Pierson-Moskowitz).
+/// The normalising factor makes m0 = hs^2 / 16 over f in (0, inf).
+pub fn jonswap_density(f: f64, hs: f64, tp: f64, gamma: f64) -> f64 {
+    if f <= 0.0 {
+        return 0.0;
+    }
+    let sigma = if f <= 1.0 / tp { 0.07 } else { 0.09 };
+    let c_gamma = 1.0 - 0.287 * gamma.ln();
+    let ftp = f * tp;
+    let peak = gamma.powf((-(ftp - 1.0).powi(2) / (2.0 * sigma * sigma)).exp());
+    0.3125 * hs * hs * tp.powi(-4) * f.powi(-5) * (-1.25 * ftp.powi(-4)).exp() * c_gamma * peak
+}
+
+/// One cosine of the irregular sea at full scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Component {
+    pub amplitude_m: f64,
+    pub frequency_hz: f64,
+    pub phase_rad: f64,
+}
+
+/// The synthesised components of a JONSWAP sea (full scale).
+pub fn jonswap_components(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> Vec<Component> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let fp = 1.0 / tp;
+    let (f_lo, f_hi) = (BAND_LOW_FP * fp, BAND_HIGH_FP * fp);
+    let df = (f_hi - f_lo) / n as f64;
+    let mut comps: Vec<Component> = (0..n)
+        .map(|i| {
+            let jitter: f64 = rng.gen();
+            let phase: f64 = rng.gen::<f64>() * 2.0 * PI;
+            let f = f_lo + (i as f64 + jitter) * df;
+            Component {
+                amplitude_m: (2.0 * jonswap_density(f, hs, tp, gamma) * df).sqrt(),
+                frequency_hz: f,
+                phase_rad: phase,
+            }
+        })
+        .collect();
+    let m0: f64 = comps.iter().map(|c| 0.5 * c.amplitude_m * c.amplitude_m).sum();
+    if m0 > 0.0 {
+        let k = (hs * hs / 16.0 / m0).sqrt();
+        for c in &mut comps {
+            c.amplitude_m *= k;
+        }
+    }
+    comps
+}
+
+/// The reference the controller follows.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference {
+    /// The input `position_reference`.
+    External,
+    Step { initial_m: f64, size_m: f64, time_s: f64 },
+    Regular { amplitude_m: f64, omega_rad_s: f64, ramp_s: f64 },
+    Irregular { components: Vec<Component>, scale: f64, ramp_s: f64 },
+}
+
+/// Cosine ramp g(t) and its derivative.
+fn ramp(t: f64, ramp_s: f64) -> (f64, f64) {
+    if ramp_s <= 0.0 || t >= ramp_s {
+        (1.0, 0.0)
+    } else if t <= 0.0 {
+        (0.0, 0.0)
+    } else {
+        let a = PI * t / ramp_s;
+        (0.5 * (1.0 - a.cos()), PI / (2.0 * ramp_s) * a.sin())
+    }
+}
+
+impl Reference {
+    pub fn new(p: &Parameters) -> Self {
+        let scale = p.get(param::WAVE_SCALE);
+        let ramp_s = p.get(param::WAVE_RAMP_TIME);
+        let h = p.get(param::WAVE_HEIGHT);
+        let period = p.get(param::WAVE_PERIOD);
+        match p.get(param::REFERENCE_KIND) as i32 {
+            0 => Reference::External,
+            1 => Reference::Step {
+                initial_m: p.get(param::INITIAL_POSITION),
+                size_m: p.get(param::REFERENCE_STEP_SIZE),
+                time_s: p.get(param::REFERENCE_STEP_TIME),
+            },
+            2 => Reference::Regular {
+                amplitude_m: h / scale / 2.0,
+                omega_rad_s: 2.0 * PI / (period / scale.sqrt()),
+                ramp_s,
+            },
+            _ => Reference::Irregular {
+                components: jonswap_components(
+                    h,
+                    period,
+                    p.get(param::WAVE_GAMMA),
+                    p.get(param::WAVE_COMPONENTS) as usize,
+                    p.get(param::WAVE_SEED) as u64,
+                ),
+                scale,
+                ramp_s,
+            },
+        }
+    }
+
+    /// Full-scale elevation and its time derivative at full-scale time `t_full`.
+    fn elevation(components: &[Component], t_full: f64) -> (f64, f64) {
+        components.iter().fold((0.0, 0.0), |(e, de), c| {
+            let w = 2.0 * PI * c.frequency_hz;
+            let a = w * t_full + c.phase_rad;
+            (e + c.amplitude_m * a.cos(), de - c.amplitude_m * w * a.sin())
+        })
+    }
+
+    /// (r, dr/dt) at model time `t`; `None` for the external reference.
+    pub fn value_and_rate(&self, t: f64) -> Option<(f64, f64)> {
+        match self {
+            Reference::External => None,
+            Reference::Step { initial_m, size_m, time_s } => {
+                Some((if t >= *time_s { initial_m + size_m } else { *initial_m }, 0.0))
+            }
+            Reference::Regular { amplitude_m, omega_rad_s, ramp_s } => {
+                let (g, dg) = ramp(t, *ramp_s);
+                let (s, c) = (omega_rad_s * t).sin_cos();
+                Some((g * amplitude_m * s, dg * amplitude_m * s + g * amplitude_m * omega_rad_s * c))
+            }
+            Reference::Irregular { components, scale, ramp_s } => {
+                let (g, dg) = ramp(t, *ramp_s);
+                let sq = scale.sqrt();
+                let (e, de) = Self::elevation(components, t * sq);
+                Some((g * e / scale, dg * e / scale + g * de * sq / scale))
+            }
+        }
+    }
+}

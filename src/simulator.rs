@@ -1,0 +1,317 @@
+//! The rig in time: continuous state, the discrete controller on its own sample grid, the
+//! command history of the dead time, and the integrator restarted at every breakpoint.
+//! Both the FMU and the native CLI step this; it knows nothing of FMI.
+
+use crate::model::params::{input, output, N_INPUTS, N_OUTPUTS};
+use crate::model::valve::CommandDelay;
+use crate::model::{
+    controller::PidState, state, ControllerMode, Drive, DrivenRig, ModelError, Parameters, Rig,
+    State, N_STATES,
+};
+use crate::solver::{Rosenbrock23, SolverError, SolverStats};
+use std::fmt;
+
+/// Default relative tolerance of the integrator when the importer gives none.
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+/// A time within this of a controller sample is that sample (model.md section 10).
+pub const SAMPLE_SNAP_S: f64 = 1e-9;
+/// Work bound of one `step_to`, per simulated second and absolute minimum.
+const MAX_STEPS_PER_INTERVAL: u64 = 200_000;
+
+/// Typical magnitude of each state; absolute tolerance = rtol * scale.
+pub const STATE_SCALE: State = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    Model(ModelError),
+    Solver(SolverError),
+    Input { name: &'static str, value: f64 },
+    Time(String),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Model(e) => write!(f, "{e}"),
+            SimError::Solver(e) => write!(f, "{e}"),
+            SimError::Input { name, value } => {
+                write!(f, "input '{name}' = {value} is not a finite number")
+            }
+            SimError::Time(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<ModelError> for SimError {
+    fn from(e: ModelError) -> Self {
+        SimError::Model(e)
+    }
+}
+
+/// Events worth telling the user about, counted since the start.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EventCounts {
+    pub cavitation_floor: u64,
+    pub end_stop: u64,
+    pub command_saturated: u64,
+}
+
+/// Everything that evolves in time; copying it is a complete FMU state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimState {
+    pub time: f64,
+    pub start_time: f64,
+    pub x: State,
+    pub pid: PidState,
+    /// Clamped command u_c held on the current sample interval.
+    pub command: f64,
+    pub delay: CommandDelay,
+    pub inputs: [f64; N_INPUTS],
+    /// Proposed next integrator step.
+    pub h_next: f64,
+    pub stats: SolverStats,
+    pub events: EventCounts,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulator {
+    pub rig: Rig,
+    pub solver: Rosenbrock23<N_STATES>,
+    pub s: SimState,
+}
+
+impl Simulator {
+    /// Builds the rig, sets the initial state and takes controller sample 0 with `inputs`.
+    pub fn new(
+        params: Parameters,
+        inputs: [f64; N_INPUTS],
+        start_time: f64,
+        tolerance: f64,
+    ) -> Result<Self, SimError> {
+        check_inputs(&inputs)?;
+        if !(tolerance > 0.0 && tolerance < 1.0) {
+            return Err(SimError::Time(format!(
+                "tolerance = {tolerance} must be in (0, 1)"
+            )));
+        }
+        let rig = Rig::new(params)?;
+        let x = rig.initial_state();
+        let mut atol = [0.0; N_STATES];
+        for i in 0..N_STATES {
+            atol[i] = tolerance * STATE_SCALE[i];
+        }
+        let solver = Rosenbrock23 { rtol: tolerance, atol, max_steps: MAX_STEPS_PER_INTERVAL };
+        let mut sim = Simulator {
+            solver,
+            s: SimState {
+                time: start_time,
+                start_time,
+                x,
+                pid: PidState::default(),
+                command: 0.0,
+                delay: CommandDelay::start(0.0),
+                inputs,
+                h_next: 1e-5,
+                stats: SolverStats::default(),
+                events: EventCounts::default(),
+            },
+            rig,
+        };
+        let (u, pid) = sim.command_at_sample();
+        sim.s.command = u;
+        sim.s.pid = pid;
+        sim.s.delay = CommandDelay::start(u);
+        Ok(sim)
+    }
+
+    pub fn time(&self) -> f64 {
+        self.s.time
+    }
+
+    pub fn state(&self) -> &State {
+        &self.s.x
+    }
+
+    pub fn sample_time(&self) -> f64 {
+        self.rig.pid.sample_time_s
+    }
+
+    fn sample_instant(&self, k: u64) -> f64 {
+        self.s.start_time + k as f64 * self.sample_time()
+    }
+
+    /// Whether the next controller sample falls on the current time.
+    fn sample_due(&self) -> bool {
+        (self.s.time - self.sample_instant(self.s.pid.samples)).abs() <= SAMPLE_SNAP_S
+    }
+
+    pub fn set_input(&mut self, index: usize, value: f64) -> Result<(), SimError> {
+        if !value.is_finite() {
+            return Err(SimError::Input { name: input_name(index), value });
+        }
+        self.s.inputs[index] = value;
+        Ok(())
+    }
+
+    pub fn set_tunable(&mut self, index: usize, value: f64) -> Result<(), SimError> {
+        self.rig.set_tunable(index, value)?;
+        Ok(())
+    }
+
+    /// (r, rdot) at the current time, for sample k = pid.samples.
+    fn reference_now(&self) -> (f64, f64) {
+        match self.rig.reference.value_and_rate(self.s.time) {
+            Some(rr) => rr,
+            None => {
+                let r = self.s.inputs[input::POSITION_REFERENCE];
+                let rdot = if self.s.pid.samples == 0 {
+                    0.0
+                } else {
+                    (r - self.s.pid.previous_reference) / self.sample_time()
+                };
+                (r, rdot)
+            }
+        }
+    }
+
+    /// The command the sample due now would apply, and the controller state after it.
+    fn command_at_sample(&self) -> (f64, PidState) {
+        match self.rig.mode {
+            ControllerMode::OpenLoop => {
+                let u = self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND]);
+                let pid = PidState { samples: self.s.pid.samples + 1, ..self.s.pid };
+                (u, pid)
+            }
+            ControllerMode::ClosedLoop => {
+                let (r, rdot) = self.reference_now();
+                self.rig.pid.sample(&self.s.pid, r, rdot, self.s.x[state::POSITION])
+            }
+        }
+    }
+
+    fn apply_command(&mut self, u: f64, pid: PidState) {
+        if u.abs() >= self.rig.valve.command_limit_v && self.rig.mode == ControllerMode::ClosedLoop {
+            self.s.events.command_saturated += 1;
+        }
+        self.s.command = u;
+        self.s.pid = pid;
+        self.s.delay.push(self.s.time, u);
+    }
+
+    /// Advances to `t_end`, taking every controller sample on the way. On error the simulator
+    /// is left at the last instant it reached, which `time()` reports.
+    pub fn step_to(&mut self, t_end: f64) -> Result<(), SimError> {
+        if !(t_end.is_finite() && t_end >= self.s.time) {
+            return Err(SimError::Time(format!(
+                "cannot step from t = {} s to t = {t_end} s",
+                self.s.time
+            )));
+        }
+        // Open loop: the input is held from this communication point on.
+        if self.rig.mode == ControllerMode::OpenLoop {
+            let u = self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND]);
+            self.s.command = u;
+            self.s.delay.push(self.s.time, u);
+        }
+        while self.s.time < t_end - SAMPLE_SNAP_S {
+            if self.sample_due() {
+                let (u, pid) = self.command_at_sample();
+                self.apply_command(u, pid);
+            }
+            let next_sample = self.sample_instant(self.s.pid.samples);
+            let dead_time = self.rig.valve.dead_time_s;
+            let mut t_b = t_end.min(next_sample);
+            if dead_time > 0.0 {
+                if let Some(tb) = self.s.delay.next_breakpoint(self.s.time, dead_time) {
+                    t_b = t_b.min(tb);
+                }
+            }
+            let snapped_to_sample = (t_b - next_sample).abs() <= SAMPLE_SNAP_S;
+            if snapped_to_sample {
+                t_b = next_sample;
+            }
+            if (t_b - t_end).abs() <= SAMPLE_SNAP_S {
+                t_b = t_end;
+            }
+            let drive = Drive {
+                command_v: self.s.delay.delayed(self.s.time, dead_time),
+                pto_force_n: self.s.inputs[input::PTO_FORCE],
+            };
+            let sys = DrivenRig { rig: &self.rig, drive };
+            let was_at_floor = self.at_floor();
+            let stats = self
+                .solver
+                .integrate(&sys, &mut self.s.x, self.s.time, t_b, &mut self.s.h_next)
+                .map_err(SimError::Solver)?;
+            self.s.stats.add(&stats);
+            self.s.time = t_b;
+            if !was_at_floor && self.at_floor() {
+                self.s.events.cavitation_floor += 1;
+            }
+            if self.s.x[state::POSITION].abs() > self.rig.chambers.half_stroke_m {
+                self.s.events.end_stop += 1;
+            }
+        }
+        self.s.time = t_end;
+        Ok(())
+    }
+
+    fn at_floor(&self) -> bool {
+        use crate::model::chamber::P_FLOOR_PA;
+        self.s.x[state::PRESSURE_A] <= P_FLOOR_PA || self.s.x[state::PRESSURE_B] <= P_FLOOR_PA
+    }
+
+    /// The outputs of model.md section 9 at the current time. If a controller sample is due now,
+    /// `command` shows what it will apply with the inputs as they are set.
+    pub fn outputs(&self) -> [f64; N_OUTPUTS] {
+        let command = if self.sample_due() {
+            self.command_at_sample().0
+        } else if self.rig.mode == ControllerMode::OpenLoop {
+            self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND])
+        } else {
+            self.s.command
+        };
+        let x = &self.s.x;
+        let ev = self.rig.evaluate(x, &Drive { command_v: command, pto_force_n: self.s.inputs[input::PTO_FORCE] });
+        let mut o = [0.0; N_OUTPUTS];
+        o[output::POSITION] = x[state::POSITION];
+        o[output::VELOCITY] = x[state::VELOCITY];
+        o[output::SPOOL_POSITION] = x[state::SPOOL_POSITION];
+        o[output::SPOOL_FEEDBACK] = self.rig.valve.feedback_v(x[state::SPOOL_POSITION]);
+        o[output::PRESSURE_A] = x[state::PRESSURE_A];
+        o[output::PRESSURE_B] = x[state::PRESSURE_B];
+        o[output::SUPPLY_PRESSURE] = ev.p_s;
+        o[output::FLOW_A] = ev.flows.q_a();
+        o[output::FLOW_B] = ev.flows.q_b();
+        o[output::PISTON_FORCE] = ev.piston_force;
+        o[output::COMMAND] = command;
+        if self.rig.mode == ControllerMode::ClosedLoop {
+            let r = self.reference_now().0;
+            o[output::REFERENCE] = r;
+            o[output::TRACKING_ERROR] = r - x[state::POSITION];
+        }
+        o[output::PTO_POWER] = ev.pto_load * x[state::VELOCITY];
+        o[output::HYDRAULIC_POWER] = ev.p_s * (ev.flows.q_pa + ev.flows.q_pb);
+        o
+    }
+}
+
+fn input_name(index: usize) -> &'static str {
+    use crate::model::params::{Causality, VARIABLES};
+    VARIABLES
+        .iter()
+        .find(|v| v.causality == Causality::Input && v.index == index)
+        .map(|v| v.name)
+        .unwrap_or("input")
+}
+
+fn check_inputs(inputs: &[f64; N_INPUTS]) -> Result<(), SimError> {
+    for (i, &v) in inputs.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(SimError::Input { name: input_name(i), value: v });
+        }
+    }
+    Ok(())
+}

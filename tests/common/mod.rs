@@ -1,0 +1,84 @@
+//! Helpers shared by the integration tests: the independent reference trajectories of
+//! `../shared/reference/` and a native run of the simulator at 1 ms communication steps.
+#![allow(dead_code)]
+
+use hydrowave::model::params::{input, output, variable_by_name, Causality, N_INPUTS, N_OUTPUTS};
+use hydrowave::model::Parameters;
+use hydrowave::simulator::Simulator;
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+pub fn reference_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference")
+}
+
+pub struct Reference {
+    pub params: Parameters,
+    pub stop_time: f64,
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Reference {
+    pub fn load(name: &str) -> Reference {
+        let dir = reference_dir();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap()).unwrap();
+        let mut params = Parameters::default();
+        for (k, v) in json["parameters"].as_object().unwrap() {
+            params.set_by_name(k, v.as_f64().unwrap()).unwrap();
+        }
+        let mut rdr = csv::Reader::from_path(dir.join(format!("{name}.csv"))).unwrap();
+        let columns: Vec<String> = rdr.headers().unwrap().iter().map(|s| s.to_string()).collect();
+        let rows = rdr
+            .records()
+            .map(|r| r.unwrap().iter().map(|s| s.parse::<f64>().unwrap()).collect())
+            .collect();
+        Reference { params, stop_time: json["stop_time"].as_f64().unwrap(), columns, rows }
+    }
+
+    pub fn col(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+}
+
+/// Runs the native simulator over the reference's rows; returns one output row per sample.
+pub fn run_native(r: &Reference, tolerance: f64) -> Vec<[f64; N_OUTPUTS]> {
+    let vc = r.col("valve_command");
+    let mut inputs = [0.0; N_INPUTS];
+    if let Some(c) = vc {
+        inputs[input::VALVE_COMMAND] = r.rows[0][c];
+    }
+    let mut sim = Simulator::new(r.params.clone(), inputs, 0.0, tolerance).unwrap();
+    let mut out = Vec::with_capacity(r.rows.len());
+    for (k, row) in r.rows.iter().enumerate() {
+        if let Some(c) = vc {
+            sim.set_input(input::VALVE_COMMAND, row[c]).unwrap();
+        }
+        out.push(sim.outputs());
+        if k + 1 < r.rows.len() {
+            sim.step_to(r.rows[k + 1][0]).unwrap();
+        }
+    }
+    out
+}
+
+/// Largest |native - reference| of each output column the reference has.
+pub fn worst_deviation(r: &Reference, out: &[[f64; N_OUTPUTS]]) -> HashMap<String, (f64, f64)> {
+    let mut worst = HashMap::new();
+    for v in hydrowave::model::params::VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
+        if let Some(c) = r.col(v.name) {
+            let mut w = (0.0_f64, 0.0);
+            for (row, o) in r.rows.iter().zip(out) {
+                let d = (o[v.index] - row[c]).abs();
+                if d > w.0 {
+                    w = (d, row[0]);
+                }
+            }
+            worst.insert(v.name.to_string(), w);
+        }
+    }
+    let _ = output::POSITION;
+    let _ = variable_by_name;
+    worst
+}
