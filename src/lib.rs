@@ -9,3 +9,7 @@ pub mod fmi;
 pub mod model;
 pub mod simulator;
 pub mod solver;
+pub mod checks;
+pub mod package;
+pub mod plot;
+pub mod scenario;

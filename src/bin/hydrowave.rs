@@ -1,1 +1,128 @@
-fn main(){}
+//! The `hydrowave` command line: package the FMU, simulate scenarios, check the paper's figures.
+
+use clap::{Parser, Subcommand};
+use hydrowave::{checks, package, plot, scenario};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "hydrowave", version, about = "Electro-hydraulic wave simulator: FMU, simulation, checks")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Package the FMU (modelDescription.xml, the shared library, documentation).
+    Fmu {
+        /// Where to write the FMU.
+        #[arg(long, default_value = "target/fmu/HydroWave.fmu")]
+        out: PathBuf,
+        /// The cdylib to package (default: the one built beside this executable).
+        #[arg(long)]
+        lib: Option<PathBuf>,
+        /// Start values to change, as name=value (e.g. friction.coulomb=150).
+        #[arg(long = "start", value_parser = parse_start)]
+        starts: Vec<(String, f64)>,
+    },
+    /// Simulate a scenario (TOML) natively; write CSV, PNG and print a summary.
+    Simulate {
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Run the checks of the paper's figures and print a table.
+    Check,
+    /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
+    Header {
+        #[arg(long, default_value = "target/include/HydroWave_fmi2.h")]
+        out: PathBuf,
+    },
+}
+
+/// The header cbindgen generated for this build (see build.rs).
+const HEADER: &str = include_str!(env!("HYDROWAVE_FMI2_HEADER"));
+
+fn parse_start(s: &str) -> Result<(String, f64), String> {
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("'{s}' is not name=value"))?;
+    let v: f64 = v.trim().parse().map_err(|_| format!("'{v}' is not a number"))?;
+    Ok((k.trim().to_string(), v))
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Fmu { out, lib, starts } => {
+            let lib = lib.or_else(package::default_library).ok_or(
+                "no shared library found beside this executable; build with `cargo build --release` or pass --lib",
+            )?;
+            package::write_fmu(&out, &lib, &starts)?;
+            println!("wrote {}", out.display());
+        }
+        Command::Simulate { scenario: path, out } => {
+            let sc = scenario::Scenario::from_file(&path).map_err(|e| e.to_string())?;
+            let wall = std::time::Instant::now();
+            let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
+            let secs = wall.elapsed().as_secs_f64();
+            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+            let csv = out.join(format!("{stem}.csv"));
+            let png = out.join(format!("{stem}.png"));
+            run.write_csv(&csv)?;
+            plot::plot_run(&run, &png, &format!("HydroWave: {stem}"))?;
+            let params = sc.parameters().map_err(|e| e.to_string())?;
+            let ramp = params.get(hydrowave::model::param::WAVE_RAMP_TIME);
+            let s = scenario::summarize(&run, ramp);
+            println!("{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)", s.duration_s, s.duration_s / secs);
+            if s.reference_amplitude_m > 0.0 {
+                println!(
+                    "tracking error after {ramp} s: RMS {:.3} mm ({:.2} % of amplitude), max {:.3} mm ({:.2} %)",
+                    s.tracking_rms_m * 1e3,
+                    100.0 * s.tracking_rms_m / s.reference_amplitude_m,
+                    s.tracking_max_m * 1e3,
+                    100.0 * s.tracking_max_m / s.reference_amplitude_m
+                );
+            }
+            println!("PTO mean power {:.1} W, hydraulic power drawn {:.1} W", s.pto_mean_power_w, s.hydraulic_mean_power_w);
+            println!(
+                "peak command {:.2} V, chamber pressures {:.2} .. {:.2} bar",
+                s.peak_command_v,
+                s.min_pressure_pa * 1e-5,
+                s.max_pressure_pa * 1e-5
+            );
+            println!("wrote {} and {}", csv.display(), png.display());
+        }
+        Command::Header { out } => {
+            if let Some(d) = out.parent() {
+                std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+            }
+            std::fs::write(&out, HEADER).map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            println!("wrote {}", out.display());
+        }
+        Command::Check => {
+            let rows = checks::paper_checks()?;
+            println!("{:<36} | {:<30} | {:<60} | ok", "check", "paper", "model");
+            println!("{}", "-".repeat(136));
+            let mut all = true;
+            for r in &rows {
+                all &= r.pass;
+                println!("{:<36} | {:<30} | {:<60} | {}", r.name, r.paper, r.model, if r.pass { "yes" } else { "NO" });
+            }
+            if !all {
+                return Err("some paper checks failed".into());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("hydrowave: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

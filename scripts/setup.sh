@@ -1,0 +1,28 @@
+# Shared set-up of scripts/demo, scripts/test, scripts/bench: the pinned Python environment in
+# .venv, the release build and the packaged FMU. Sourced, not run.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+export CARGO_TERM_COLOR=never
+
+ensure_venv() {
+  local stamp=.venv/.requirements.sha
+  local want
+  want=$(sha256sum requirements.txt | cut -d' ' -f1)
+  if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+    echo "== setting up .venv (pinned requirements.txt)"
+    python3 -m venv .venv
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+    echo "$want" > "$stamp"
+  fi
+  export PATH="$ROOT/.venv/bin:$PATH"
+}
+
+build_fmu() {
+  echo "== building (cargo build --release)"
+  cargo build --release --locked --quiet
+  ./target/release/hydrowave fmu --out target/fmu/HydroWave.fmu
+  ./target/release/hydrowave header --out target/include/HydroWave_fmi2.h
+  export HYDROWAVE_FMU="$ROOT/target/fmu/HydroWave.fmu"
+  export HYDROWAVE_BIN="$ROOT/target/release/hydrowave"
+}

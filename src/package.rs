@@ -1,0 +1,146 @@
+//! Packages `HydroWave.fmu`: modelDescription.xml (optionally with other start values), the
+//! shared library under binaries/linux64 and documentation/index.html.
+
+use crate::model::params::{Causality, VARIABLES};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The maintained source of the FMU's interface.
+pub const MODEL_DESCRIPTION: &str = include_str!("../modelDescription/modelDescription.xml");
+
+/// Platform folder of the FMI 2.0 standard for this build.
+pub fn platform() -> &'static str {
+    if cfg!(target_os = "linux") && cfg!(target_pointer_width = "64") {
+        "linux64"
+    } else if cfg!(target_os = "windows") {
+        "win64"
+    } else {
+        "darwin64"
+    }
+}
+
+fn library_file_name() -> &'static str {
+    if cfg!(target_os = "windows") {
+        "HydroWave.dll"
+    } else if cfg!(target_os = "macos") {
+        "HydroWave.dylib"
+    } else {
+        "HydroWave.so"
+    }
+}
+
+/// The cdylib that cargo built beside the running executable.
+pub fn default_library() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = exe.parent()?;
+    let name = if cfg!(target_os = "windows") { "hydrowave.dll" } else if cfg!(target_os = "macos") { "libhydrowave.dylib" } else { "libhydrowave.so" };
+    [dir.join(name), dir.join("..").join(name)].into_iter().find(|p| p.exists())
+}
+
+/// modelDescription.xml with the start values of some parameters replaced.
+pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String, String> {
+    let mut xml = MODEL_DESCRIPTION.to_string();
+    for (name, value) in starts {
+        let v = VARIABLES
+            .iter()
+            .find(|v| v.name == name && v.causality == Causality::Parameter)
+            .ok_or_else(|| format!("'{name}' is not a parameter of the FMU"))?;
+        crate::model::params::check_value(v, *value).map_err(|e| e.to_string())?;
+        let key = format!("name=\"{name}\"");
+        let at = xml.find(&key).ok_or_else(|| format!("'{name}' not in modelDescription.xml"))?;
+        let start_at = at + xml[at..].find("start=\"").ok_or("no start attribute")? + 7;
+        let end = start_at + xml[start_at..].find('"').ok_or("unterminated start attribute")?;
+        let text = match v.kind {
+            crate::model::params::VarKind::Integer => format!("{}", *value as i64),
+            crate::model::params::VarKind::Real => format!("{value:e}"),
+        };
+        xml.replace_range(start_at..end, &text);
+    }
+    Ok(xml)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// documentation/index.html: what the model is and every variable with its unit.
+pub fn documentation_html() -> String {
+    let mut rows = String::new();
+    for v in VARIABLES {
+        let kind = match v.causality {
+            Causality::Parameter => if v.tunable { "tunable parameter" } else { "parameter" },
+            Causality::Input => "input",
+            Causality::Output => "output",
+        };
+        let range = if v.causality == Causality::Output { String::new() } else { format!("{} .. {}", v.min, v.max) };
+        let start = if v.causality == Causality::Output { String::new() } else { format!("{}", v.start) };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{kind}</td><td>{}</td><td>{start}</td><td>{range}</td><td>{}</td></tr>\n",
+            v.name,
+            escape(v.unit),
+            escape(v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>HydroWave FMU</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px}}</style></head>
+<body>
+<h1>HydroWave: electro-hydraulic wave simulator</h1>
+<p>An FMI 2.0 co-simulation model of the wave-energy test rig of Gomaa, Aly and Mahmoud (Helwan University,
+"Development and testing of electro-hydraulic wave energy simulator"): a Bosch Rexroth 4WRPEH6 proportional
+valve drives a 50/30 mm double-rod cylinder (50 cm stroke) loaded by a PTO damper and spring; a discrete PID
+position loop (1 ms) makes the rod follow a step, a regular wave or an irregular JONSWAP sea (Froude-scaled),
+or an external reference. Inputs: <code>valve_command</code> (open loop), <code>position_reference</code>
+(external reference), <code>pto_force</code> (a co-simulated PTO's load force).</p>
+<p>Equations: spool second-order dynamics with command clamp and dead time; notch-and-chamfer orifice areas with
+overlap and leak area; regularised turbulent orifice flow; chamber pressures with leakage and entrained-air bulk
+modulus; rod motion with viscous, Stribeck and end-stop forces; ideal or pump + relief supply. Every effect is
+off at its nominal parameter value. An embedded L-stable Rosenbrock integrator (error-controlled; tolerance from
+fmi2SetupExperiment, default 1e-6) restarts at every controller sample.</p>
+<h2>What it reproduces from the paper</h2>
+<ul>
+<li>Valve step 0 to 5 V: 0-90 % rise 4 ms, overshoot 15 % (paper Fig. 18-19).</li>
+<li>Throttling area versus spool displacement, eq. 9-11 (Fig. 20), with the chamfer term continuous at 0.4 mm.</li>
+<li>The 37 cm closed-loop step (Fig. 22) and regular-wave tracking below 2.25 % of the amplitude.</li>
+</ul>
+<p>Run <code>hydrowave check</code> for the numbers.</p>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>kind</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>
+{rows}</table>
+</body></html>
+"#
+    )
+}
+
+/// Writes the FMU archive to `out`.
+pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), String> {
+    let lib = std::fs::read(library).map_err(|e| format!("cannot read the FMU library {}: {e}", library.display()))?;
+    let xml = model_description_with_starts(starts)?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let tmp = out.with_extension("fmu.partial");
+    let result = (|| -> Result<(), String> {
+        let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let e = |e: zip::result::ZipError| e.to_string();
+        let io = |e: std::io::Error| e.to_string();
+        zip.start_file("modelDescription.xml", opts).map_err(e)?;
+        zip.write_all(xml.as_bytes()).map_err(io)?;
+        zip.start_file(format!("binaries/{}/{}", platform(), library_file_name()), opts).map_err(e)?;
+        zip.write_all(&lib).map_err(io)?;
+        zip.start_file("documentation/index.html", opts).map_err(e)?;
+        zip.write_all(documentation_html().as_bytes()).map_err(io)?;
+        zip.finish().map_err(e)?;
+        Ok(())
+    })();
+    match result {
+        Ok(()) => std::fs::rename(&tmp, out).map_err(|e| format!("cannot move the FMU to {}: {e}", out.display())),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}

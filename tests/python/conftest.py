@@ -1,0 +1,114 @@
+"""Shared fixtures: the packaged FMU (scripts/test builds it), its unpacked folder, the
+reference trajectories in ../shared/reference/, and a helper that drives an FMU instance the way
+an importer does."""
+import json
+from ctypes import byref
+import os
+import pathlib
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+REFERENCE = ROOT.parent / "shared" / "reference"
+
+
+def fmu_path():
+    p = pathlib.Path(os.environ.get("HYDROWAVE_FMU", ROOT / "target" / "fmu" / "HydroWave.fmu"))
+    if not p.exists():
+        pytest.fail(f"{p} does not exist: run scripts/test, which builds and packages it")
+    return p
+
+
+@pytest.fixture(scope="session")
+def fmu():
+    return str(fmu_path())
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu, tmp_path_factory):
+    return extract(fmu, unzipdir=str(tmp_path_factory.mktemp("fmu")))
+
+
+@pytest.fixture(scope="session")
+def md(fmu):
+    return read_model_description(fmu)
+
+
+class Rig:
+    """One FMU instance, driven as an importer drives it."""
+
+    def __init__(self, md, unzipdir, name="rig", params=None, tolerance=None, start=0.0, stop=None, logger=None):
+        self.md = md
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="HydroWave", instanceName=name)
+        self.messages = []
+        if logger is None:
+            def logger(_env, _name, status, category, message):
+                self.messages.append((status, category.decode(), message.decode()))
+        self._instantiate(logger)
+        self.slave.setupExperiment(tolerance=tolerance, startTime=start, stopTime=stop)
+        self.slave.enterInitializationMode()
+        for k, v in (params or {}).items():
+            self.set(k, v)
+        self.slave.exitInitializationMode()
+        self.t = start
+
+    def _instantiate(self, logger):
+        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+        from fmpy import calloc, free
+        from fmpy.logging import addLoggerProxy
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: logger(env, name, status, cat, msg))
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        # fmpy's proxy formats the variadic message before the Python callback sees it.
+        addLoggerProxy(byref(cb))
+        self._callbacks = cb
+        self.slave.instantiate(callbacks=cb)
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def set(self, name, value):
+        v = self.vars[name]
+        if v.type == "Integer":
+            self.slave.setInteger([v.valueReference], [int(value)])
+        else:
+            self.slave.setReal([v.valueReference], [float(value)])
+
+    def get(self, names):
+        return self.slave.getReal([self.vr(n) for n in names])
+
+    def step(self, h):
+        self.slave.doStep(self.t, h)
+        self.t += h
+
+    def free(self):
+        self.slave.terminate()
+        self.slave.freeInstance()
+
+
+@pytest.fixture
+def rig_factory(md, unzipdir):
+    made = []
+
+    def make(**kw):
+        r = Rig(md, unzipdir, **kw)
+        made.append(r)
+        return r
+
+    yield make
+    for r in made:
+        try:
+            r.slave.freeInstance()
+        except Exception:
+            pass
+
+
+def load_reference(name):
+    meta = json.loads((REFERENCE / f"{name}.json").read_text())
+    data = np.genfromtxt(REFERENCE / f"{name}.csv", delimiter=",", names=True)
+    return meta, data
