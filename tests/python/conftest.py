@@ -2,7 +2,6 @@
 reference trajectories in ../shared/reference/, and a helper that drives an FMU instance the way
 an importer does."""
 import json
-from ctypes import byref
 import os
 import pathlib
 
@@ -57,15 +56,24 @@ class Rig:
         self.t = start
 
     def _instantiate(self, logger):
-        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+        """Instantiates with a logger of our own. The FMU always logs with the format "%s" and the
+        message as the one variadic argument; on x86-64 a variadic pointer arrives where a sixth
+        fixed pointer argument would, so a six-argument callback reads it. (fmpy's logger proxy
+        keeps one global Python callback, which a second set of callbacks would overwrite.)"""
+        from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p, cast
         from fmpy import calloc, free
-        from fmpy.logging import addLoggerProxy
+        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+        def log6(env, name, status, category, fmt, arg):
+            msg = arg if fmt == b"%s" and arg is not None else fmt
+            logger(env, name, status, category or b"", msg or b"")
+
+        self._log6 = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p, c_char_p)(log6)
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: logger(env, name, status, cat, msg))
+        cb.logger = cast(self._log6, fmi2CallbackLoggerTYPE)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        # fmpy's proxy formats the variadic message before the Python callback sees it.
-        addLoggerProxy(byref(cb))
         self._callbacks = cb
         self.slave.instantiate(callbacks=cb)
 

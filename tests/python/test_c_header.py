@@ -1,0 +1,78 @@
+"""The cbindgen header against the official FMI 2.0 headers: compiling them together makes the C
+compiler check every exported signature, and a small C program then runs the FMU through them."""
+import os
+import pathlib
+import subprocess
+
+import fmpy
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMI_HEADERS = pathlib.Path(fmpy.__file__).parent / "c-code"
+
+PROGRAM = r"""
+#include <stdio.h>
+#include <stdarg.h>
+#include "HydroWave_fmi2.h"
+
+/* Assigning each function to the standard's pointer type checks it once more. */
+static fmi2InstantiateTYPE *p_inst = fmi2Instantiate;
+static fmi2DoStepTYPE *p_step = fmi2DoStep;
+static fmi2GetRealTYPE *p_get = fmi2GetReal;
+static fmi2SerializeFMUstateTYPE *p_ser = fmi2SerializeFMUstate;
+static fmi2DeSerializeFMUstateTYPE *p_deser = fmi2DeSerializeFMUstate;
+static fmi2GetDirectionalDerivativeTYPE *p_dd = fmi2GetDirectionalDerivative;
+static fmi2SetDebugLoggingTYPE *p_dbg = fmi2SetDebugLogging;
+
+static int errors = 0;
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
+    char buf[1024];
+    va_list ap;
+    va_start(ap, message);
+    vsnprintf(buf, sizeof buf, message, ap);
+    va_end(ap);
+    if (status == fmi2Error) errors++;
+    printf("log [%s] %s\n", category, buf);
+}
+
+int main(int argc, char **argv) {
+    fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, NULL};
+    fmi2Component c = p_inst("c", fmi2CoSimulation, argv[1], "file:///tmp", &cb, fmi2False, fmi2False);
+    if (!c) return 2;
+    if (fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) != fmi2OK) return 3;
+    if (fmi2EnterInitializationMode(c) != fmi2OK) return 4;
+    if (fmi2ExitInitializationMode(c) != fmi2OK) return 5;
+    for (int k = 0; k < 2000; k++)
+        if (p_step(c, k * 1e-3, 1e-3, fmi2True) != fmi2OK) return 6;
+    fmi2ValueReference vr[1] = {201};
+    fmi2Real y;
+    if (p_get(c, vr, 1, &y) != fmi2OK) return 7;
+    if (p_dd(c, NULL, 0, NULL, 0, NULL, NULL) != fmi2Error) return 8;
+    if (errors != 1) return 9;
+    (void)p_ser; (void)p_deser; (void)p_dbg;
+    printf("position %.9f\n", y);
+    fmi2Terminate(c);
+    fmi2FreeInstance(c);
+    return 0;
+}
+"""
+
+
+def test_header_matches_fmi2_and_the_library_runs_from_c(tmp_path, md):
+    header_dir = ROOT / "target" / "include"
+    if not (header_dir / "HydroWave_fmi2.h").exists():
+        pytest.fail("target/include/HydroWave_fmi2.h is missing: scripts/test writes it (hydrowave header)")
+    src = tmp_path / "main.c"
+    src.write_text(PROGRAM)
+    exe = tmp_path / "main"
+    libdir = ROOT / "target" / "release"
+    cc = os.environ.get("CC", "cc")
+    subprocess.run([cc, "-std=c99", "-Wall", "-Werror", "-I", str(header_dir), "-I", str(FMI_HEADERS),
+                    str(src), "-L", str(libdir), "-lhydrowave", "-o", str(exe)], check=True)
+    env = dict(os.environ, LD_LIBRARY_PATH=str(libdir))
+    out = subprocess.run([str(exe), md.guid], capture_output=True, text=True, env=env)
+    print(out.stdout)
+    assert out.returncode == 0, out.stdout + out.stderr
+    y = float(out.stdout.strip().splitlines()[-1].split()[1])
+    assert abs(y) < 0.1
