@@ -56,7 +56,11 @@ fn const_name(name: &str) -> String {
 
 fn lit(x: f64) -> String {
     if x.is_infinite() {
-        if x > 0.0 { "f64::INFINITY".into() } else { "f64::NEG_INFINITY".into() }
+        if x > 0.0 {
+            "f64::INFINITY".into()
+        } else {
+            "f64::NEG_INFINITY".into()
+        }
     } else {
         format!("{x:?}_f64")
     }
@@ -72,7 +76,11 @@ fn main() {
     let fmd: Fmd = quick_xml::de::from_str(&xml).expect("modelDescription.xml does not parse");
 
     let mut out = String::new();
-    writeln!(out, "/// GUID of modelDescription.xml, checked by fmi2Instantiate.").unwrap();
+    writeln!(
+        out,
+        "/// GUID of modelDescription.xml, checked by fmi2Instantiate."
+    )
+    .unwrap();
     writeln!(out, "pub const GUID: &str = {:?};", fmd.guid).unwrap();
     let mut table = String::new();
     let (mut params, mut inputs, mut outputs) = (String::new(), String::new(), String::new());
@@ -85,17 +93,32 @@ fn main() {
         };
         let (causality, index) = match v.causality.as_str() {
             "parameter" => {
-                writeln!(params, "    pub const {}: usize = {np};", const_name(&v.name)).unwrap();
+                writeln!(
+                    params,
+                    "    pub const {}: usize = {np};",
+                    const_name(&v.name)
+                )
+                .unwrap();
                 np += 1;
                 ("Causality::Parameter", np - 1)
             }
             "input" => {
-                writeln!(inputs, "    pub const {}: usize = {ni};", const_name(&v.name)).unwrap();
+                writeln!(
+                    inputs,
+                    "    pub const {}: usize = {ni};",
+                    const_name(&v.name)
+                )
+                .unwrap();
                 ni += 1;
                 ("Causality::Input", ni - 1)
             }
             "output" => {
-                writeln!(outputs, "    pub const {}: usize = {no};", const_name(&v.name)).unwrap();
+                writeln!(
+                    outputs,
+                    "    pub const {}: usize = {no};",
+                    const_name(&v.name)
+                )
+                .unwrap();
                 no += 1;
                 ("Causality::Output", no - 1)
             }
@@ -118,11 +141,27 @@ fn main() {
     writeln!(out, "pub const N_PARAMS: usize = {np};").unwrap();
     writeln!(out, "pub const N_INPUTS: usize = {ni};").unwrap();
     writeln!(out, "pub const N_OUTPUTS: usize = {no};").unwrap();
-    writeln!(out, "/// Every variable of modelDescription.xml, in its order.").unwrap();
+    writeln!(
+        out,
+        "/// Every variable of modelDescription.xml, in its order."
+    )
+    .unwrap();
     writeln!(out, "pub static VARIABLES: &[Variable] = &[\n{table}];").unwrap();
-    writeln!(out, "/// Index of each parameter in `Parameters`.\npub mod param {{\n{params}}}").unwrap();
-    writeln!(out, "/// Index of each input.\npub mod input {{\n{inputs}}}").unwrap();
-    writeln!(out, "/// Index of each output.\npub mod output {{\n{outputs}}}").unwrap();
+    writeln!(
+        out,
+        "/// Index of each parameter in `Parameters`.\npub mod param {{\n{params}}}"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "/// Index of each input.\npub mod input {{\n{inputs}}}"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "/// Index of each output.\npub mod output {{\n{outputs}}}"
+    )
+    .unwrap();
 
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     std::fs::write(out_dir.join("variables.rs"), out).unwrap();

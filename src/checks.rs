@@ -33,11 +33,17 @@ pub fn spool_step(params: &Parameters, volts: f64) -> Result<(f64, f64), SimErro
 /// Fully open flow per metering edge at `dp` (Pa), m3/s.
 pub fn rated_flow(params: &Parameters, dp: f64) -> f64 {
     let o = Orifices::new(params);
-    o.flow(o.area(params.get(param::VALVE_MAX_STROKE) - params.get(param::VALVE_OVERLAP)), dp)
+    o.flow(
+        o.area(params.get(param::VALVE_MAX_STROKE) - params.get(param::VALVE_OVERLAP)),
+        dp,
+    )
 }
 
 /// Closed-loop regular-wave tracking after the ramp: (RMS %, max %, peak command V).
-pub fn regular_wave_tracking(params: &Parameters, stop_time: f64) -> Result<(f64, f64, f64), String> {
+pub fn regular_wave_tracking(
+    params: &Parameters,
+    stop_time: f64,
+) -> Result<(f64, f64, f64), String> {
     let mut sc = Scenario {
         description: String::new(),
         stop_time,
@@ -47,15 +53,23 @@ pub fn regular_wave_tracking(params: &Parameters, stop_time: f64) -> Result<(f64
         inputs: BTreeMap::new(),
         input_csv: None,
     };
-    for v in crate::model::params::VARIABLES.iter().filter(|v| v.causality == crate::model::params::Causality::Parameter) {
-        sc.parameters.insert(v.name.to_string(), params.get(v.index));
+    for v in crate::model::params::VARIABLES
+        .iter()
+        .filter(|v| v.causality == crate::model::params::Causality::Parameter)
+    {
+        sc.parameters
+            .insert(v.name.to_string(), params.get(v.index));
     }
     sc.parameters.insert("reference.kind".into(), 2.0);
     sc.parameters.insert("controller.mode".into(), 1.0);
     let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
     let s = summarize(&run, params.get(param::WAVE_RAMP_TIME));
     let amp = params.get(param::WAVE_HEIGHT) / params.get(param::WAVE_SCALE) / 2.0;
-    Ok((100.0 * s.tracking_rms_m / amp, 100.0 * s.tracking_max_m / amp, s.peak_command_v))
+    Ok((
+        100.0 * s.tracking_rms_m / amp,
+        100.0 * s.tracking_max_m / amp,
+        s.peak_command_v,
+    ))
 }
 
 /// Closed-loop 37 cm step from -0.185 m: (final error % of step, 5 % settling time after the step).
@@ -105,11 +119,41 @@ pub fn paper_checks() -> Result<Vec<Check>, String> {
     let (rms, max, peak) = regular_wave_tracking(&p, 30.0)?;
     let (final_err, settle) = closed_loop_step(&p).map_err(|e| e.to_string())?;
     Ok(vec![
-        Check { name: "valve step 0->5 V, 0-90 % rise", paper: "4.0 ms".into(), model: format!("{:.2} ms", rise * 1e3), pass: (rise * 1e3 - 4.0).abs() <= 0.3 },
-        Check { name: "valve step 0->5 V, overshoot", paper: "15 %".into(), model: format!("{overshoot:.1} %"), pass: (overshoot - 15.0).abs() <= 1.5 },
-        Check { name: "throttling area A(s) (eq. 9-11)", paper: "Fig. 20, nonlinear".into(), model: areas.join("; "), pass: true },
-        Check { name: "rated flow per edge at 35 bar", paper: "12 L/min spool (24 L/min max)".into(), model: format!("{q:.2} L/min"), pass: (q - 12.0).abs() < 1.0 },
-        Check { name: "regular wave tracking after ramp", paper: "< 2.25 % of amplitude".into(), model: format!("RMS {rms:.2} %, max {max:.2} %, command peak {peak:.1} V"), pass: max < 2.25 },
-        Check { name: "37 cm closed-loop step", paper: "Fig. 22 (1.35 % model vs rig)".into(), model: format!("final error {final_err:.3} %, 5 % settling {:.2} s", settle), pass: final_err < 1.35 },
+        Check {
+            name: "valve step 0->5 V, 0-90 % rise",
+            paper: "4.0 ms".into(),
+            model: format!("{:.2} ms", rise * 1e3),
+            pass: (rise * 1e3 - 4.0).abs() <= 0.3,
+        },
+        Check {
+            name: "valve step 0->5 V, overshoot",
+            paper: "15 %".into(),
+            model: format!("{overshoot:.1} %"),
+            pass: (overshoot - 15.0).abs() <= 1.5,
+        },
+        Check {
+            name: "throttling area A(s) (eq. 9-11)",
+            paper: "Fig. 20, nonlinear".into(),
+            model: areas.join("; "),
+            pass: true,
+        },
+        Check {
+            name: "rated flow per edge at 35 bar",
+            paper: "12 L/min spool (24 L/min max)".into(),
+            model: format!("{q:.2} L/min"),
+            pass: (q - 12.0).abs() < 1.0,
+        },
+        Check {
+            name: "regular wave tracking after ramp",
+            paper: "< 2.25 % of amplitude".into(),
+            model: format!("RMS {rms:.2} %, max {max:.2} %, command peak {peak:.1} V"),
+            pass: max < 2.25,
+        },
+        Check {
+            name: "37 cm closed-loop step",
+            paper: "Fig. 22 (1.35 % model vs rig)".into(),
+            model: format!("final error {final_err:.3} %, 5 % settling {:.2} s", settle),
+            pass: final_err < 1.35,
+        },
     ])
 }

@@ -5,11 +5,11 @@
 //! integrator) -> [`simulator`] (controller grid, breakpoints, outputs) -> [`fmi`] (the C
 //! boundary) or the `hydrowave` CLI.
 
+pub mod checks;
 pub mod fmi;
 pub mod model;
-pub mod simulator;
-pub mod solver;
-pub mod checks;
 pub mod package;
 pub mod plot;
 pub mod scenario;
+pub mod simulator;
+pub mod solver;

@@ -33,8 +33,16 @@ fn library_file_name() -> &'static str {
 pub fn default_library() -> Option<PathBuf> {
     let exe = std::env::current_exe().ok()?;
     let dir = exe.parent()?;
-    let name = if cfg!(target_os = "windows") { "hydrowave.dll" } else if cfg!(target_os = "macos") { "libhydrowave.dylib" } else { "libhydrowave.so" };
-    [dir.join(name), dir.join("..").join(name)].into_iter().find(|p| p.exists())
+    let name = if cfg!(target_os = "windows") {
+        "hydrowave.dll"
+    } else if cfg!(target_os = "macos") {
+        "libhydrowave.dylib"
+    } else {
+        "libhydrowave.so"
+    };
+    [dir.join(name), dir.join("..").join(name)]
+        .into_iter()
+        .find(|p| p.exists())
 }
 
 /// modelDescription.xml with the start values of some parameters replaced.
@@ -47,9 +55,14 @@ pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String,
             .ok_or_else(|| format!("'{name}' is not a parameter of the FMU"))?;
         crate::model::params::check_value(v, *value).map_err(|e| e.to_string())?;
         let key = format!("name=\"{name}\"");
-        let at = xml.find(&key).ok_or_else(|| format!("'{name}' not in modelDescription.xml"))?;
+        let at = xml
+            .find(&key)
+            .ok_or_else(|| format!("'{name}' not in modelDescription.xml"))?;
         let start_at = at + xml[at..].find("start=\"").ok_or("no start attribute")? + 7;
-        let end = start_at + xml[start_at..].find('"').ok_or("unterminated start attribute")?;
+        let end = start_at
+            + xml[start_at..]
+                .find('"')
+                .ok_or("unterminated start attribute")?;
         let text = match v.kind {
             crate::model::params::VarKind::Integer => format!("{}", *value as i64),
             crate::model::params::VarKind::Real => format!("{value:e}"),
@@ -60,7 +73,9 @@ pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String,
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// documentation/index.html: what the model is and every variable with its unit.
@@ -68,12 +83,26 @@ pub fn documentation_html() -> String {
     let mut rows = String::new();
     for v in VARIABLES {
         let kind = match v.causality {
-            Causality::Parameter => if v.tunable { "tunable parameter" } else { "parameter" },
+            Causality::Parameter => {
+                if v.tunable {
+                    "tunable parameter"
+                } else {
+                    "parameter"
+                }
+            }
             Causality::Input => "input",
             Causality::Output => "output",
         };
-        let range = if v.causality == Causality::Output { String::new() } else { format!("{} .. {}", v.min, v.max) };
-        let start = if v.causality == Causality::Output { String::new() } else { format!("{}", v.start) };
+        let range = if v.causality == Causality::Output {
+            String::new()
+        } else {
+            format!("{} .. {}", v.min, v.max)
+        };
+        let start = if v.causality == Causality::Output {
+            String::new()
+        } else {
+            format!("{}", v.start)
+        };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{kind}</td><td>{}</td><td>{start}</td><td>{range}</td><td>{}</td></tr>\n",
             v.name,
@@ -115,29 +144,39 @@ fmi2SetupExperiment, default 1e-6) restarts at every controller sample.</p>
 
 /// Writes the FMU archive to `out`.
 pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), String> {
-    let lib = std::fs::read(library).map_err(|e| format!("cannot read the FMU library {}: {e}", library.display()))?;
+    let lib = std::fs::read(library)
+        .map_err(|e| format!("cannot read the FMU library {}: {e}", library.display()))?;
     let xml = model_description_with_starts(starts)?;
     if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
     let tmp = out.with_extension("fmu.partial");
     let result = (|| -> Result<(), String> {
-        let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+        let file = std::fs::File::create(&tmp)
+            .map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
         let mut zip = zip::ZipWriter::new(file);
-        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
         let e = |e: zip::result::ZipError| e.to_string();
         let io = |e: std::io::Error| e.to_string();
         zip.start_file("modelDescription.xml", opts).map_err(e)?;
         zip.write_all(xml.as_bytes()).map_err(io)?;
-        zip.start_file(format!("binaries/{}/{}", platform(), library_file_name()), opts).map_err(e)?;
+        zip.start_file(
+            format!("binaries/{}/{}", platform(), library_file_name()),
+            opts,
+        )
+        .map_err(e)?;
         zip.write_all(&lib).map_err(io)?;
-        zip.start_file("documentation/index.html", opts).map_err(e)?;
+        zip.start_file("documentation/index.html", opts)
+            .map_err(e)?;
         zip.write_all(documentation_html().as_bytes()).map_err(io)?;
         zip.finish().map_err(e)?;
         Ok(())
     })();
     match result {
-        Ok(()) => std::fs::rename(&tmp, out).map_err(|e| format!("cannot move the FMU to {}: {e}", out.display())),
+        Ok(()) => std::fs::rename(&tmp, out)
+            .map_err(|e| format!("cannot move the FMU to {}: {e}", out.display())),
         Err(e) => {
             let _ = std::fs::remove_file(&tmp);
             Err(e)

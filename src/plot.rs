@@ -10,7 +10,11 @@ static FONT: Once = Once::new();
 fn register_font() {
     FONT.call_once(|| {
         // The embedded DejaVu Sans keeps plots independent of the machine's fonts.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
     });
 }
 
@@ -26,9 +30,14 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
     let h = 300 * panels.len() as u32 + 60;
     let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| e.to_string())?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(|e| e.to_string())?;
     let areas = root.split_evenly((panels.len(), 1));
-    let (t0, t1) = (t.first().copied().unwrap_or(0.0), t.last().copied().unwrap_or(1.0));
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(1.0),
+    );
     for (area, panel) in areas.iter().zip(panels) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (_, s, _) in &panel.series {
@@ -59,10 +68,15 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
         for (name, s, color) in &panel.series {
             let c = *color;
             chart
-                .draw_series(LineSeries::new(t.iter().copied().zip(s.iter().copied()), c.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    t.iter().copied().zip(s.iter().copied()),
+                    c.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?
                 .label(*name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
@@ -86,8 +100,14 @@ pub fn plot_run(run: &Run, path: &Path, title: &str) -> Result<(), String> {
         pos.push(("reference", mm(reference), RED));
     }
     let panels = [
-        Panel { y_label: "position [mm]", series: pos },
-        Panel { y_label: "command [V]", series: vec![("command", run.series("command"), BLACK)] },
+        Panel {
+            y_label: "position [mm]",
+            series: pos,
+        },
+        Panel {
+            y_label: "command [V]",
+            series: vec![("command", run.series("command"), BLACK)],
+        },
         Panel {
             y_label: "pressure [bar]",
             series: vec![

@@ -13,25 +13,42 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputSpec {
-    Constant { value: f64 },
-    Step { time: f64, before: f64, after: f64 },
-    Sine { amplitude: f64, period: f64, #[serde(default)] offset: f64 },
+    Constant {
+        value: f64,
+    },
+    Step {
+        time: f64,
+        before: f64,
+        after: f64,
+    },
+    Sine {
+        amplitude: f64,
+        period: f64,
+        #[serde(default)]
+        offset: f64,
+    },
 }
 
 impl InputSpec {
     pub fn at(&self, t: f64) -> f64 {
         match *self {
             InputSpec::Constant { value } => value,
-            InputSpec::Step { time, before, after } => {
+            InputSpec::Step {
+                time,
+                before,
+                after,
+            } => {
                 if t >= time - 1e-12 {
                     after
                 } else {
                     before
                 }
             }
-            InputSpec::Sine { amplitude, period, offset } => {
-                offset + amplitude * (2.0 * std::f64::consts::PI * t / period).sin()
-            }
+            InputSpec::Sine {
+                amplitude,
+                period,
+                offset,
+            } => offset + amplitude * (2.0 * std::f64::consts::PI * t / period).sin(),
         }
     }
 }
@@ -103,7 +120,8 @@ impl Run {
         let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
         w.write_record(&self.columns).map_err(|e| e.to_string())?;
         for r in &self.rows {
-            w.write_record(r.iter().map(|v| format!("{v:.12e}"))).map_err(|e| e.to_string())?;
+            w.write_record(r.iter().map(|v| format!("{v:.12e}")))
+                .map_err(|e| e.to_string())?;
         }
         w.flush().map_err(|e| e.to_string())
     }
@@ -118,7 +136,8 @@ pub struct InputTable {
 
 impl InputTable {
     pub fn read(path: &Path) -> Result<Self, ScenarioError> {
-        let mut rdr = csv::Reader::from_path(path).map_err(|e| ScenarioError::Read(path.into(), e.to_string()))?;
+        let mut rdr = csv::Reader::from_path(path)
+            .map_err(|e| ScenarioError::Read(path.into(), e.to_string()))?;
         let headers: Vec<String> = rdr
             .headers()
             .map_err(|e| ScenarioError::Parse(path.into(), e.to_string()))?
@@ -135,21 +154,40 @@ impl InputTable {
             .filter_map(|(i, h)| input_index(h).map(|k| (i, k)))
             .collect();
         if input_cols.is_empty() {
-            return Err(ScenarioError::Parse(path.into(), "no input column (valve_command, position_reference, pto_force)".into()));
+            return Err(ScenarioError::Parse(
+                path.into(),
+                "no input column (valve_command, position_reference, pto_force)".into(),
+            ));
         }
-        let mut t = InputTable { time: vec![], columns: input_cols.iter().map(|&(_, k)| (k, vec![])).collect() };
+        let mut t = InputTable {
+            time: vec![],
+            columns: input_cols.iter().map(|&(_, k)| (k, vec![])).collect(),
+        };
         for (line, rec) in rdr.records().enumerate() {
             let rec = rec.map_err(|e| ScenarioError::Parse(path.into(), e.to_string()))?;
             let parse = |i: usize| -> Result<f64, ScenarioError> {
                 let s = rec.get(i).unwrap_or("").trim();
-                s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    ScenarioError::Parse(path.into(), format!("line {}, column '{}': '{s}' is not a finite number", line + 2, headers[i]))
-                })
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        ScenarioError::Parse(
+                            path.into(),
+                            format!(
+                                "line {}, column '{}': '{s}' is not a finite number",
+                                line + 2,
+                                headers[i]
+                            ),
+                        )
+                    })
             };
             let time = parse(tcol)?;
             if let Some(&last) = t.time.last() {
                 if time <= last {
-                    return Err(ScenarioError::Parse(path.into(), format!("line {}: time {time} does not increase", line + 2)));
+                    return Err(ScenarioError::Parse(
+                        path.into(),
+                        format!("line {}: time {time} does not increase", line + 2),
+                    ));
                 }
             }
             t.time.push(time);
@@ -174,13 +212,18 @@ impl InputTable {
 }
 
 fn input_index(name: &str) -> Option<usize> {
-    VARIABLES.iter().find(|v| v.causality == Causality::Input && v.name == name).map(|v| v.index)
+    VARIABLES
+        .iter()
+        .find(|v| v.causality == Causality::Input && v.name == name)
+        .map(|v| v.index)
 }
 
 impl Scenario {
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read(path.into(), e.to_string()))?;
-        let mut s: Scenario = toml::from_str(&text).map_err(|e| ScenarioError::Parse(path.into(), e.to_string()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScenarioError::Read(path.into(), e.to_string()))?;
+        let mut s: Scenario =
+            toml::from_str(&text).map_err(|e| ScenarioError::Parse(path.into(), e.to_string()))?;
         if let Some(p) = &s.input_csv {
             if p.is_relative() {
                 s.input_csv = Some(path.parent().unwrap_or(Path::new(".")).join(p));
@@ -198,7 +241,11 @@ impl Scenario {
         Ok(p)
     }
 
-    fn inputs_at(&self, t: f64, table: Option<&InputTable>) -> Result<[f64; N_INPUTS], ScenarioError> {
+    fn inputs_at(
+        &self,
+        t: f64,
+        table: Option<&InputTable>,
+    ) -> Result<[f64; N_INPUTS], ScenarioError> {
         let mut u = [0.0; N_INPUTS];
         if let Some(tab) = table {
             tab.at(t, &mut u);
@@ -215,7 +262,10 @@ impl Scenario {
     /// Runs the scenario; `progress` is told the simulated time now and then.
     pub fn run(&self, mut progress: impl FnMut(f64)) -> Result<Run, ScenarioError> {
         if !(self.stop_time > 0.0 && self.stop_time.is_finite()) {
-            return Err(ScenarioError::Input(format!("stop_time = {} must be positive", self.stop_time)));
+            return Err(ScenarioError::Input(format!(
+                "stop_time = {} must be positive",
+                self.stop_time
+            )));
         }
         if !(self.output_interval > 0.0 && self.output_interval <= self.stop_time) {
             return Err(ScenarioError::Input(format!(
@@ -236,8 +286,14 @@ impl Scenario {
         )
         .map_err(ScenarioError::Sim)?;
         let mut columns: Vec<&'static str> = vec!["time"];
-        let inputs: Vec<_> = VARIABLES.iter().filter(|v| v.causality == Causality::Input).collect();
-        let outputs: Vec<_> = VARIABLES.iter().filter(|v| v.causality == Causality::Output).collect();
+        let inputs: Vec<_> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .collect();
+        let outputs: Vec<_> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .collect();
         columns.extend(inputs.iter().map(|v| v.name));
         columns.extend(outputs.iter().map(|v| v.name));
         let n = (self.stop_time / self.output_interval).round() as usize;
@@ -255,7 +311,8 @@ impl Scenario {
             row.extend(outputs.iter().map(|v| o[v.index]));
             rows.push(row);
             if k < n {
-                sim.step_to((k + 1) as f64 * self.output_interval).map_err(ScenarioError::Sim)?;
+                sim.step_to((k + 1) as f64 * self.output_interval)
+                    .map_err(ScenarioError::Sim)?;
             }
             if k % 1000 == 0 {
                 progress(t);
@@ -286,8 +343,15 @@ pub fn summarize(run: &Run, t_from: f64) -> Summary {
     let t = run.series("time");
     let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t_from - 1e-12).collect();
     let get = |name: &str| run.series(name);
-    let (e, r, pto, hyd, cmd, pa, pb) =
-        (get("tracking_error"), get("reference"), get("pto_power"), get("hydraulic_power"), get("command"), get("pressure_a"), get("pressure_b"));
+    let (e, r, pto, hyd, cmd, pa, pb) = (
+        get("tracking_error"),
+        get("reference"),
+        get("pto_power"),
+        get("hydraulic_power"),
+        get("command"),
+        get("pressure_a"),
+        get("pressure_b"),
+    );
     let n = idx.len().max(1) as f64;
     let mean = |v: &Vec<f64>| idx.iter().map(|&i| v[i]).sum::<f64>() / n;
     Summary {
@@ -298,7 +362,15 @@ pub fn summarize(run: &Run, t_from: f64) -> Summary {
         pto_mean_power_w: mean(&pto),
         hydraulic_mean_power_w: mean(&hyd),
         peak_command_v: cmd.iter().map(|v| v.abs()).fold(0.0, f64::max),
-        min_pressure_pa: pa.iter().chain(pb.iter()).copied().fold(f64::INFINITY, f64::min),
-        max_pressure_pa: pa.iter().chain(pb.iter()).copied().fold(f64::NEG_INFINITY, f64::max),
+        min_pressure_pa: pa
+            .iter()
+            .chain(pb.iter())
+            .copied()
+            .fold(f64::INFINITY, f64::min),
+        max_pressure_pa: pa
+            .iter()
+            .chain(pb.iter())
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
     }
 }

@@ -18,6 +18,9 @@ pub const SAMPLE_SNAP_S: f64 = 1e-9;
 /// Work bound of one `step_to`, per simulated second and absolute minimum.
 const MAX_STEPS_PER_INTERVAL: u64 = 200_000;
 
+/// Position error the default tolerance keeps within, checked by tests/convergence.rs.
+pub const STATED_POSITION_ERROR_M: f64 = 1e-7;
+
 /// Typical magnitude of each state; absolute tolerance = rtol * scale.
 pub const STATE_SCALE: State = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];
 
@@ -102,7 +105,11 @@ impl Simulator {
         for i in 0..N_STATES {
             atol[i] = tolerance * STATE_SCALE[i];
         }
-        let solver = Rosenbrock23 { rtol: tolerance, atol, max_steps: MAX_STEPS_PER_INTERVAL };
+        let solver = Rosenbrock23 {
+            rtol: tolerance,
+            atol,
+            max_steps: MAX_STEPS_PER_INTERVAL,
+        };
         let mut sim = Simulator {
             solver,
             s: SimState {
@@ -149,7 +156,10 @@ impl Simulator {
 
     pub fn set_input(&mut self, index: usize, value: f64) -> Result<(), SimError> {
         if !value.is_finite() {
-            return Err(SimError::Input { name: input_name(index), value });
+            return Err(SimError::Input {
+                name: input_name(index),
+                value,
+            });
         }
         self.s.inputs[index] = value;
         Ok(())
@@ -180,19 +190,28 @@ impl Simulator {
     fn command_at_sample(&self) -> (f64, PidState) {
         match self.rig.mode {
             ControllerMode::OpenLoop => {
-                let u = self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND]);
-                let pid = PidState { samples: self.s.pid.samples + 1, ..self.s.pid };
+                let u = self
+                    .rig
+                    .valve
+                    .clamp_command(self.s.inputs[input::VALVE_COMMAND]);
+                let pid = PidState {
+                    samples: self.s.pid.samples + 1,
+                    ..self.s.pid
+                };
                 (u, pid)
             }
             ControllerMode::ClosedLoop => {
                 let (r, rdot) = self.reference_now();
-                self.rig.pid.sample(&self.s.pid, r, rdot, self.s.x[state::POSITION])
+                self.rig
+                    .pid
+                    .sample(&self.s.pid, r, rdot, self.s.x[state::POSITION])
             }
         }
     }
 
     fn apply_command(&mut self, u: f64, pid: PidState) {
-        if u.abs() >= self.rig.valve.command_limit_v && self.rig.mode == ControllerMode::ClosedLoop {
+        if u.abs() >= self.rig.valve.command_limit_v && self.rig.mode == ControllerMode::ClosedLoop
+        {
             self.s.events.command_saturated += 1;
         }
         self.s.command = u;
@@ -211,7 +230,10 @@ impl Simulator {
         }
         // Open loop: the input is held from this communication point on.
         if self.rig.mode == ControllerMode::OpenLoop {
-            let u = self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND]);
+            let u = self
+                .rig
+                .valve
+                .clamp_command(self.s.inputs[input::VALVE_COMMAND]);
             self.s.command = u;
             self.s.delay.push(self.s.time, u);
         }
@@ -239,7 +261,10 @@ impl Simulator {
                 command_v: self.s.delay.delayed(self.s.time, dead_time),
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
             };
-            let sys = DrivenRig { rig: &self.rig, drive };
+            let sys = DrivenRig {
+                rig: &self.rig,
+                drive,
+            };
             let was_at_floor = self.at_floor();
             let stats = self
                 .solver
@@ -269,12 +294,20 @@ impl Simulator {
         let command = if self.sample_due() {
             self.command_at_sample().0
         } else if self.rig.mode == ControllerMode::OpenLoop {
-            self.rig.valve.clamp_command(self.s.inputs[input::VALVE_COMMAND])
+            self.rig
+                .valve
+                .clamp_command(self.s.inputs[input::VALVE_COMMAND])
         } else {
             self.s.command
         };
         let x = &self.s.x;
-        let ev = self.rig.evaluate(x, &Drive { command_v: command, pto_force_n: self.s.inputs[input::PTO_FORCE] });
+        let ev = self.rig.evaluate(
+            x,
+            &Drive {
+                command_v: command,
+                pto_force_n: self.s.inputs[input::PTO_FORCE],
+            },
+        );
         let mut o = [0.0; N_OUTPUTS];
         o[output::POSITION] = x[state::POSITION];
         o[output::VELOCITY] = x[state::VELOCITY];
@@ -310,7 +343,10 @@ fn input_name(index: usize) -> &'static str {
 fn check_inputs(inputs: &[f64; N_INPUTS]) -> Result<(), SimError> {
     for (i, &v) in inputs.iter().enumerate() {
         if !v.is_finite() {
-            return Err(SimError::Input { name: input_name(i), value: v });
+            return Err(SimError::Input {
+                name: input_name(i),
+                value: v,
+            });
         }
     }
     Ok(())

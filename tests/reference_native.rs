@@ -9,11 +9,26 @@ fn check(name: &str) {
     let mut keys: Vec<_> = w.keys().cloned().collect();
     keys.sort();
     for k in &keys {
-        println!("{name} {k:18} worst |diff| = {:.3e} at t = {:.3} s", w[k].0, w[k].1);
+        println!(
+            "{name} {k:18} worst |diff| = {:.3e} at t = {:.3} s",
+            w[k].0, w[k].1
+        );
     }
-    assert!(w["position"].0 < 5e-5, "{name}: position deviates by {} m", w["position"].0);
-    assert!(w["pressure_a"].0 < 2e4, "{name}: pressure_a deviates by {} Pa", w["pressure_a"].0);
-    assert!(w["pressure_b"].0 < 2e4, "{name}: pressure_b deviates by {} Pa", w["pressure_b"].0);
+    assert!(
+        w["position"].0 < 5e-5,
+        "{name}: position deviates by {} m",
+        w["position"].0
+    );
+    assert!(
+        w["pressure_a"].0 < 2e4,
+        "{name}: pressure_a deviates by {} Pa",
+        w["pressure_a"].0
+    );
+    assert!(
+        w["pressure_b"].0 < 2e4,
+        "{name}: pressure_b deviates by {} Pa",
+        w["pressure_b"].0
+    );
 }
 
 #[test]

@@ -6,7 +6,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "hydrowave", version, about = "Electro-hydraulic wave simulator: FMU, simulation, checks")]
+#[command(
+    name = "hydrowave",
+    version,
+    about = "Electro-hydraulic wave simulator: FMU, simulation, checks"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -46,8 +50,13 @@ enum Command {
 const HEADER: &str = include_str!(env!("HYDROWAVE_FMI2_HEADER"));
 
 fn parse_start(s: &str) -> Result<(String, f64), String> {
-    let (k, v) = s.split_once('=').ok_or_else(|| format!("'{s}' is not name=value"))?;
-    let v: f64 = v.trim().parse().map_err(|_| format!("'{v}' is not a number"))?;
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}' is not name=value"))?;
+    let v: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{v}' is not a number"))?;
     Ok((k.trim().to_string(), v))
 }
 
@@ -60,12 +69,16 @@ fn run(cli: Cli) -> Result<(), String> {
             package::write_fmu(&out, &lib, &starts)?;
             println!("wrote {}", out.display());
         }
-        Command::Simulate { scenario: path, out } => {
+        Command::Simulate {
+            scenario: path,
+            out,
+        } => {
             let sc = scenario::Scenario::from_file(&path).map_err(|e| e.to_string())?;
             let wall = std::time::Instant::now();
             let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
             let secs = wall.elapsed().as_secs_f64();
-            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            std::fs::create_dir_all(&out)
+                .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
             let csv = out.join(format!("{stem}.csv"));
             let png = out.join(format!("{stem}.png"));
@@ -74,7 +87,11 @@ fn run(cli: Cli) -> Result<(), String> {
             let params = sc.parameters().map_err(|e| e.to_string())?;
             let ramp = params.get(hydrowave::model::param::WAVE_RAMP_TIME);
             let s = scenario::summarize(&run, ramp);
-            println!("{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)", s.duration_s, s.duration_s / secs);
+            println!(
+                "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",
+                s.duration_s,
+                s.duration_s / secs
+            );
             if s.reference_amplitude_m > 0.0 {
                 println!(
                     "tracking error after {ramp} s: RMS {:.3} mm ({:.2} % of amplitude), max {:.3} mm ({:.2} %)",
@@ -84,7 +101,10 @@ fn run(cli: Cli) -> Result<(), String> {
                     100.0 * s.tracking_max_m / s.reference_amplitude_m
                 );
             }
-            println!("PTO mean power {:.1} W, hydraulic power drawn {:.1} W", s.pto_mean_power_w, s.hydraulic_mean_power_w);
+            println!(
+                "PTO mean power {:.1} W, hydraulic power drawn {:.1} W",
+                s.pto_mean_power_w, s.hydraulic_mean_power_w
+            );
             println!(
                 "peak command {:.2} V, chamber pressures {:.2} .. {:.2} bar",
                 s.peak_command_v,
@@ -95,9 +115,11 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Header { out } => {
             if let Some(d) = out.parent() {
-                std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+                std::fs::create_dir_all(d)
+                    .map_err(|e| format!("cannot create {}: {e}", d.display()))?;
             }
-            std::fs::write(&out, HEADER).map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            std::fs::write(&out, HEADER)
+                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
             println!("wrote {}", out.display());
         }
         Command::Check => {
@@ -107,7 +129,13 @@ fn run(cli: Cli) -> Result<(), String> {
             let mut all = true;
             for r in &rows {
                 all &= r.pass;
-                println!("{:<36} | {:<30} | {:<60} | {}", r.name, r.paper, r.model, if r.pass { "yes" } else { "NO" });
+                println!(
+                    "{:<36} | {:<30} | {:<60} | {}",
+                    r.name,
+                    r.paper,
+                    r.model,
+                    if r.pass { "yes" } else { "NO" }
+                );
             }
             if !all {
                 return Err("some paper checks failed".into());

@@ -38,20 +38,39 @@ fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
-fn emit(logger: fmi2CallbackLogger, env: fmi2ComponentEnvironment, name: &str, cat: Category, msg: &str) {
+fn emit(
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: &str,
+    cat: Category,
+    msg: &str,
+) {
     if let Some(log) = logger {
         let (name, category, msg) = (c_string(name), c_string(cat.name()), c_string(msg));
         // SAFETY: the importer gave this logger in fmi2Instantiate; "%s" keeps the message from
         // being read as a format string.
         unsafe {
-            log(env, name.as_ptr(), status_of(cat), category.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+            log(
+                env,
+                name.as_ptr(),
+                status_of(cat),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                msg.as_ptr(),
+            );
         }
     }
 }
 
 fn flush_log(comp: &mut Component) {
     for (cat, msg) in std::mem::take(&mut comp.instance.pending_log) {
-        emit(comp.logger, comp.environment, &comp.instance.name, cat, &msg);
+        emit(
+            comp.logger,
+            comp.environment,
+            &comp.instance.name,
+            cat,
+            &msg,
+        );
     }
 }
 
@@ -63,7 +82,11 @@ fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// Checks the component pointer, runs `f` behind the panic boundary, logs and maps the result.
-fn boundary(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance) -> FmiResult<()>) -> fmi2Status {
+fn boundary(
+    c: fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Instance) -> FmiResult<()>,
+) -> fmi2Status {
     if c.is_null() {
         return FMI2_ERROR;
     }
@@ -80,8 +103,14 @@ fn boundary(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance) -> F
     let status = match result {
         Ok(Ok(())) => FMI2_OK,
         Ok(Err(FmiError { discard, message })) => {
-            let cat = if discard { Category::Warning } else { Category::Error };
-            comp.instance.pending_log.push((cat, format!("{function}: {message}")));
+            let cat = if discard {
+                Category::Warning
+            } else {
+                Category::Error
+            };
+            comp.instance
+                .pending_log
+                .push((cat, format!("{function}: {message}")));
             if discard {
                 FMI2_DISCARD
             } else {
@@ -89,7 +118,10 @@ fn boundary(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance) -> F
             }
         }
         Err(p) => {
-            comp.instance.pending_log.push((Category::Error, format!("{function}: internal error: {}", panic_message(&p))));
+            comp.instance.pending_log.push((
+                Category::Error,
+                format!("{function}: internal error: {}", panic_message(&p)),
+            ));
             FMI2_ERROR
         }
     };
@@ -110,10 +142,14 @@ unsafe fn str_arg(p: fmi2String) -> Option<String> {
 /// Checks an (array pointer, length) pair; `n == 0` accepts a null pointer.
 fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult<()> {
     if n > MAX_ARRAY {
-        return Err(FmiError::error(format!("{what}: n = {n} is larger than any array this FMU takes")));
+        return Err(FmiError::error(format!(
+            "{what}: n = {n} is larger than any array this FMU takes"
+        )));
     }
     if n > 0 && p.is_null() {
-        return Err(FmiError::error(format!("{what} is a null pointer with n = {n}")));
+        return Err(FmiError::error(format!(
+            "{what} is a null pointer with n = {n}"
+        )));
     }
     Ok(())
 }
@@ -158,16 +194,30 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let name = str_arg(instanceName);
         let refuse = |msg: &str| {
-            emit(logger, env, name.as_deref().unwrap_or("HydroWave"), Category::Error, msg);
+            emit(
+                logger,
+                env,
+                name.as_deref().unwrap_or("HydroWave"),
+                Category::Error,
+                msg,
+            );
             std::ptr::null_mut()
         };
-        let Some(name) = name.clone() else { return refuse("fmi2Instantiate: instanceName is null") };
+        let Some(name) = name.clone() else {
+            return refuse("fmi2Instantiate: instanceName is null");
+        };
         if fmuType != FMI2_CO_SIMULATION {
-            return refuse(&format!("fmi2Instantiate: fmuType = {fmuType}; this FMU supports Co-Simulation (1) only"));
+            return refuse(&format!(
+                "fmi2Instantiate: fmuType = {fmuType}; this FMU supports Co-Simulation (1) only"
+            ));
         }
         match str_arg(fmuGUID) {
             Some(g) if g == GUID => {}
-            Some(g) => return refuse(&format!("fmi2Instantiate: GUID {g} does not match this FMU's {GUID}")),
+            Some(g) => {
+                return refuse(&format!(
+                    "fmi2Instantiate: GUID {g} does not match this FMU's {GUID}"
+                ))
+            }
             None => return refuse("fmi2Instantiate: fmuGUID is null"),
         }
         let resources = str_arg(fmuResourceLocation).unwrap_or_default();
@@ -236,12 +286,16 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    boundary(c, "fmi2EnterInitializationMode", |inst| inst.enter_initialization_mode())
+    boundary(c, "fmi2EnterInitializationMode", |inst| {
+        inst.enter_initialization_mode()
+    })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    boundary(c, "fmi2ExitInitializationMode", |inst| inst.exit_initialization_mode())
+    boundary(c, "fmi2ExitInitializationMode", |inst| {
+        inst.exit_initialization_mode()
+    })
 }
 
 #[no_mangle]
@@ -301,33 +355,62 @@ unsafe fn set_numbers<T: Copy>(
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     get_numbers(c, "fmi2GetReal", vr, nvr, value, VarKind::Real, |v| v)
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    get_numbers(c, "fmi2GetInteger", vr, nvr, value, VarKind::Integer, |v| v as fmi2Integer)
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get_numbers(c, "fmi2GetInteger", vr, nvr, value, VarKind::Integer, |v| {
+        v as fmi2Integer
+    })
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
     set_numbers(c, "fmi2SetReal", vr, nvr, value, VarKind::Real, |v| v)
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    set_numbers(c, "fmi2SetInteger", vr, nvr, value, VarKind::Integer, |v| v as f64)
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set_numbers(c, "fmi2SetInteger", vr, nvr, value, VarKind::Integer, |v| {
+        v as f64
+    })
 }
 
 /// The FMU has no Boolean or String variables: only empty calls succeed.
-fn no_variables_of_type(inst: &mut Instance, function: &str, vr: *const fmi2ValueReference, nvr: usize) -> FmiResult<()> {
+fn no_variables_of_type(
+    inst: &mut Instance,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+) -> FmiResult<()> {
     check_array(vr, nvr, "vr")?;
     inst.require(
         function,
@@ -342,7 +425,9 @@ fn no_variables_of_type(inst: &mut Instance, function: &str, vr: *const fmi2Valu
     if nvr > 0 {
         // SAFETY: checked non-null with nvr > 0.
         let first = unsafe { *vr };
-        return Err(FmiError::error(format!("{function}: unknown value reference {first}: this FMU has no variables of this type")));
+        return Err(FmiError::error(format!(
+            "{function}: unknown value reference {first}: this FMU has no variables of this type"
+        )));
     }
     Ok(())
 }
@@ -350,29 +435,57 @@ fn no_variables_of_type(inst: &mut Instance, function: &str, vr: *const fmi2Valu
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2Boolean) -> fmi2Status {
-    boundary(c, "fmi2GetBoolean", |inst| no_variables_of_type(inst, "fmi2GetBoolean", vr, nvr))
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *mut fmi2Boolean,
+) -> fmi2Status {
+    boundary(c, "fmi2GetBoolean", |inst| {
+        no_variables_of_type(inst, "fmi2GetBoolean", vr, nvr)
+    })
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2Boolean) -> fmi2Status {
-    boundary(c, "fmi2SetBoolean", |inst| no_variables_of_type(inst, "fmi2SetBoolean", vr, nvr))
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *const fmi2Boolean,
+) -> fmi2Status {
+    boundary(c, "fmi2SetBoolean", |inst| {
+        no_variables_of_type(inst, "fmi2SetBoolean", vr, nvr)
+    })
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *mut fmi2String) -> fmi2Status {
-    boundary(c, "fmi2GetString", |inst| no_variables_of_type(inst, "fmi2GetString", vr, nvr))
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    boundary(c, "fmi2GetString", |inst| {
+        no_variables_of_type(inst, "fmi2GetString", vr, nvr)
+    })
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, _value: *const fmi2String) -> fmi2Status {
-    boundary(c, "fmi2SetString", |inst| no_variables_of_type(inst, "fmi2SetString", vr, nvr))
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *const fmi2String,
+) -> fmi2Status {
+    boundary(c, "fmi2SetString", |inst| {
+        no_variables_of_type(inst, "fmi2SetString", vr, nvr)
+    })
 }
 
 /// # Safety
@@ -383,7 +496,9 @@ unsafe fn state_box<'a>(state: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
     }
     let b = &mut *(state as *mut StateBox);
     if b.magic != STATE_MAGIC {
-        return Err(FmiError::error("FMUstate was not made by this FMU or was freed"));
+        return Err(FmiError::error(
+            "FMUstate was not made by this FMU or was freed",
+        ));
     }
     Ok(b)
 }
@@ -391,14 +506,20 @@ unsafe fn state_box<'a>(state: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     boundary(c, "fmi2GetFMUstate", |inst| {
         if FMUstate.is_null() {
             return Err(FmiError::error("FMUstate pointer is null"));
         }
         let bytes = inst.serialize();
         if (*FMUstate).is_null() {
-            *FMUstate = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, bytes })) as fmi2FMUstate;
+            *FMUstate = Box::into_raw(Box::new(StateBox {
+                magic: STATE_MAGIC,
+                bytes,
+            })) as fmi2FMUstate;
         } else {
             state_box(*FMUstate)?.bytes = bytes;
         }
@@ -419,7 +540,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     boundary(c, "fmi2FreeFMUstate", |_| {
         if FMUstate.is_null() {
             return Err(FmiError::error("FMUstate pointer is null"));
@@ -438,7 +562,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     boundary(c, "fmi2SerializedFMUstateSize", |_| {
         if size.is_null() {
             return Err(FmiError::error("size pointer is null"));
@@ -451,12 +579,20 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     boundary(c, "fmi2SerializeFMUstate", |_| {
         let b = state_box(FMUstate)?;
         check_array(serializedState as *const fmi2Byte, size, "serializedState")?;
         if size < b.bytes.len() {
-            return Err(FmiError::error(format!("serializedState has {size} bytes; the state needs {}", b.bytes.len())));
+            return Err(FmiError::error(format!(
+                "serializedState has {size} bytes; the state needs {}",
+                b.bytes.len()
+            )));
         }
         std::ptr::copy_nonoverlapping(b.bytes.as_ptr(), serializedState as *mut u8, b.bytes.len());
         Ok(())
@@ -466,19 +602,29 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2F
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     boundary(c, "fmi2DeSerializeFMUstate", |_| {
         if FMUstate.is_null() {
             return Err(FmiError::error("FMUstate pointer is null"));
         }
         if size > (1 << 28) {
-            return Err(FmiError::error(format!("serialized state of {size} bytes is far larger than this FMU writes")));
+            return Err(FmiError::error(format!(
+                "serialized state of {size} bytes is far larger than this FMU writes"
+            )));
         }
         check_array(serializedState, size, "serializedState")?;
         let bytes = slice(serializedState as *const u8, size).to_vec();
         super::state::decode(&bytes).map_err(FmiError::error)?;
         if (*FMUstate).is_null() {
-            *FMUstate = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, bytes })) as fmi2FMUstate;
+            *FMUstate = Box::into_raw(Box::new(StateBox {
+                magic: STATE_MAGIC,
+                bytes,
+            })) as fmi2FMUstate;
         } else {
             state_box(*FMUstate)?.bytes = bytes;
         }
@@ -487,7 +633,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedSta
 }
 
 fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
-    boundary(c, function, |_| Err(FmiError::error(format!("not supported: {why}"))))
+    boundary(c, function, |_| {
+        Err(FmiError::error(format!("not supported: {why}")))
+    })
 }
 
 const ME_ONLY: &str = "a Model Exchange function; this FMU is Co-Simulation only";
@@ -502,7 +650,11 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false")
+    unsupported(
+        c,
+        "fmi2GetDirectionalDerivative",
+        "providesDirectionalDerivative is false",
+    )
 }
 
 #[no_mangle]
@@ -513,7 +665,11 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false (inputs are held)")
+    unsupported(
+        c,
+        "fmi2SetRealInputDerivatives",
+        "canInterpolateInputs is false (inputs are held)",
+    )
 }
 
 #[no_mangle]
@@ -524,7 +680,11 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0")
+    unsupported(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        "maxOutputDerivativeOrder is 0",
+    )
 }
 
 #[no_mangle]
@@ -534,7 +694,9 @@ pub extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    boundary(c, "fmi2DoStep", |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+    boundary(c, "fmi2DoStep", |inst| {
+        inst.do_step(currentCommunicationPoint, communicationStepSize)
+    })
 }
 
 #[no_mangle]
@@ -545,17 +707,27 @@ pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     boundary(c, "fmi2GetStatus", |inst| {
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
         match s {
             FMI2_DO_STEP_STATUS => {
-                *value = if inst.phase == super::instance::Phase::StepFailed { FMI2_DISCARD } else { FMI2_OK };
+                *value = if inst.phase == super::instance::Phase::StepFailed {
+                    FMI2_DISCARD
+                } else {
+                    FMI2_OK
+                };
                 Ok(())
             }
-            _ => Err(FmiError::error(format!("fmi2GetStatus: status kind {s} is not available (only fmi2DoStepStatus)"))),
+            _ => Err(FmiError::error(format!(
+                "fmi2GetStatus: status kind {s} is not available (only fmi2DoStepStatus)"
+            ))),
         }
     })
 }
@@ -563,7 +735,11 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     boundary(c, "fmi2GetRealStatus", |inst| {
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
@@ -573,7 +749,9 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
                 *value = inst.last_successful_time;
                 Ok(())
             }
-            _ => Err(FmiError::error(format!("fmi2GetRealStatus: status kind {s} is not available (only fmi2LastSuccessfulTime)"))),
+            _ => Err(FmiError::error(format!(
+                "fmi2GetRealStatus: status kind {s} is not available (only fmi2LastSuccessfulTime)"
+            ))),
         }
     })
 }
@@ -581,14 +759,26 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
-    unsupported(c, "fmi2GetIntegerStatus", &format!("no integer status (kind {s})"))
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    unsupported(
+        c,
+        "fmi2GetIntegerStatus",
+        &format!("no integer status (kind {s})"),
+    )
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     boundary(c, "fmi2GetBooleanStatus", |inst| {
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
@@ -599,7 +789,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
                 let _ = inst;
                 Ok(())
             }
-            _ => Err(FmiError::error(format!("fmi2GetBooleanStatus: status kind {s} is not available (only fmi2Terminated)"))),
+            _ => Err(FmiError::error(format!(
+                "fmi2GetBooleanStatus: status kind {s} is not available (only fmi2Terminated)"
+            ))),
         }
     })
 }
@@ -607,8 +799,16 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
-    unsupported(c, "fmi2GetStringStatus", &format!("no string status (kind {s})"))
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    unsupported(
+        c,
+        "fmi2GetStringStatus",
+        &format!("no string status (kind {s})"),
+    )
 }
 
 #[no_mangle]
@@ -617,7 +817,10 @@ pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+pub extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    _fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
     unsupported(c, "fmi2NewDiscreteStates", ME_ONLY)
 }
 
@@ -642,27 +845,46 @@ pub extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
+pub extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    _x: *const fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2SetContinuousStates", ME_ONLY)
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetDerivatives(c: fmi2Component, _derivatives: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    _derivatives: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2GetDerivatives", ME_ONLY)
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _eventIndicators: *mut fmi2Real, _ni: usize) -> fmi2Status {
+pub extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    _eventIndicators: *mut fmi2Real,
+    _ni: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2GetEventIndicators", ME_ONLY)
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    _x: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2GetContinuousStates", ME_ONLY)
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, _x_nominal: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    _x_nominal: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2GetNominalsOfContinuousStates", ME_ONLY)
 }
-

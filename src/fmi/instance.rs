@@ -76,7 +76,11 @@ pub const CATEGORIES: [(&str, Category); 6] = [
 
 impl Category {
     pub fn name(self) -> &'static str {
-        CATEGORIES.iter().find(|(_, c)| *c == self).map(|(n, _)| *n).unwrap_or("logAll")
+        CATEGORIES
+            .iter()
+            .find(|(_, c)| *c == self)
+            .map(|(n, _)| *n)
+            .unwrap_or("logAll")
     }
 }
 
@@ -89,7 +93,10 @@ pub struct FmiError {
 
 impl FmiError {
     pub fn error(message: impl Into<String>) -> Self {
-        FmiError { discard: false, message: message.into() }
+        FmiError {
+            discard: false,
+            message: message.into(),
+        }
     }
 }
 
@@ -105,7 +112,11 @@ pub struct Experiment {
 
 impl Default for Experiment {
     fn default() -> Self {
-        Experiment { tolerance: None, start_time: 0.0, stop_time: None }
+        Experiment {
+            tolerance: None,
+            start_time: 0.0,
+            stop_time: None,
+        }
     }
 }
 
@@ -149,7 +160,11 @@ impl Instance {
             experiment: Experiment::default(),
             sim: None,
             last_successful_time: 0.0,
-            enabled: if logging_on { CATEGORIES.iter().map(|c| c.1).collect() } else { vec![] },
+            enabled: if logging_on {
+                CATEGORIES.iter().map(|c| c.1).collect()
+            } else {
+                vec![]
+            },
             logging_on,
             pending_log: vec![],
         }
@@ -168,7 +183,11 @@ impl Instance {
             Err(FmiError::error(format!(
                 "{function} is not allowed in state {}; allowed in: {}",
                 self.phase.name(),
-                allowed.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
+                allowed
+                    .iter()
+                    .map(|p| p.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )))
         }
     }
@@ -199,22 +218,37 @@ impl Instance {
         Ok(())
     }
 
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> FmiResult<()> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> FmiResult<()> {
         self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
         if let Some(t) = tolerance {
             if !(t > 0.0 && t < 1.0) {
-                return Err(FmiError::error(format!("tolerance = {t} must be in (0, 1)")));
+                return Err(FmiError::error(format!(
+                    "tolerance = {t} must be in (0, 1)"
+                )));
             }
         }
         if !start.is_finite() {
-            return Err(FmiError::error(format!("startTime = {start} is not finite")));
+            return Err(FmiError::error(format!(
+                "startTime = {start} is not finite"
+            )));
         }
         if let Some(s) = stop {
             if !(s.is_finite() && s >= start) {
-                return Err(FmiError::error(format!("stopTime = {s} must be finite and not before startTime = {start}")));
+                return Err(FmiError::error(format!(
+                    "stopTime = {s} must be finite and not before startTime = {start}"
+                )));
             }
         }
-        self.experiment = Experiment { tolerance, start_time: start, stop_time: stop };
+        self.experiment = Experiment {
+            tolerance,
+            start_time: start,
+            stop_time: stop,
+        };
         Ok(())
     }
 
@@ -253,7 +287,11 @@ impl Instance {
         let fresh = Instance::new(&self.name, &self.resource_location, self.logging_on);
         let enabled = std::mem::take(&mut self.enabled);
         let log = std::mem::take(&mut self.pending_log);
-        *self = Instance { enabled, pending_log: log, ..fresh };
+        *self = Instance {
+            enabled,
+            pending_log: log,
+            ..fresh
+        };
     }
 
     fn lookup(&self, vr: u32, kind: VarKind, function: &str) -> FmiResult<&'static Variable> {
@@ -263,7 +301,9 @@ impl Instance {
                 "{function}: value reference {vr} is '{}', a {:?} variable",
                 v.name, v.kind
             ))),
-            None => Err(FmiError::error(format!("{function}: unknown value reference {vr}"))),
+            None => Err(FmiError::error(format!(
+                "{function}: unknown value reference {vr}"
+            ))),
         }
     }
 
@@ -276,15 +316,26 @@ impl Instance {
     }
 
     fn current_params(&self) -> &Parameters {
-        self.sim.as_ref().map(|s| &s.rig.params).unwrap_or(&self.params)
+        self.sim
+            .as_ref()
+            .map(|s| &s.rig.params)
+            .unwrap_or(&self.params)
     }
 
     pub fn get_values(&self, vrs: &[u32], kind: VarKind, function: &str) -> FmiResult<Vec<f64>> {
         self.require(
             function,
-            &[Phase::InitializationMode, Phase::StepComplete, Phase::StepFailed, Phase::Terminated],
+            &[
+                Phase::InitializationMode,
+                Phase::StepComplete,
+                Phase::StepFailed,
+                Phase::Terminated,
+            ],
         )?;
-        let vars = vrs.iter().map(|&vr| self.lookup(vr, kind, function)).collect::<FmiResult<Vec<_>>>()?;
+        let vars = vrs
+            .iter()
+            .map(|&vr| self.lookup(vr, kind, function))
+            .collect::<FmiResult<Vec<_>>>()?;
         let outputs = if vars.iter().any(|v| v.causality == Causality::Output) {
             Some(self.outputs()?)
         } else {
@@ -301,8 +352,21 @@ impl Instance {
     }
 
     /// Sets values atomically: every value is checked before any is stored.
-    pub fn set_values(&mut self, vrs: &[u32], values: &[f64], kind: VarKind, function: &str) -> FmiResult<()> {
-        self.require(function, &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete])?;
+    pub fn set_values(
+        &mut self,
+        vrs: &[u32],
+        values: &[f64],
+        kind: VarKind,
+        function: &str,
+    ) -> FmiResult<()> {
+        self.require(
+            function,
+            &[
+                Phase::Instantiated,
+                Phase::InitializationMode,
+                Phase::StepComplete,
+            ],
+        )?;
         let running = self.phase == Phase::StepComplete;
         let mut params = self.params.clone();
         let mut inputs = self.inputs;
@@ -311,18 +375,27 @@ impl Instance {
             let v = self.lookup(vr, kind, function)?;
             match v.causality {
                 Causality::Output => {
-                    return Err(FmiError::error(format!("{function}: '{}' is an output and cannot be set", v.name)))
+                    return Err(FmiError::error(format!(
+                        "{function}: '{}' is an output and cannot be set",
+                        v.name
+                    )))
                 }
                 Causality::Input => {
-                    check_value(v, value).map_err(|e| FmiError::error(format!("{function}: input {e}")))?;
+                    check_value(v, value)
+                        .map_err(|e| FmiError::error(format!("{function}: input {e}")))?;
                     inputs[v.index] = value;
                 }
                 Causality::Parameter => {
                     if running {
-                        let r = rig.as_mut().ok_or_else(|| FmiError::error("no simulator"))?;
-                        r.set_tunable(v.index, value).map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+                        let r = rig
+                            .as_mut()
+                            .ok_or_else(|| FmiError::error("no simulator"))?;
+                        r.set_tunable(v.index, value)
+                            .map_err(|e| FmiError::error(format!("{function}: {e}")))?;
                     }
-                    params.set(v.index, value).map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+                    params
+                        .set(v.index, value)
+                        .map_err(|e| FmiError::error(format!("{function}: {e}")))?;
                 }
             }
         }
@@ -340,9 +413,14 @@ impl Instance {
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<()> {
         self.require("fmi2DoStep", &[Phase::StepComplete])?;
-        let sim = self.sim.as_mut().ok_or_else(|| FmiError::error("fmi2DoStep: not initialised"))?;
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| FmiError::error("fmi2DoStep: not initialised"))?;
         if !(h.is_finite() && h > 0.0) {
-            return Err(FmiError::error(format!("fmi2DoStep: communicationStepSize = {h} must be positive and finite")));
+            return Err(FmiError::error(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+            )));
         }
         let now = sim.time();
         if !t.is_finite() || (t - now).abs() > COMM_POINT_TOLERANCE * now.abs().max(1.0) {
@@ -366,7 +444,13 @@ impl Instance {
                 let after = sim.s.events;
                 let stats = sim.s.stats;
                 self.report_events(before_events, after, t_end);
-                self.log(Category::Solver, format!("t = {t_end} s: {} steps, {} rejected in total", stats.steps, stats.rejected));
+                self.log(
+                    Category::Solver,
+                    format!(
+                        "t = {t_end} s: {} steps, {} rejected in total",
+                        stats.steps, stats.rejected
+                    ),
+                );
                 Ok(())
             }
             Err(e) => {
@@ -374,20 +458,32 @@ impl Instance {
                 self.last_successful_time = t;
                 self.phase = Phase::StepFailed;
                 let discard = matches!(e, SimError::Solver(_));
-                Err(FmiError { discard, message: format!("fmi2DoStep from t = {t} s: {e}; state kept at t = {t} s") })
+                Err(FmiError {
+                    discard,
+                    message: format!("fmi2DoStep from t = {t} s: {e}; state kept at t = {t} s"),
+                })
             }
         }
     }
 
     fn report_events(&mut self, before: EventCounts, after: EventCounts, t: f64) {
         if after.cavitation_floor > before.cavitation_floor {
-            self.log(Category::Events, format!("t = {t} s: a chamber pressure reached the vapour floor (-0.99 bar gauge)"));
+            self.log(
+                Category::Events,
+                format!("t = {t} s: a chamber pressure reached the vapour floor (-0.99 bar gauge)"),
+            );
         }
         if after.end_stop > before.end_stop {
-            self.log(Category::Events, format!("t = {t} s: the piston is on an end stop"));
+            self.log(
+                Category::Events,
+                format!("t = {t} s: the piston is on an end stop"),
+            );
         }
         if after.command_saturated > before.command_saturated {
-            self.log(Category::Events, format!("t = {t} s: the controller command is saturated at the valve's limit"));
+            self.log(
+                Category::Events,
+                format!("t = {t} s: the controller command is saturated at the valve's limit"),
+            );
         }
     }
 

@@ -12,7 +12,9 @@ use crate::solver::SolverStats;
 const MAGIC: &[u8; 8] = b"HYDROWV1";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 struct Writer(Vec<u8>);
@@ -37,9 +39,17 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.b.len()).ok_or_else(|| {
-            format!("serialized FMU state is truncated at byte {} of {}", self.pos, self.b.len())
-        })?;
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.b.len())
+            .ok_or_else(|| {
+                format!(
+                    "serialized FMU state is truncated at byte {} of {}",
+                    self.pos,
+                    self.b.len()
+                )
+            })?;
         let s = &self.b[self.pos..end];
         self.pos = end;
         Ok(s)
@@ -84,7 +94,12 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
                 w.f(v);
             }
             let p = &sim.pid;
-            for v in [p.integral, p.derivative, p.previous_error, p.previous_reference] {
+            for v in [
+                p.integral,
+                p.derivative,
+                p.previous_error,
+                p.previous_reference,
+            ] {
                 w.f(v);
             }
             w.u(p.samples);
@@ -116,30 +131,42 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
 
 pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
     if bytes.len() < MAGIC.len() + 16 || &bytes[..MAGIC.len()] != MAGIC {
-        return Err("buffer is not a serialized HydroWave FMU state (bad magic or too short)".into());
+        return Err(
+            "buffer is not a serialized HydroWave FMU state (bad magic or too short)".into(),
+        );
     }
     let (body, tail) = bytes.split_at(bytes.len() - 8);
     let sum = u64::from_le_bytes(tail.try_into().map_err(|_| "bad checksum length")?);
     if fnv1a(body) != sum {
         return Err("serialized FMU state is corrupt (checksum mismatch)".into());
     }
-    let mut r = Reader { b: body, pos: MAGIC.len() };
+    let mut r = Reader {
+        b: body,
+        pos: MAGIC.len(),
+    };
     let glen = r.u()? as usize;
     let guid = r.take(glen)?;
     if guid != GUID.as_bytes() {
         return Err("serialized FMU state belongs to another FMU (GUID differs)".into());
     }
-    let phase = Phase::from_code(r.u()? as u8).ok_or("serialized FMU state has an unknown phase")?;
+    let phase =
+        Phase::from_code(r.u()? as u8).ok_or("serialized FMU state has an unknown phase")?;
     let mut params = Parameters::default();
     for i in 0..N_PARAMS {
         let v = r.f()?;
-        params.set(i, v).map_err(|e| format!("serialized FMU state: {e}"))?;
+        params
+            .set(i, v)
+            .map_err(|e| format!("serialized FMU state: {e}"))?;
     }
     let mut inputs = [0.0; N_INPUTS];
     for v in &mut inputs {
         *v = r.f()?;
     }
-    let experiment = Experiment { tolerance: r.opt()?, start_time: r.f()?, stop_time: r.opt()? };
+    let experiment = Experiment {
+        tolerance: r.opt()?,
+        start_time: r.f()?,
+        stop_time: r.opt()?,
+    };
     let last_successful_time = r.f()?;
     let sim = match r.u()? {
         0 => None,
@@ -160,7 +187,9 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
             let command = r.f()?;
             let n = r.u()? as usize;
             if n == 0 || n > (body.len() / 16) {
-                return Err(format!("serialized FMU state: command history of {n} entries is impossible"));
+                return Err(format!(
+                    "serialized FMU state: command history of {n} entries is impossible"
+                ));
             }
             let mut entries = Vec::with_capacity(n);
             for _ in 0..n {
@@ -172,14 +201,44 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
                 *v = r.f()?;
             }
             let h_next = r.f()?;
-            let stats = SolverStats { steps: r.u()?, rejected: r.u()?, rhs_evaluations: r.u()?, jacobians: r.u()? };
-            let events = EventCounts { cavitation_floor: r.u()?, end_stop: r.u()?, command_saturated: r.u()? };
-            Some(SimState { time, start_time, x, pid, command, delay, inputs: sim_inputs, h_next, stats, events })
+            let stats = SolverStats {
+                steps: r.u()?,
+                rejected: r.u()?,
+                rhs_evaluations: r.u()?,
+                jacobians: r.u()?,
+            };
+            let events = EventCounts {
+                cavitation_floor: r.u()?,
+                end_stop: r.u()?,
+                command_saturated: r.u()?,
+            };
+            Some(SimState {
+                time,
+                start_time,
+                x,
+                pid,
+                command,
+                delay,
+                inputs: sim_inputs,
+                h_next,
+                stats,
+                events,
+            })
         }
         _ => return Err("serialized FMU state: bad simulator flag".into()),
     };
     if r.pos != body.len() {
-        return Err(format!("serialized FMU state has {} unexpected trailing bytes", body.len() - r.pos));
+        return Err(format!(
+            "serialized FMU state has {} unexpected trailing bytes",
+            body.len() - r.pos
+        ));
     }
-    Ok(Snapshot { phase, params, inputs, experiment, sim, last_successful_time })
+    Ok(Snapshot {
+        phase,
+        params,
+        inputs,
+        experiment,
+        sim,
+        last_successful_time,
+    })
 }

@@ -132,7 +132,13 @@ impl Rig {
         let mut p = self.params.clone();
         p.set(index, value)?;
         p.check_consistency()?;
-        *self = Rig { params: p.clone(), pid: Pid::new(&p), pto: Pto::new(&p), supply: Supply::new(&p), ..self.clone() };
+        *self = Rig {
+            params: p.clone(),
+            pid: Pid::new(&p),
+            pto: Pto::new(&p),
+            supply: Supply::new(&p),
+            ..self.clone()
+        };
         Ok(())
     }
 
@@ -169,7 +175,10 @@ impl Rig {
         let (volume_a, volume_b) = ch.volumes(y);
         let internal_leak = ch.internal_leak(p_a, p_b);
         let (external_leak_a, external_leak_b) = (ch.external_leak(p_a), ch.external_leak(p_b));
-        let (beta_a, beta_b) = (self.fluid.effective_bulk_modulus(p_a), self.fluid.effective_bulk_modulus(p_b));
+        let (beta_a, beta_b) = (
+            self.fluid.effective_bulk_modulus(p_a),
+            self.fluid.effective_bulk_modulus(p_b),
+        );
         let a_p = ch.piston_area_m2;
         let piston_force = a_p * (p_b - p_a);
         let pto_load = self.pto.load(y, v, drive.pto_force_n);
@@ -178,13 +187,17 @@ impl Rig {
 
         let mut dx = [0.0; N_STATES];
         dx[SPOOL_POSITION] = x[SPOOL_VELOCITY];
-        dx[SPOOL_VELOCITY] = self.valve.spool_acceleration(drive.command_v, x[SPOOL_POSITION], x[SPOOL_VELOCITY]);
+        dx[SPOOL_VELOCITY] =
+            self.valve
+                .spool_acceleration(drive.command_v, x[SPOOL_POSITION], x[SPOOL_VELOCITY]);
         let dpa = beta_a / volume_a * (flows.q_a() + a_p * v + internal_leak - external_leak_a);
         let dpb = beta_b / volume_b * (flows.q_b() - a_p * v - internal_leak - external_leak_b);
         dx[PRESSURE_A] = floor_rate(x[PRESSURE_A], dpa);
         dx[PRESSURE_B] = floor_rate(x[PRESSURE_B], dpb);
         dx[POSITION] = v;
-        dx[VELOCITY] = (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop) / self.rod.mass_kg;
+        dx[VELOCITY] =
+            (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop)
+                / self.rod.mass_kg;
         let dps = self.supply.pressure_rate(p_s, flows.q_pa + flows.q_pb);
         dx[SUPPLY_PRESSURE] = match self.supply.model {
             SupplyModel::Ideal => 0.0,

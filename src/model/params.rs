@@ -42,9 +42,21 @@ include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
     UnknownParameter(String),
-    NotFinite { name: &'static str, value: f64 },
-    OutOfRange { name: &'static str, value: f64, min: f64, max: f64, unit: &'static str },
-    NotInteger { name: &'static str, value: f64 },
+    NotFinite {
+        name: &'static str,
+        value: f64,
+    },
+    OutOfRange {
+        name: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
+    NotInteger {
+        name: &'static str,
+        value: f64,
+    },
     Inconsistent(String),
 }
 
@@ -96,7 +108,10 @@ pub struct Parameters {
 impl Default for Parameters {
     fn default() -> Self {
         let mut values = [0.0; N_PARAMS];
-        for v in VARIABLES.iter().filter(|v| v.causality == Causality::Parameter) {
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
             values[v.index] = v.start;
         }
         Parameters { values }
@@ -170,10 +185,16 @@ impl Parameters {
 /// Range and type check of one value for one variable.
 pub fn check_value(v: &'static Variable, value: f64) -> Result<(), ModelError> {
     if !value.is_finite() {
-        return Err(ModelError::NotFinite { name: v.name, value });
+        return Err(ModelError::NotFinite {
+            name: v.name,
+            value,
+        });
     }
     if v.kind == VarKind::Integer && value.fract() != 0.0 {
-        return Err(ModelError::NotInteger { name: v.name, value });
+        return Err(ModelError::NotInteger {
+            name: v.name,
+            value,
+        });
     }
     if value < v.min || value > v.max {
         return Err(ModelError::OutOfRange {

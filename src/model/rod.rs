@@ -31,7 +31,10 @@ pub struct Pto {
 
 impl Pto {
     pub fn new(p: &Parameters) -> Self {
-        Pto { damping: p.get(param::PTO_DAMPING), stiffness: p.get(param::PTO_STIFFNESS) }
+        Pto {
+            damping: p.get(param::PTO_DAMPING),
+            stiffness: p.get(param::PTO_STIFFNESS),
+        }
     }
 
     /// F_L, positive opposing positive motion.

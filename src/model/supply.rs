@@ -30,7 +30,11 @@ pub struct Supply {
 impl Supply {
     pub fn new(p: &Parameters) -> Self {
         Supply {
-            model: if p.get(param::SUPPLY_MODEL) == 1.0 { SupplyModel::Pump } else { SupplyModel::Ideal },
+            model: if p.get(param::SUPPLY_MODEL) == 1.0 {
+                SupplyModel::Pump
+            } else {
+                SupplyModel::Ideal
+            },
             pressure_pa: p.get(param::SUPPLY_PRESSURE),
             tank_pressure_pa: p.get(param::SUPPLY_TANK_PRESSURE),
             pump_flow_m3s: p.get(param::SUPPLY_PUMP_FLOW),
@@ -42,7 +46,9 @@ impl Supply {
 
     pub fn relief_flow(&self, p_s: f64) -> f64 {
         let d = p_s - self.pressure_pa;
-        self.relief_conductance * 0.5 * (d + (d * d + RELIEF_SMOOTHING_PA * RELIEF_SMOOTHING_PA).sqrt())
+        self.relief_conductance
+            * 0.5
+            * (d + (d * d + RELIEF_SMOOTHING_PA * RELIEF_SMOOTHING_PA).sqrt())
     }
 
     /// dp_S/dt for the valve's draw `q_valve = Q_PA + Q_PB` (0 for the ideal supply).

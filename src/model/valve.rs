@@ -105,6 +105,8 @@ impl CommandDelay {
         if entries.is_empty() {
             return None;
         }
-        Some(CommandDelay { changes: entries.into() })
+        Some(CommandDelay {
+            changes: entries.into(),
+        })
     }
 }

@@ -59,7 +59,10 @@ pub fn jonswap_components(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> 
             }
         })
         .collect();
-    let m0: f64 = comps.iter().map(|c| 0.5 * c.amplitude_m * c.amplitude_m).sum();
+    let m0: f64 = comps
+        .iter()
+        .map(|c| 0.5 * c.amplitude_m * c.amplitude_m)
+        .sum();
     if m0 > 0.0 {
         let k = (hs * hs / 16.0 / m0).sqrt();
         for c in &mut comps {
@@ -74,9 +77,21 @@ pub fn jonswap_components(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> 
 pub enum Reference {
     /// The input `position_reference`.
     External,
-    Step { initial_m: f64, size_m: f64, time_s: f64 },
-    Regular { amplitude_m: f64, omega_rad_s: f64, ramp_s: f64 },
-    Irregular { components: Vec<Component>, scale: f64, ramp_s: f64 },
+    Step {
+        initial_m: f64,
+        size_m: f64,
+        time_s: f64,
+    },
+    Regular {
+        amplitude_m: f64,
+        omega_rad_s: f64,
+        ramp_s: f64,
+    },
+    Irregular {
+        components: Vec<Component>,
+        scale: f64,
+        ramp_s: f64,
+    },
 }
 
 /// Cosine ramp g(t) and its derivative.
@@ -128,7 +143,10 @@ impl Reference {
         components.iter().fold((0.0, 0.0), |(e, de), c| {
             let w = 2.0 * PI * c.frequency_hz;
             let a = w * t_full + c.phase_rad;
-            (e + c.amplitude_m * a.cos(), de - c.amplitude_m * w * a.sin())
+            (
+                e + c.amplitude_m * a.cos(),
+                de - c.amplitude_m * w * a.sin(),
+            )
         })
     }
 
@@ -136,15 +154,35 @@ impl Reference {
     pub fn value_and_rate(&self, t: f64) -> Option<(f64, f64)> {
         match self {
             Reference::External => None,
-            Reference::Step { initial_m, size_m, time_s } => {
-                Some((if t >= *time_s { initial_m + size_m } else { *initial_m }, 0.0))
-            }
-            Reference::Regular { amplitude_m, omega_rad_s, ramp_s } => {
+            Reference::Step {
+                initial_m,
+                size_m,
+                time_s,
+            } => Some((
+                if t >= *time_s {
+                    initial_m + size_m
+                } else {
+                    *initial_m
+                },
+                0.0,
+            )),
+            Reference::Regular {
+                amplitude_m,
+                omega_rad_s,
+                ramp_s,
+            } => {
                 let (g, dg) = ramp(t, *ramp_s);
                 let (s, c) = (omega_rad_s * t).sin_cos();
-                Some((g * amplitude_m * s, dg * amplitude_m * s + g * amplitude_m * omega_rad_s * c))
+                Some((
+                    g * amplitude_m * s,
+                    dg * amplitude_m * s + g * amplitude_m * omega_rad_s * c,
+                ))
             }
-            Reference::Irregular { components, scale, ramp_s } => {
+            Reference::Irregular {
+                components,
+                scale,
+                ramp_s,
+            } => {
                 let (g, dg) = ramp(t, *ramp_s);
                 let sq = scale.sqrt();
                 let (e, de) = Self::elevation(components, t * sq);

@@ -13,7 +13,13 @@ pub trait OdeSystem<const N: usize> {
     fn rhs(&self, x: &[f64; N], dx: &mut [f64; N]);
 
     /// df/dx. The default is a forward difference; systems override it with the analytic one.
-    fn jacobian(&self, x: &[f64; N], f0: &[f64; N], scale: &[f64; N], jac: &mut SMatrix<f64, N, N>) {
+    fn jacobian(
+        &self,
+        x: &[f64; N],
+        f0: &[f64; N],
+        scale: &[f64; N],
+        jac: &mut SMatrix<f64, N, N>,
+    ) {
         let mut xp = *x;
         let mut fp = [0.0; N];
         for j in 0..N {

@@ -66,7 +66,7 @@ pub struct Rosenbrock23<const N: usize> {
     pub max_steps: u64,
 }
 
-const D: f64 = 0.292_893_218_813_452_45; // 1 / (2 + sqrt 2)
+const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
 impl<const N: usize> Rosenbrock23<N>
@@ -94,7 +94,10 @@ where
         let mut h_try = h.max(1e-12).min(t1 - t0);
         while t < t1 {
             if st.steps + st.rejected >= self.max_steps {
-                return Err(SolverError::TooManySteps { t, steps: self.max_steps });
+                return Err(SolverError::TooManySteps {
+                    t,
+                    steps: self.max_steps,
+                });
             }
             let remaining = t1 - t;
             let last = h_try >= remaining * 0.999_999;
@@ -147,7 +150,11 @@ where
             if !err.is_finite() || x_new.iter().chain(f2.iter()).any(|v| !v.is_finite()) {
                 err = f64::INFINITY;
             }
-            let factor = if err == 0.0 { 5.0 } else { (0.8 * err.powf(-1.0 / 3.0)).clamp(0.1, 5.0) };
+            let factor = if err == 0.0 {
+                5.0
+            } else {
+                (0.8 * err.powf(-1.0 / 3.0)).clamp(0.1, 5.0)
+            };
             if err <= 1.0 {
                 st.steps += 1;
                 t = if last { t1 } else { t + hs };
@@ -159,7 +166,11 @@ where
                 }
                 need_jacobian = true;
                 // A step shortened to land on t1 says little about the next one.
-                h_try = if last { h_try.max(hs * factor) } else { hs * factor };
+                h_try = if last {
+                    h_try.max(hs * factor)
+                } else {
+                    hs * factor
+                };
             } else {
                 st.rejected += 1;
                 h_try = hs * factor.min(0.5);
@@ -177,11 +188,6 @@ where
     }
 
     fn atol_scale(&self) -> [f64; N] {
-        let mut s = [0.0; N];
-        for i in 0..N {
-            s[i] = self.atol[i] / self.rtol.max(1e-300);
-        }
-        s
+        self.atol.map(|a| a / self.rtol.max(1e-300))
     }
 }
-

@@ -22,19 +22,36 @@ pub struct Reference {
 impl Reference {
     pub fn load(name: &str) -> Reference {
         let dir = reference_dir();
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap()).unwrap();
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap(),
+        )
+        .unwrap();
         let mut params = Parameters::default();
         for (k, v) in json["parameters"].as_object().unwrap() {
             params.set_by_name(k, v.as_f64().unwrap()).unwrap();
         }
         let mut rdr = csv::Reader::from_path(dir.join(format!("{name}.csv"))).unwrap();
-        let columns: Vec<String> = rdr.headers().unwrap().iter().map(|s| s.to_string()).collect();
+        let columns: Vec<String> = rdr
+            .headers()
+            .unwrap()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let rows = rdr
             .records()
-            .map(|r| r.unwrap().iter().map(|s| s.parse::<f64>().unwrap()).collect())
+            .map(|r| {
+                r.unwrap()
+                    .iter()
+                    .map(|s| s.parse::<f64>().unwrap())
+                    .collect()
+            })
             .collect();
-        Reference { params, stop_time: json["stop_time"].as_f64().unwrap(), columns, rows }
+        Reference {
+            params,
+            stop_time: json["stop_time"].as_f64().unwrap(),
+            columns,
+            rows,
+        }
     }
 
     pub fn col(&self, name: &str) -> Option<usize> {
@@ -66,7 +83,10 @@ pub fn run_native(r: &Reference, tolerance: f64) -> Vec<[f64; N_OUTPUTS]> {
 /// Largest |native - reference| of each output column the reference has.
 pub fn worst_deviation(r: &Reference, out: &[[f64; N_OUTPUTS]]) -> HashMap<String, (f64, f64)> {
     let mut worst = HashMap::new();
-    for v in hydrowave::model::params::VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
+    for v in hydrowave::model::params::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
         if let Some(c) = r.col(v.name) {
             let mut w = (0.0_f64, 0.0);
             for (row, o) in r.rows.iter().zip(out) {
