@@ -1,12 +1,14 @@
 //! Cylinder chambers (model.md section 4, paper eq. 13-27): volumes, leakage, pressure build-up
 //! with the entrained-air bulk modulus, and the vapour floor.
 //!
-//!     V_A = V_0 + A_p (L/2 - y),   V_B = V_0 + A_p (L/2 + y)
-//!     Q_i = G_i (p_B - p_A),  Q_eA = G_e p_A,  Q_eB = G_e p_B
-//!     dp_A/dt = beta_e(p_A) / V_A (Q_A + A_p v + Q_i - Q_eA)
-//!     dp_B/dt = beta_e(p_B) / V_B (Q_B - A_p v - Q_i - Q_eB)
-//!     beta_e(p) = beta (1 + eps theta) / (1 + eps theta beta / (kappa p_abs)),
-//!     theta = (p_atm / p_abs)^(1 / kappa)
+//! ```text
+//! V_A = V_0 + A_p (L/2 - y),   V_B = V_0 + A_p (L/2 + y)
+//! Q_i = G_i (p_B - p_A),  Q_eA = G_e p_A,  Q_eB = G_e p_B
+//! dp_A/dt = beta_e(p_A) / V_A (Q_A + A_p v + Q_i - Q_eA)
+//! dp_B/dt = beta_e(p_B) / V_B (Q_B - A_p v - Q_i - Q_eB)
+//! beta_e(p) = beta (1 + eps theta) / (1 + eps theta beta / (kappa p_abs)),
+//! theta = (p_atm / p_abs)^(1 / kappa)
+//! ```
 
 use super::params::{param, Parameters};
 

@@ -2,11 +2,13 @@
 //! velocity feed-forward, command clamp and conditional integration (anti-windup), zero-order
 //! hold on the samples t_k = k Ts.
 //!
-//!     e_k  = r_k - y(t_k)
-//!     D_k  = (T_f D_k-1 + k_d (e_k - e_k-1)) / (T_f + Ts)
-//!     u*_k = k_p e_k + I_k + D_k + k_ff rdot_k
-//!     u_k  = clamp(u*_k)
-//!     I_k+1 = I_k + k_i Ts e_k   only if |u*_k| <= command_limit
+//! ```text
+//! e_k  = r_k - y(t_k)
+//! D_k  = (T_f D_k-1 + k_d (e_k - e_k-1)) / (T_f + Ts)
+//! u*_k = k_p e_k + I_k + D_k + k_ff rdot_k
+//! u_k  = clamp(u*_k)
+//! I_k+1 = I_k + k_i Ts e_k   only if |u*_k| <= command_limit
+//! ```
 
 use super::params::{param, Parameters};
 

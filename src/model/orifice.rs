@@ -1,11 +1,13 @@
 //! Orifice areas (model.md section 2, paper eq. 9-11, Fig. 6) and regularised orifice flow
 //! (model.md section 3, paper eq. 2-8, 12).
 //!
-//!     A_g(s) = 0                                  s <= 0
-//!            = w s                                0 < s <= s1
-//!            = w s + (s - s1)^2 tan(phi)          s > s1
-//!     A(s)   = A_g(s) + A_leak,   A_leak = pi d_s c_r
-//!     Q(A, dp) = C_d A sqrt(2 / rho) dp / (dp^2 + dp_tr^2)^(1/4)
+//! ```text
+//! A_g(s) = 0                                  s <= 0
+//!        = w s                                0 < s <= s1
+//!        = w s + (s - s1)^2 tan(phi)          s > s1
+//! A(s)   = A_g(s) + A_leak,   A_leak = pi d_s c_r
+//! Q(A, dp) = C_d A sqrt(2 / rho) dp / (dp^2 + dp_tr^2)^(1/4)
+//! ```
 
 use super::params::{param, Parameters};
 

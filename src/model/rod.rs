@@ -1,11 +1,13 @@
 //! Rod motion (model.md section 5, paper eq. 28): viscous and Stribeck friction, PTO damper
 //! and spring, end stops.
 //!
-//!     m dv/dt = A_p (p_B - p_A) - f_v v - F_fric(v) - F_L - F_stop(y, v)
-//!     F_L    = pto.damping v + pto.stiffness y + pto_force
-//!     F_fric = [F_C + (F_S - F_C) exp(-(v / v_S)^2)] tanh(v / v_eps)
-//!     F_stop = max(0, k (y - L/2) + c v)   for y > L/2
-//!            = min(0, k (y + L/2) + c v)   for y < -L/2
+//! ```text
+//! m dv/dt = A_p (p_B - p_A) - f_v v - F_fric(v) - F_L - F_stop(y, v)
+//! F_L    = pto.damping v + pto.stiffness y + pto_force
+//! F_fric = [F_C + (F_S - F_C) exp(-(v / v_S)^2)] tanh(v / v_eps)
+//! F_stop = max(0, k (y - L/2) + c v)   for y > L/2
+//!        = min(0, k (y + L/2) + c v)   for y < -L/2
+//! ```
 
 use super::params::{param, Parameters};
 

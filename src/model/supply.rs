@@ -1,8 +1,10 @@
 //! Supply (model.md section 6): ideal constant pressure, or a gear pump with relief valve
 //! feeding a line volume.
 //!
-//!     dp_S/dt = beta / V_line (Q_pump - Q_PA - Q_PB - Q_relief)
-//!     Q_relief = G_relief softplus(p_S - p_set),   softplus(d) = (d + sqrt(d^2 + w^2)) / 2
+//! ```text
+//! dp_S/dt = beta / V_line (Q_pump - Q_PA - Q_PB - Q_relief)
+//! Q_relief = G_relief softplus(p_S - p_set),   softplus(d) = (d + sqrt(d^2 + w^2)) / 2
+//! ```
 
 use super::params::{param, Parameters};
 

@@ -1,10 +1,12 @@
 //! Valve spool (model.md section 1, paper eq. 1): command clamp, dead time, second-order spool.
 //!
-//!     u_c = clamp(u, -command_limit, +command_limit)
-//!     u_d(t) = u_c(t - dead_time),   u_c(t < 0) = u_c(0)
-//!     dx_v/dt = w_v
-//!     dw_v/dt = omega_n^2 (k_s u_d - x_v) - 2 zeta omega_n w_v
-//!     x = clamp(x_v, -max_stroke, +max_stroke)      (opening seen by the orifices)
+//! ```text
+//! u_c = clamp(u, -command_limit, +command_limit)
+//! u_d(t) = u_c(t - dead_time),   u_c(t < 0) = u_c(0)
+//! dx_v/dt = w_v
+//! dw_v/dt = omega_n^2 (k_s u_d - x_v) - 2 zeta omega_n w_v
+//! x = clamp(x_v, -max_stroke, +max_stroke)      (opening seen by the orifices)
+//! ```
 
 use super::params::{param, Parameters};
 use std::collections::VecDeque;
