@@ -9,8 +9,24 @@ use std::ptr::{null, null_mut};
 fn instantiate() -> fmi2Component {
     let name = CString::new("t").unwrap();
     let guid = CString::new(GUID).unwrap();
-    let cb = fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() };
-    unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &cb, 0, 0) }
+    let cb = fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    };
+    unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &cb,
+            0,
+            0,
+        )
+    }
 }
 
 #[test]
@@ -32,10 +48,46 @@ fn bad_instantiation_returns_null() {
     let wrong = CString::new("{not-the-guid}").unwrap();
     let guid = CString::new(GUID).unwrap();
     unsafe {
-        assert!(fmi2Instantiate(null(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), null(), 0, 0).is_null());
-        assert!(fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr(), null(), null(), 0, 0).is_null());
-        assert!(fmi2Instantiate(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), null(), null(), 0, 0).is_null());
-        assert!(fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, null(), null(), null(), 0, 0).is_null());
+        assert!(fmi2Instantiate(
+            null(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            null(),
+            0,
+            0
+        )
+        .is_null());
+        assert!(fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            wrong.as_ptr(),
+            null(),
+            null(),
+            0,
+            0
+        )
+        .is_null());
+        assert!(fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_MODEL_EXCHANGE,
+            guid.as_ptr(),
+            null(),
+            null(),
+            0,
+            0
+        )
+        .is_null());
+        assert!(fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            null(),
+            null(),
+            null(),
+            0,
+            0
+        )
+        .is_null());
     }
 }
 
@@ -51,7 +103,10 @@ fn null_arrays_and_huge_counts_are_refused_and_the_instance_goes_on() {
         let mut y = [0.0f64];
         assert_eq!(fmi2GetReal(c, null(), 1, y.as_mut_ptr()), FMI2_ERROR);
         assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, null_mut()), FMI2_ERROR);
-        assert_eq!(fmi2GetReal(c, vr.as_ptr(), usize::MAX, y.as_mut_ptr()), FMI2_ERROR);
+        assert_eq!(
+            fmi2GetReal(c, vr.as_ptr(), usize::MAX, y.as_mut_ptr()),
+            FMI2_ERROR
+        );
         assert_eq!(fmi2GetReal(c, null(), 0, null_mut()), FMI2_OK);
         assert_eq!(fmi2SetReal(c, vr.as_ptr(), 1, [1.0].as_ptr()), FMI2_ERROR); // an output
         let mut state: fmi2FMUstate = null_mut();
@@ -61,13 +116,25 @@ fn null_arrays_and_huge_counts_are_refused_and_the_instance_goes_on() {
         let mut size = 0usize;
         assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), FMI2_OK);
         let mut small = vec![0 as fmi2Byte; size - 1];
-        assert_eq!(fmi2SerializeFMUstate(c, state, small.as_mut_ptr(), small.len()), FMI2_ERROR);
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, small.as_mut_ptr(), small.len()),
+            FMI2_ERROR
+        );
         let mut bytes = vec![0 as fmi2Byte; size];
-        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), FMI2_OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
+            FMI2_OK
+        );
         let mut back: fmi2FMUstate = null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size - 8, &mut back), FMI2_ERROR);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size - 8, &mut back),
+            FMI2_ERROR
+        );
         assert!(back.is_null());
-        assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut back), FMI2_OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut back),
+            FMI2_OK
+        );
         assert_eq!(fmi2SetFMUstate(c, back), FMI2_OK);
         assert_eq!(fmi2FreeFMUstate(c, &mut state), FMI2_OK);
         assert!(state.is_null());
@@ -81,7 +148,10 @@ fn null_arrays_and_huge_counts_are_refused_and_the_instance_goes_on() {
         assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, y.as_mut_ptr()), FMI2_OK);
         assert!(y[0].is_finite());
         let mut last = 0.0;
-        assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut last), FMI2_OK);
+        assert_eq!(
+            fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut last),
+            FMI2_OK
+        );
         assert_eq!(last, 1e-3);
         assert_eq!(fmi2Terminate(c), FMI2_OK);
         assert_eq!(fmi2Reset(c), FMI2_OK);
