@@ -121,6 +121,7 @@ fn diffsol_run(cmd: &[f64], tol: f64, method: Method) -> Vec<f64> {
     macro_rules! drive {
         ($solver:expr) => {{
             let mut s = $solver;
+            s.config_mut().maximum_number_timesteps = usize::MAX;
             pos.push(s.state().y[state::POSITION]);
             for k in 1..cmd.len() {
                 let t_stop = k as f64 * 1e-3;
@@ -162,7 +163,7 @@ fn main() {
         "{:<34} {:>8} {:>10} {:>14}",
         "solver", "rtol", "wall [s]", "max |dy| [m]"
     );
-    for tol in [1e-4, 1e-6] {
+    for tol in [1e-4, 1e-6, 1e-8] {
         let (w, p) = time(|| ours(&cmd, tol));
         println!(
             "{:<34} {:>8.0e} {:>10.3} {:>14.3e}",
