@@ -3,7 +3,7 @@
 
 use crate::model::params::{input, output, Causality, N_INPUTS, VARIABLES};
 use crate::model::{ModelError, Parameters};
-use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
+use crate::simulator::{Demand, EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -102,6 +102,11 @@ impl std::error::Error for ScenarioError {}
 pub struct Run {
     pub columns: Vec<&'static str>,
     pub rows: Vec<Vec<f64>>,
+    /// What the reference asked of the rig, and how often it asked too much.
+    pub events: EventCounts,
+    pub demand: Demand,
+    pub velocity_capacity_m_s: f64,
+    pub half_stroke_m: f64,
 }
 
 impl Run {
@@ -259,6 +264,32 @@ impl Scenario {
         Ok(u)
     }
 
+    /// What a generated reference will ask of the rig over the run, before running it:
+    /// (largest excursion, largest speed, the rig's speed capacity, half stroke).
+    pub fn demand(&self) -> Result<Option<(Demand, f64, f64)>, ScenarioError> {
+        let rig = crate::model::Rig::new(self.parameters()?).map_err(ScenarioError::Model)?;
+        if rig.mode != crate::model::ControllerMode::ClosedLoop {
+            return Ok(None);
+        }
+        let ts = rig.pid.sample_time_s;
+        let n = (self.stop_time / ts).floor() as usize;
+        let mut d = Demand::default();
+        for k in 0..=n {
+            match rig.reference.value_and_rate(k as f64 * ts) {
+                Some((r, rdot)) => {
+                    d.max_excursion_m = d.max_excursion_m.max(r.abs());
+                    d.max_speed_m_s = d.max_speed_m_s.max(rdot.abs());
+                }
+                None => return Ok(None),
+            }
+        }
+        Ok(Some((
+            d,
+            rig.velocity_capacity_m_s(),
+            rig.chambers.half_stroke_m,
+        )))
+    }
+
     /// Runs the scenario; `progress` is told the simulated time now and then.
     pub fn run(&self, mut progress: impl FnMut(f64)) -> Result<Run, ScenarioError> {
         if !(self.stop_time > 0.0 && self.stop_time.is_finite()) {
@@ -319,7 +350,14 @@ impl Scenario {
             }
         }
         let _ = (input::VALVE_COMMAND, output::POSITION);
-        Ok(Run { columns, rows })
+        Ok(Run {
+            columns,
+            rows,
+            events: sim.s.events,
+            demand: sim.s.demand,
+            velocity_capacity_m_s: sim.rig.velocity_capacity_m_s(),
+            half_stroke_m: sim.rig.chambers.half_stroke_m,
+        })
     }
 }
 
@@ -336,6 +374,8 @@ pub struct Summary {
     pub peak_command_v: f64,
     pub min_pressure_pa: f64,
     pub max_pressure_pa: f64,
+    /// Controller samples at which the reference was beyond the stroke or too fast.
+    pub unfollowable_samples: u64,
 }
 
 /// Summarises `run` from time `t_from` on (e.g. after the wave ramp).
@@ -372,5 +412,6 @@ pub fn summarize(run: &Run, t_from: f64) -> Summary {
             .chain(pb.iter())
             .copied()
             .fold(f64::NEG_INFINITY, f64::max),
+        unfollowable_samples: run.events.unfollowable(),
     }
 }

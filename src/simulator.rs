@@ -59,6 +59,33 @@ pub struct EventCounts {
     pub cavitation_floor: u64,
     pub end_stop: u64,
     pub command_saturated: u64,
+    /// Controller samples whose reference lies beyond the stroke.
+    pub beyond_stroke: u64,
+    /// Controller samples whose reference moves faster than valve and pump can follow.
+    pub too_fast: u64,
+}
+
+impl EventCounts {
+    /// Samples at which the rig could not follow its reference.
+    pub fn unfollowable(&self) -> u64 {
+        self.beyond_stroke + self.too_fast
+    }
+}
+
+/// The largest demands the reference made, for the warnings.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Demand {
+    pub max_excursion_m: f64,
+    pub max_speed_m_s: f64,
+}
+
+/// One controller sample: the command it applies, the controller state after it, and the
+/// reference (r, dr/dt) it followed (closed loop).
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    command: f64,
+    pid: PidState,
+    reference: Option<(f64, f64)>,
 }
 
 /// Everything that evolves in time; copying it is a complete FMU state.
@@ -76,6 +103,7 @@ pub struct SimState {
     pub h_next: f64,
     pub stats: SolverStats,
     pub events: EventCounts,
+    pub demand: Demand,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -123,13 +151,13 @@ impl Simulator {
                 h_next: 1e-5,
                 stats: SolverStats::default(),
                 events: EventCounts::default(),
+                demand: Demand::default(),
             },
             rig,
         };
-        let (u, pid) = sim.command_at_sample();
-        sim.s.command = u;
-        sim.s.pid = pid;
-        sim.s.delay = CommandDelay::start(u);
+        let sample = sim.command_at_sample();
+        sim.apply_command(sample);
+        sim.s.delay = CommandDelay::start(sample.command);
         Ok(sim)
     }
 
@@ -187,36 +215,53 @@ impl Simulator {
     }
 
     /// The command the sample due now would apply, and the controller state after it.
-    fn command_at_sample(&self) -> (f64, PidState) {
+    fn command_at_sample(&self) -> Sample {
         match self.rig.mode {
-            ControllerMode::OpenLoop => {
-                let u = self
+            ControllerMode::OpenLoop => Sample {
+                command: self
                     .rig
                     .valve
-                    .clamp_command(self.s.inputs[input::VALVE_COMMAND]);
-                let pid = PidState {
+                    .clamp_command(self.s.inputs[input::VALVE_COMMAND]),
+                pid: PidState {
                     samples: self.s.pid.samples + 1,
                     ..self.s.pid
-                };
-                (u, pid)
-            }
+                },
+                reference: None,
+            },
             ControllerMode::ClosedLoop => {
                 let (r, rdot) = self.reference_now();
-                self.rig
-                    .pid
-                    .sample(&self.s.pid, r, rdot, self.s.x[state::POSITION])
+                let (command, pid) =
+                    self.rig
+                        .pid
+                        .sample(&self.s.pid, r, rdot, self.s.x[state::POSITION]);
+                Sample {
+                    command,
+                    pid,
+                    reference: Some((r, rdot)),
+                }
             }
         }
     }
 
-    fn apply_command(&mut self, u: f64, pid: PidState) {
-        if u.abs() >= self.rig.valve.command_limit_v && self.rig.mode == ControllerMode::ClosedLoop
-        {
-            self.s.events.command_saturated += 1;
+    fn apply_command(&mut self, sample: Sample) {
+        let ev = &mut self.s.events;
+        if let Some((r, rdot)) = sample.reference {
+            if sample.command.abs() >= self.rig.valve.command_limit_v {
+                ev.command_saturated += 1;
+            }
+            if r.abs() > self.rig.chambers.half_stroke_m {
+                ev.beyond_stroke += 1;
+            }
+            if rdot.abs() > self.rig.velocity_capacity_m_s() {
+                ev.too_fast += 1;
+            }
+            let d = &mut self.s.demand;
+            d.max_excursion_m = d.max_excursion_m.max(r.abs());
+            d.max_speed_m_s = d.max_speed_m_s.max(rdot.abs());
         }
-        self.s.command = u;
-        self.s.pid = pid;
-        self.s.delay.push(self.s.time, u);
+        self.s.command = sample.command;
+        self.s.pid = sample.pid;
+        self.s.delay.push(self.s.time, sample.command);
     }
 
     /// Advances to `t_end`, taking every controller sample on the way. On error the simulator
@@ -239,8 +284,8 @@ impl Simulator {
         }
         while self.s.time < t_end - SAMPLE_SNAP_S {
             if self.sample_due() {
-                let (u, pid) = self.command_at_sample();
-                self.apply_command(u, pid);
+                let sample = self.command_at_sample();
+                self.apply_command(sample);
             }
             let next_sample = self.sample_instant(self.s.pid.samples);
             let dead_time = self.rig.valve.dead_time_s;
@@ -292,7 +337,7 @@ impl Simulator {
     /// `command` shows what it will apply with the inputs as they are set.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
         let command = if self.sample_due() {
-            self.command_at_sample().0
+            self.command_at_sample().command
         } else if self.rig.mode == ControllerMode::OpenLoop {
             self.rig
                 .valve

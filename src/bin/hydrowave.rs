@@ -39,6 +39,30 @@ enum Command {
     },
     /// Run the checks of the paper's figures and print a table.
     Check,
+    /// Write a synthesised irregular sea (full-scale elevation) as CSV: time, elevation.
+    Sea {
+        /// Significant height Hs, m (full scale).
+        #[arg(long, default_value_t = 1.5)]
+        hs: f64,
+        /// Peak period Tp, s (full scale).
+        #[arg(long, default_value_t = 8.0)]
+        tp: f64,
+        /// JONSWAP peak enhancement (1 = Pierson-Moskowitz).
+        #[arg(long, default_value_t = 3.3)]
+        gamma: f64,
+        #[arg(long, default_value_t = 200)]
+        components: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Record length, s (full scale).
+        #[arg(long, default_value_t = 3600.0)]
+        duration: f64,
+        /// Sample interval, s (full scale).
+        #[arg(long, default_value_t = 0.25)]
+        dt: f64,
+        #[arg(long, default_value = "out/sea.csv")]
+        out: PathBuf,
+    },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
         #[arg(long, default_value = "target/include/HydroWave_fmi2.h")]
@@ -72,46 +96,41 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Simulate {
             scenario: path,
             out,
+        } => simulate(&path, &out)?,
+        Command::Sea {
+            hs,
+            tp,
+            gamma,
+            components,
+            seed,
+            duration,
+            dt,
+            out,
         } => {
-            let sc = scenario::Scenario::from_file(&path).map_err(|e| e.to_string())?;
-            let wall = std::time::Instant::now();
-            let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
-            let secs = wall.elapsed().as_secs_f64();
-            std::fs::create_dir_all(&out)
-                .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
-            let csv = out.join(format!("{stem}.csv"));
-            let png = out.join(format!("{stem}.png"));
-            run.write_csv(&csv)?;
-            plot::plot_run(&run, &png, &format!("HydroWave: {stem}"))?;
-            let params = sc.parameters().map_err(|e| e.to_string())?;
-            let ramp = params.get(hydrowave::model::param::WAVE_RAMP_TIME);
-            let s = scenario::summarize(&run, ramp);
-            println!(
-                "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",
-                s.duration_s,
-                s.duration_s / secs
-            );
-            if s.reference_amplitude_m > 0.0 {
-                println!(
-                    "tracking error after {ramp} s: RMS {:.3} mm ({:.2} % of amplitude), max {:.3} mm ({:.2} %)",
-                    s.tracking_rms_m * 1e3,
-                    100.0 * s.tracking_rms_m / s.reference_amplitude_m,
-                    s.tracking_max_m * 1e3,
-                    100.0 * s.tracking_max_m / s.reference_amplitude_m
-                );
+            if !(dt > 0.0 && duration > dt) {
+                return Err(format!(
+                    "--dt {dt} and --duration {duration} must be positive, duration > dt"
+                ));
             }
-            println!(
-                "PTO mean power {:.1} W, hydraulic power drawn {:.1} W",
-                s.pto_mean_power_w, s.hydraulic_mean_power_w
-            );
-            println!(
-                "peak command {:.2} V, chamber pressures {:.2} .. {:.2} bar",
-                s.peak_command_v,
-                s.min_pressure_pa * 1e-5,
-                s.max_pressure_pa * 1e-5
-            );
-            println!("wrote {} and {}", csv.display(), png.display());
+            let comps =
+                hydrowave::model::waves::jonswap_components(hs, tp, gamma, components, seed);
+            if let Some(d) = out.parent() {
+                std::fs::create_dir_all(d)
+                    .map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+            }
+            let mut w =
+                csv::Writer::from_path(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+            w.write_record(["time", "elevation"])
+                .map_err(|e| e.to_string())?;
+            let n = (duration / dt).round() as usize;
+            for k in 0..n {
+                let t = k as f64 * dt;
+                let e = hydrowave::model::waves::elevation(&comps, t).0;
+                w.write_record([format!("{t}"), format!("{e:.9e}")])
+                    .map_err(|e| e.to_string())?;
+            }
+            w.flush().map_err(|e| e.to_string())?;
+            println!("wrote {} ({n} samples, Hs {hs} m, Tp {tp} s, gamma {gamma}, {components} components, seed {seed})", out.display());
         }
         Command::Header { out } => {
             if let Some(d) = out.parent() {
@@ -142,6 +161,95 @@ fn run(cli: Cli) -> Result<(), String> {
             }
         }
     }
+    Ok(())
+}
+
+fn simulate(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+    use hydrowave::model::param;
+    let sc = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("run")
+        .to_string();
+    if let Some((d, v_cap, half)) = sc.demand().map_err(|e| e.to_string())? {
+        if d.max_speed_m_s > v_cap {
+            eprintln!(
+                "hydrowave: warning: the reference asks for up to {:.3} m/s; valve and pump deliver {v_cap:.3} m/s: the rig will lag where it is faster",
+                d.max_speed_m_s
+            );
+        }
+        if d.max_excursion_m > half {
+            eprintln!(
+                "hydrowave: warning: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m: the rod will sit on the end stops",
+                d.max_excursion_m
+            );
+        }
+    }
+    let bar = indicatif::ProgressBar::new((sc.stop_time * 1000.0).round() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
+    );
+    bar.set_message(stem.clone());
+    let wall = std::time::Instant::now();
+    let run = sc
+        .run(|t| bar.set_position((t * 1000.0).round() as u64))
+        .map_err(|e| e.to_string())?;
+    bar.finish();
+    let secs = wall.elapsed().as_secs_f64();
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let csv = out.join(format!("{stem}.csv"));
+    let png = out.join(format!("{stem}.png"));
+    run.write_csv(&csv)?;
+    plot::plot_run(&run, &png, &format!("HydroWave: {stem}"))?;
+    let params = sc.parameters().map_err(|e| e.to_string())?;
+    let ramp = params.get(param::WAVE_RAMP_TIME);
+    let s = scenario::summarize(&run, ramp);
+    println!(
+        "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",
+        s.duration_s,
+        s.duration_s / secs
+    );
+    if s.reference_amplitude_m > 0.0 {
+        let (label, size) = if params.get(param::REFERENCE_KIND) == 3.0 {
+            (
+                "Hs",
+                params.get(param::WAVE_HEIGHT) / params.get(param::WAVE_SCALE),
+            )
+        } else {
+            ("amplitude", s.reference_amplitude_m)
+        };
+        println!(
+            "tracking error after {ramp} s: RMS {:.3} mm ({:.2} % of {label}), max {:.3} mm ({:.2} %)",
+            s.tracking_rms_m * 1e3,
+            100.0 * s.tracking_rms_m / size,
+            s.tracking_max_m * 1e3,
+            100.0 * s.tracking_max_m / size
+        );
+    }
+    println!(
+        "PTO mean power {:.1} W, hydraulic power drawn {:.1} W",
+        s.pto_mean_power_w, s.hydraulic_mean_power_w
+    );
+    println!(
+        "peak command {:.2} V, chamber pressures {:.2} .. {:.2} bar",
+        s.peak_command_v,
+        s.min_pressure_pa * 1e-5,
+        s.max_pressure_pa * 1e-5
+    );
+    println!(
+        "samples the rig could not follow: {} ({} too fast for its {:.3} m/s, {} beyond the stroke); fastest demand {:.3} m/s",
+        s.unfollowable_samples,
+        run.events.too_fast,
+        run.velocity_capacity_m_s,
+        run.events.beyond_stroke,
+        run.demand.max_speed_m_s
+    );
+    println!("wrote {} and {}", csv.display(), png.display());
     Ok(())
 }
 

@@ -479,6 +479,27 @@ impl Instance {
                 format!("t = {t} s: the piston is on an end stop"),
             );
         }
+        let cap = self.sim.as_ref().map(|s| {
+            (
+                s.rig.velocity_capacity_m_s(),
+                s.rig.chambers.half_stroke_m,
+                s.s.demand,
+            )
+        });
+        if let Some((v_cap, half, demand)) = cap {
+            if crossed_decade(before.too_fast, after.too_fast) {
+                self.log(Category::Warning, format!(
+                    "t = {t} s: the reference asks for up to {:.3} m/s, more than the {v_cap:.3} m/s valve and pump can deliver ({} samples so far); the rig cannot follow it there",
+                    demand.max_speed_m_s, after.too_fast
+                ));
+            }
+            if crossed_decade(before.beyond_stroke, after.beyond_stroke) {
+                self.log(Category::Warning, format!(
+                    "t = {t} s: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m ({} samples so far); lower wave.height or raise wave.scale",
+                    demand.max_excursion_m, after.beyond_stroke
+                ));
+            }
+        }
         if after.command_saturated > before.command_saturated {
             self.log(
                 Category::Events,
@@ -536,4 +557,16 @@ impl Instance {
 /// Names of all variables, for messages.
 pub fn variable_count() -> usize {
     VARIABLES.len()
+}
+
+/// Warn at the 1st, 10th, 100th, ... occurrence: enough to be told, never a flood.
+fn crossed_decade(before: u64, after: u64) -> bool {
+    let mut d = 1;
+    while d <= after {
+        if before < d {
+            return true;
+        }
+        d *= 10;
+    }
+    false
 }

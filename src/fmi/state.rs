@@ -6,7 +6,7 @@ use crate::model::controller::PidState;
 use crate::model::params::{Parameters, GUID, N_INPUTS, N_PARAMS};
 use crate::model::valve::CommandDelay;
 use crate::model::N_STATES;
-use crate::simulator::{EventCounts, SimState};
+use crate::simulator::{Demand, EventCounts, SimState};
 use crate::solver::SolverStats;
 
 const MAGIC: &[u8; 8] = b"HYDROWV1";
@@ -119,9 +119,17 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
                 w.u(v);
             }
             let ev = &sim.events;
-            for v in [ev.cavitation_floor, ev.end_stop, ev.command_saturated] {
+            for v in [
+                ev.cavitation_floor,
+                ev.end_stop,
+                ev.command_saturated,
+                ev.beyond_stroke,
+                ev.too_fast,
+            ] {
                 w.u(v);
             }
+            w.f(sim.demand.max_excursion_m);
+            w.f(sim.demand.max_speed_m_s);
         }
     }
     let sum = fnv1a(&w.0);
@@ -211,6 +219,12 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
                 cavitation_floor: r.u()?,
                 end_stop: r.u()?,
                 command_saturated: r.u()?,
+                beyond_stroke: r.u()?,
+                too_fast: r.u()?,
+            };
+            let demand = Demand {
+                max_excursion_m: r.f()?,
+                max_speed_m_s: r.f()?,
             };
             Some(SimState {
                 time,
@@ -223,6 +237,7 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
                 h_next,
                 stats,
                 events,
+                demand,
             })
         }
         _ => return Err("serialized FMU state: bad simulator flag".into()),

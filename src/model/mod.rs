@@ -153,6 +153,18 @@ impl Rig {
         x
     }
 
+    /// The fastest the rod can move: the fully open valve with no load (half the supply-to-tank
+    /// pressure across each of its two metering edges), or what the pump delivers, whichever is
+    /// less. About 0.19 m/s for the default 12 L/min spool at 100 bar; 0.32 m/s for the pump.
+    pub fn velocity_capacity_m_s(&self) -> f64 {
+        let o = &self.orifices;
+        let a = o.area(self.valve.max_stroke_m - o.overlap_m);
+        let dp = 0.5 * (self.supply.pressure_pa - self.supply.tank_pressure_pa);
+        let valve = o.flow(a, dp) / self.chambers.piston_area_m2;
+        let pump = self.supply.pump_flow_m3s / self.chambers.piston_area_m2;
+        valve.min(pump)
+    }
+
     /// Supply pressure as the equations see it.
     pub fn supply_pressure(&self, x: &State) -> f64 {
         match self.supply.model {

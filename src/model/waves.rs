@@ -72,6 +72,15 @@ pub fn jonswap_components(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> 
     comps
 }
 
+/// Full-scale elevation and its time derivative at full-scale time `t_full`.
+pub fn elevation(components: &[Component], t_full: f64) -> (f64, f64) {
+    components.iter().fold((0.0, 0.0), |(e, de), c| {
+        let w = 2.0 * PI * c.frequency_hz;
+        let (s, co) = (w * t_full + c.phase_rad).sin_cos();
+        (e + c.amplitude_m * co, de - c.amplitude_m * w * s)
+    })
+}
+
 /// The reference the controller follows.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reference {
@@ -138,18 +147,6 @@ impl Reference {
         }
     }
 
-    /// Full-scale elevation and its time derivative at full-scale time `t_full`.
-    fn elevation(components: &[Component], t_full: f64) -> (f64, f64) {
-        components.iter().fold((0.0, 0.0), |(e, de), c| {
-            let w = 2.0 * PI * c.frequency_hz;
-            let a = w * t_full + c.phase_rad;
-            (
-                e + c.amplitude_m * a.cos(),
-                de - c.amplitude_m * w * a.sin(),
-            )
-        })
-    }
-
     /// (r, dr/dt) at model time `t`; `None` for the external reference.
     pub fn value_and_rate(&self, t: f64) -> Option<(f64, f64)> {
         match self {
@@ -185,7 +182,7 @@ impl Reference {
             } => {
                 let (g, dg) = ramp(t, *ramp_s);
                 let sq = scale.sqrt();
-                let (e, de) = Self::elevation(components, t * sq);
+                let (e, de) = elevation(components, t * sq);
                 Some((g * e / scale, dg * e / scale + g * de * sq / scale))
             }
         }
