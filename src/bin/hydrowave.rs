@@ -62,6 +62,9 @@ enum Command {
         dt: f64,
         #[arg(long, default_value = "out/sea.csv")]
         out: PathBuf,
+        /// Also write the JONSWAP formula S(f) on the synthesised band: frequency, density.
+        #[arg(long)]
+        spectrum_out: Option<PathBuf>,
     },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
@@ -106,7 +109,22 @@ fn run(cli: Cli) -> Result<(), String> {
             duration,
             dt,
             out,
+            spectrum_out,
         } => {
+            if let Some(p) = spectrum_out {
+                let mut w =
+                    csv::Writer::from_path(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                w.write_record(["frequency", "density"])
+                    .map_err(|e| e.to_string())?;
+                let (lo, hi) = (0.2 / tp, 5.0 / tp);
+                for k in 0..=2000 {
+                    let f = lo + (hi - lo) * k as f64 / 2000.0;
+                    let s = hydrowave::model::waves::jonswap_density(f, hs, tp, gamma);
+                    w.write_record([format!("{f:.17e}"), format!("{s:.17e}")])
+                        .map_err(|e| e.to_string())?;
+                }
+                w.flush().map_err(|e| e.to_string())?;
+            }
             if !(dt > 0.0 && duration > dt) {
                 return Err(format!(
                     "--dt {dt} and --duration {duration} must be positive, duration > dt"

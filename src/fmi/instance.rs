@@ -470,13 +470,15 @@ impl Instance {
         if after.cavitation_floor > before.cavitation_floor {
             self.log(
                 Category::Events,
-                format!("t = {t} s: a chamber pressure reached the vapour floor (-0.99 bar gauge)"),
+                format!(
+                    "t = {t:.3} s: a chamber pressure reached the vapour floor (-0.99 bar gauge)"
+                ),
             );
         }
         if after.end_stop > before.end_stop {
             self.log(
                 Category::Events,
-                format!("t = {t} s: the piston is on an end stop"),
+                format!("t = {t:.3} s: the piston is on an end stop"),
             );
         }
         let cap = self.sim.as_ref().map(|s| {
@@ -503,7 +505,7 @@ impl Instance {
         if after.command_saturated > before.command_saturated {
             self.log(
                 Category::Events,
-                format!("t = {t} s: the controller command is saturated at the valve's limit"),
+                format!("t = {t:.3} s: the controller command is saturated at the valve's limit"),
             );
         }
     }
