@@ -9,6 +9,7 @@ use crate::model::{
     State, N_STATES,
 };
 use crate::solver::{Rosenbrock23, SolverError, SolverStats};
+use std::cell::RefCell;
 use std::fmt;
 
 /// Default relative tolerance of the integrator when the importer gives none.
@@ -111,7 +112,13 @@ pub struct Simulator {
     pub rig: Rig,
     pub solver: Rosenbrock23<N_STATES>,
     pub s: SimState,
+    /// Reference values of one chunk of controller samples; derived data, a pure function of the
+    /// sample index, so it never needs saving with the state.
+    reference_cache: RefCell<Option<(u64, Vec<(f64, f64)>)>>,
 }
+
+/// Controller samples per chunk of the reference cache.
+const REFERENCE_CHUNK: u64 = 1024;
 
 impl Simulator {
     /// Builds the rig, sets the initial state and takes controller sample 0 with `inputs`.
@@ -154,6 +161,7 @@ impl Simulator {
                 demand: Demand::default(),
             },
             rig,
+            reference_cache: RefCell::new(None),
         };
         let sample = sim.command_at_sample();
         sim.apply_command(sample);
@@ -198,9 +206,32 @@ impl Simulator {
         Ok(())
     }
 
-    /// (r, rdot) at the current time, for sample k = pid.samples.
+    /// (r, rdot) of a generated reference at controller sample `k`, through the chunk cache.
+    fn reference_at_sample(&self, k: u64) -> Option<(f64, f64)> {
+        let chunk = k / REFERENCE_CHUNK;
+        let mut cache = self.reference_cache.borrow_mut();
+        if cache.as_ref().map(|c| c.0) != Some(chunk) {
+            let first = chunk * REFERENCE_CHUNK;
+            let values = self.rig.reference.samples(
+                self.sample_instant(first),
+                self.sample_time(),
+                REFERENCE_CHUNK as usize,
+            )?;
+            *cache = Some((chunk, values));
+        }
+        cache
+            .as_ref()
+            .map(|c| c.1[(k - chunk * REFERENCE_CHUNK) as usize])
+    }
+
+    /// (r, rdot) at the current time; at a due sample k = pid.samples, the sample's values.
     fn reference_now(&self) -> (f64, f64) {
-        match self.rig.reference.value_and_rate(self.s.time) {
+        let generated = if self.sample_due() {
+            self.reference_at_sample(self.s.pid.samples)
+        } else {
+            self.rig.reference.value_and_rate(self.s.time)
+        };
+        match generated {
             Some(rr) => rr,
             None => {
                 let r = self.s.inputs[input::POSITION_REFERENCE];

@@ -85,3 +85,19 @@ fn jonswap_density_integrates_to_hs_squared_over_16() {
         assert!(rel.abs() < 0.05);
     }
 }
+
+#[test]
+fn rotated_samples_agree_with_direct_evaluation() {
+    let mut p = Parameters::default();
+    p.set(param::REFERENCE_KIND, 3.0).unwrap();
+    let r = Reference::new(&p);
+    let (t0, ts) = (123.456, 1e-3);
+    let fast = r.samples(t0, ts, 1024).unwrap();
+    for (j, &(v, dv)) in fast.iter().enumerate() {
+        let (e, de) = r.value_and_rate(t0 + j as f64 * ts).unwrap();
+        assert!(
+            (v - e).abs() < 1e-12 && (dv - de).abs() < 1e-11,
+            "sample {j}: {v} vs {e}, {dv} vs {de}"
+        );
+    }
+}

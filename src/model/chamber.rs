@@ -60,6 +60,24 @@ impl Fluid {
     }
 }
 
+impl Fluid {
+    /// d beta_e / dp at gauge pressure `p` (already floored), for the Jacobian.
+    pub fn effective_bulk_modulus_slope(&self, p: f64) -> f64 {
+        let (beta, eps) = (self.bulk_modulus_pa, self.air_fraction);
+        if eps == 0.0 {
+            return 0.0;
+        }
+        let p_abs = p + P_ATM_PA;
+        let theta = (P_ATM_PA / p_abs).powf(1.0 / KAPPA_AIR);
+        let d_theta = -theta / (KAPPA_AIR * p_abs);
+        let num = 1.0 + eps * theta;
+        let den = 1.0 + eps * theta * beta / (KAPPA_AIR * p_abs);
+        let d_num = eps * d_theta;
+        let d_den = eps * beta / KAPPA_AIR * (d_theta / p_abs - theta / (p_abs * p_abs));
+        beta * (d_num * den - num * d_den) / (den * den)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chambers {
     /// Annulus area A_p = pi/4 (bore^2 - rod^2).

@@ -3,6 +3,7 @@
 
 pub mod chamber;
 pub mod controller;
+pub mod jacobian;
 pub mod orifice;
 pub mod params;
 pub mod rod;
@@ -259,6 +260,16 @@ pub struct DrivenRig<'a> {
 impl crate::solver::OdeSystem<N_STATES> for DrivenRig<'_> {
     fn rhs(&self, x: &State, dx: &mut State) {
         *dx = self.rig.evaluate(x, &self.drive).derivative;
+    }
+
+    fn jacobian(
+        &self,
+        x: &State,
+        f0: &State,
+        _scale: &State,
+        jac: &mut nalgebra::SMatrix<f64, N_STATES, N_STATES>,
+    ) {
+        self.rig.jacobian(x, &self.drive, f0, jac);
     }
 
     fn project(&self, x: &mut State) -> bool {

@@ -73,6 +73,17 @@ impl Orifices {
         }
     }
 
+    /// dA/ds of an edge, for the Jacobian.
+    pub fn area_slope(&self, s: f64) -> f64 {
+        if s <= 0.0 {
+            0.0
+        } else if s <= self.notch_length_m {
+            self.notch_width_m
+        } else {
+            self.notch_width_m + 2.0 * (s - self.notch_length_m) * self.tan_phi
+        }
+    }
+
     /// Area of an edge with opening `s`, leak included.
     pub fn area(&self, s: f64) -> f64 {
         self.geometric_area(s) + self.leak_area_m2
@@ -88,6 +99,11 @@ impl Orifices {
     /// Regularised orifice flow through area `a` under pressure drop `dp`.
     pub fn flow(&self, a: f64, dp: f64) -> f64 {
         self.flow_constant * a * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
+    }
+
+    /// d Q / d A of `flow`, for the Jacobian.
+    pub fn flow_da(&self, dp: f64) -> f64 {
+        self.flow_constant * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
     }
 
     /// d Q / d dp of `flow`, for the Jacobian.

@@ -70,6 +70,36 @@ impl Rod {
             * (v / self.smoothing_velocity).tanh()
     }
 
+    /// dF_fric/dv, for the Jacobian.
+    pub fn friction_slope(&self, v: f64) -> f64 {
+        if self.coulomb_n == 0.0 && self.static_n == 0.0 {
+            return 0.0;
+        }
+        let r = v / self.stribeck_velocity;
+        let e = (-r * r).exp();
+        let g = self.coulomb_n + (self.static_n - self.coulomb_n) * e;
+        let dg = (self.static_n - self.coulomb_n) * e * (-2.0 * r / self.stribeck_velocity);
+        let th = (v / self.smoothing_velocity).tanh();
+        dg * th + g * (1.0 - th * th) / self.smoothing_velocity
+    }
+
+    /// (dF_stop/dy, dF_stop/dv), for the Jacobian.
+    pub fn end_stop_slopes(&self, y: f64, v: f64) -> (f64, f64) {
+        let l2 = self.half_stroke_m;
+        let f = if y > l2 {
+            self.stop_stiffness * (y - l2) + self.stop_damping * v
+        } else if y < -l2 {
+            -(self.stop_stiffness * (y + l2) + self.stop_damping * v)
+        } else {
+            return (0.0, 0.0);
+        };
+        if f > 0.0 {
+            (self.stop_stiffness, self.stop_damping)
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
     /// End-stop force: only pushes the piston back into the stroke.
     pub fn end_stop(&self, y: f64, v: f64) -> f64 {
         let l2 = self.half_stroke_m;

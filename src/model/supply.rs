@@ -53,6 +53,14 @@ impl Supply {
             * (d + (d * d + RELIEF_SMOOTHING_PA * RELIEF_SMOOTHING_PA).sqrt())
     }
 
+    /// dQ_relief/dp_S, for the Jacobian.
+    pub fn relief_slope(&self, p_s: f64) -> f64 {
+        let d = p_s - self.pressure_pa;
+        self.relief_conductance
+            * 0.5
+            * (1.0 + d / (d * d + RELIEF_SMOOTHING_PA * RELIEF_SMOOTHING_PA).sqrt())
+    }
+
     /// dp_S/dt for the valve's draw `q_valve = Q_PA + Q_PB` (0 for the ideal supply).
     pub fn pressure_rate(&self, p_s: f64, q_valve: f64) -> f64 {
         match self.model {

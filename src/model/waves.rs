@@ -147,6 +147,48 @@ impl Reference {
         }
     }
 
+    /// (r, dr/dt) at the `n` instants t0 + j ts, j = 0..n; `None` for the external reference.
+    ///
+    /// The irregular sea is evaluated with one exact phase per component at t0 and then rotated
+    /// sample by sample (one complex product instead of a sine and a cosine); over a chunk of
+    /// 1024 samples this agrees with `value_and_rate` to about 1e-13 relative.
+    pub fn samples(&self, t0: f64, ts: f64, n: usize) -> Option<Vec<(f64, f64)>> {
+        let Reference::Irregular {
+            components,
+            scale,
+            ramp_s,
+        } = self
+        else {
+            return (0..n)
+                .map(|j| self.value_and_rate(t0 + j as f64 * ts))
+                .collect();
+        };
+        let sq = scale.sqrt();
+        let (mut e, mut de) = (vec![0.0; n], vec![0.0; n]);
+        for c in components {
+            // Model-scale angular frequency: full-scale times are sqrt(scale) longer.
+            let w = 2.0 * PI * c.frequency_hz * sq;
+            let (mut zs, mut zc) = (w * t0 + c.phase_rad).sin_cos();
+            let (rs, rc) = (w * ts).sin_cos();
+            let (a, aw) = (c.amplitude_m / scale, c.amplitude_m / scale * w);
+            for j in 0..n {
+                e[j] += a * zc;
+                de[j] -= aw * zs;
+                let (s2, c2) = (zs * rc + zc * rs, zc * rc - zs * rs);
+                zs = s2;
+                zc = c2;
+            }
+        }
+        Some(
+            (0..n)
+                .map(|j| {
+                    let (g, dg) = ramp(t0 + j as f64 * ts, *ramp_s);
+                    (g * e[j], dg * e[j] + g * de[j])
+                })
+                .collect(),
+        )
+    }
+
     /// (r, dr/dt) at model time `t`; `None` for the external reference.
     pub fn value_and_rate(&self, t: f64) -> Option<(f64, f64)> {
         match self {

@@ -11,8 +11,11 @@ use std::fmt;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolverStats {
+    /// Accepted steps.
     pub steps: u64,
     pub rejected: u64,
+    /// Right-hand-side evaluations of the method itself (a finite-difference Jacobian's are not
+    /// counted here).
     pub rhs_evaluations: u64,
     pub jacobians: u64,
 }
@@ -105,7 +108,6 @@ where
             if need_jacobian {
                 sys.jacobian(x, &f0, &scale, &mut jac);
                 st.jacobians += 1;
-                st.rhs_evaluations += N as u64;
                 need_jacobian = false;
             }
             let lu = (SMatrix::<f64, N, N>::identity() - jac * (hs * D)).lu();

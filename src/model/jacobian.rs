@@ -1,0 +1,223 @@
+//! The analytic Jacobian df/dx of the right-hand side in `mod.rs`, term by term from the same
+//! component equations. `tests` below checks it against finite differences.
+
+use super::chamber::P_FLOOR_PA;
+use super::supply::SupplyModel;
+use super::{state::*, Drive, Rig, State, N_STATES};
+use nalgebra::SMatrix;
+
+pub type Jacobian = SMatrix<f64, N_STATES, N_STATES>;
+
+impl Rig {
+    /// Fills `jac` with df/dx at `x`; `f` is the right-hand side there (for the floor clamps).
+    pub fn jacobian(&self, x: &State, drive: &Drive, f: &State, jac: &mut Jacobian) {
+        jac.fill(0.0);
+        let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
+        let a_p = ch.piston_area_m2;
+        let pump = self.supply.model == SupplyModel::Pump;
+        // A floored pressure is constant for the equations that use it.
+        let live = |i: usize| x[i] > P_FLOOR_PA;
+        let (pa_live, pb_live) = (live(PRESSURE_A), live(PRESSURE_B));
+        let ps_live = pump && live(SUPPLY_PRESSURE);
+        let p_s = self.supply_pressure(x);
+        let p_t = self.supply.tank_pressure_pa;
+        let p_a = x[PRESSURE_A].max(P_FLOOR_PA);
+        let p_b = x[PRESSURE_B].max(P_FLOOR_PA);
+        let (y, v) = (x[POSITION], x[VELOCITY]);
+
+        // Spool.
+        let w = self.valve.omega_n;
+        jac[(SPOOL_POSITION, SPOOL_VELOCITY)] = 1.0;
+        jac[(SPOOL_VELOCITY, SPOOL_POSITION)] = -w * w;
+        jac[(SPOOL_VELOCITY, SPOOL_VELOCITY)] = -2.0 * self.valve.zeta * w;
+        let _ = drive;
+
+        // Valve flows and their slopes.
+        let xv = x[SPOOL_POSITION];
+        let x_open = self.valve.opening(xv);
+        let dx = if xv.abs() < self.valve.max_stroke_m {
+            1.0
+        } else {
+            0.0
+        };
+        let (s_pos, s_neg) = (x_open - o.overlap_m, -x_open - o.overlap_m);
+        let (a_pos, a_neg) = (o.area(s_pos), o.area(s_neg));
+        let da_pos = o.area_slope(s_pos) * dx;
+        let da_neg = -o.area_slope(s_neg) * dx;
+        let (dp_pa, dp_at, dp_pb, dp_bt) = (p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t);
+        let q_pa = o.flow(a_neg, dp_pa);
+        let q_at = o.flow(a_pos, dp_at);
+        let q_pb = o.flow(a_pos, dp_pb);
+        let q_bt = o.flow(a_neg, dp_bt);
+        let (g_pa, g_at, g_pb, g_bt) = (
+            o.flow_ddp(a_neg, dp_pa),
+            o.flow_ddp(a_pos, dp_at),
+            o.flow_ddp(a_pos, dp_pb),
+            o.flow_ddp(a_neg, dp_bt),
+        );
+        let dq_pa_dx = o.flow_da(dp_pa) * da_neg;
+        let dq_at_dx = o.flow_da(dp_at) * da_pos;
+        let dq_pb_dx = o.flow_da(dp_pb) * da_pos;
+        let dq_bt_dx = o.flow_da(dp_bt) * da_neg;
+
+        // Chambers.
+        let (va, vb) = ch.volumes(y);
+        let (ba, bb) = (
+            self.fluid.effective_bulk_modulus(p_a),
+            self.fluid.effective_bulk_modulus(p_b),
+        );
+        let (gi, ge) = (ch.internal_leakage, ch.external_leakage);
+        let n_a = q_pa - q_at + a_p * v + gi * (p_b - p_a) - ge * p_a;
+        let n_b = q_pb - q_bt - a_p * v - gi * (p_b - p_a) - ge * p_b;
+        let (ka, kb) = (ba / va, bb / vb);
+        let row_a_active = !(x[PRESSURE_A] <= P_FLOOR_PA && f[PRESSURE_A] == 0.0);
+        let row_b_active = !(x[PRESSURE_B] <= P_FLOOR_PA && f[PRESSURE_B] == 0.0);
+        if row_a_active {
+            jac[(PRESSURE_A, SPOOL_POSITION)] = ka * (dq_pa_dx - dq_at_dx);
+            if pa_live {
+                jac[(PRESSURE_A, PRESSURE_A)] = ka * (-g_pa - g_at - gi - ge)
+                    + n_a / va * self.fluid.effective_bulk_modulus_slope(p_a);
+            }
+            if pb_live {
+                jac[(PRESSURE_A, PRESSURE_B)] = ka * gi;
+            }
+            jac[(PRESSURE_A, POSITION)] = n_a * ba * a_p / (va * va);
+            jac[(PRESSURE_A, VELOCITY)] = ka * a_p;
+            if ps_live {
+                jac[(PRESSURE_A, SUPPLY_PRESSURE)] = ka * g_pa;
+            }
+        }
+        if row_b_active {
+            jac[(PRESSURE_B, SPOOL_POSITION)] = kb * (dq_pb_dx - dq_bt_dx);
+            if pb_live {
+                jac[(PRESSURE_B, PRESSURE_B)] = kb * (-g_pb - g_bt - gi - ge)
+                    + n_b / vb * self.fluid.effective_bulk_modulus_slope(p_b);
+            }
+            if pa_live {
+                jac[(PRESSURE_B, PRESSURE_A)] = kb * gi;
+            }
+            jac[(PRESSURE_B, POSITION)] = -n_b * bb * a_p / (vb * vb);
+            jac[(PRESSURE_B, VELOCITY)] = -kb * a_p;
+            if ps_live {
+                jac[(PRESSURE_B, SUPPLY_PRESSURE)] = kb * g_pb;
+            }
+        }
+
+        // Rod.
+        let m = rod.mass_kg;
+        jac[(POSITION, VELOCITY)] = 1.0;
+        let (stop_dy, stop_dv) = rod.end_stop_slopes(y, v);
+        if pa_live {
+            jac[(VELOCITY, PRESSURE_A)] = -a_p / m;
+        }
+        if pb_live {
+            jac[(VELOCITY, PRESSURE_B)] = a_p / m;
+        }
+        jac[(VELOCITY, POSITION)] = (-self.pto.stiffness - stop_dy) / m;
+        jac[(VELOCITY, VELOCITY)] =
+            (-rod.viscous_friction - rod.friction_slope(v) - self.pto.damping - stop_dv) / m;
+
+        // Pump supply.
+        if pump && !(x[SUPPLY_PRESSURE] <= P_FLOOR_PA && f[SUPPLY_PRESSURE] == 0.0) {
+            let k = self.supply.bulk_modulus_pa / self.supply.line_volume_m3;
+            jac[(SUPPLY_PRESSURE, SPOOL_POSITION)] = -k * (dq_pa_dx + dq_pb_dx);
+            if ps_live {
+                jac[(SUPPLY_PRESSURE, SUPPLY_PRESSURE)] =
+                    -k * (g_pa + g_pb + self.supply.relief_slope(p_s));
+            }
+            if pa_live {
+                jac[(SUPPLY_PRESSURE, PRESSURE_A)] = k * g_pa;
+            }
+            if pb_live {
+                jac[(SUPPLY_PRESSURE, PRESSURE_B)] = k * g_pb;
+            }
+        }
+        let _ = (q_pa, q_at, q_pb, q_bt);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::param;
+    use crate::model::Parameters;
+    use crate::solver::OdeSystem;
+
+    fn rig(pairs: &[(usize, f64)]) -> Rig {
+        let mut p = Parameters::default();
+        for &(i, v) in pairs {
+            p.set(i, v).unwrap();
+        }
+        Rig::new(p).unwrap()
+    }
+
+    /// Central differences with steps scaled to each state.
+    fn numeric(rig: &Rig, x: &State, drive: &Drive) -> Jacobian {
+        let scale = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];
+        let mut j = Jacobian::zeros();
+        for c in 0..N_STATES {
+            let h = 1e-7 * scale[c];
+            let (mut xp, mut xm) = (*x, *x);
+            xp[c] += h;
+            xm[c] -= h;
+            let fp = rig.evaluate(&xp, drive).derivative;
+            let fm = rig.evaluate(&xm, drive).derivative;
+            for r in 0..N_STATES {
+                j[(r, c)] = (fp[r] - fm[r]) / (2.0 * h);
+            }
+        }
+        j
+    }
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences() {
+        let cases = [
+            rig(&[]),
+            rig(&[
+                (param::FLUID_AIR_FRACTION, 0.02),
+                (param::FRICTION_COULOMB, 120.0),
+                (param::FRICTION_STATIC, 200.0),
+            ]),
+            rig(&[
+                (param::SUPPLY_MODEL, 1.0),
+                (param::VALVE_OVERLAP, 5e-5),
+                (param::CYLINDER_EXTERNAL_LEAKAGE, 1e-12),
+            ]),
+            rig(&[(param::PTO_STIFFNESS, 3e4), (param::PTO_DAMPING, 5e3)]),
+        ];
+        let states: [State; 4] = [
+            [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5],
+            [-7e-4, -0.1, 30e5, 71e5, -0.1, -0.004, 99e5],
+            [0.6e-3, 0.0, 12e5, 88e5, 0.2, 0.15, 97e5],
+            [-0.3e-3, 0.2, 65e5, 33e5, 0.2501, 0.01, 101e5],
+        ];
+        let drive = Drive {
+            command_v: 3.0,
+            pto_force_n: 50.0,
+        };
+        for r in &cases {
+            for x in &states {
+                let f = r.evaluate(x, &drive).derivative;
+                let mut ja = Jacobian::zeros();
+                r.jacobian(x, &drive, &f, &mut ja);
+                let jn = numeric(r, x, &drive);
+                for i in 0..N_STATES {
+                    for k in 0..N_STATES {
+                        let (a, n) = (ja[(i, k)], jn[(i, k)]);
+                        let tol = 1e-5 * n.abs().max(a.abs())
+                            + 1e-9 * (0..N_STATES).map(|c| jn[(i, c)].abs()).fold(0.0, f64::max);
+                        assert!(
+                            (a - n).abs() <= tol,
+                            "d f{i} / d x{k}: analytic {a:e}, numeric {n:e} at {x:?}"
+                        );
+                    }
+                }
+                // The solver's interface gives the same matrix.
+                let sys = crate::model::DrivenRig { rig: r, drive };
+                let mut js = Jacobian::zeros();
+                sys.jacobian(x, &f, &[1.0; N_STATES], &mut js);
+                assert_eq!(js, ja);
+            }
+        }
+    }
+}
