@@ -9,7 +9,8 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use std::time::Instant;
 
-fn run_fmu(params: &[(&str, f64)], stop: f64, h: f64) -> (f64, f64) {
+/// Runs the FMU through the C API; returns (wall seconds, positions after every step).
+fn run_fmu_tol(params: &[(&str, f64)], stop: f64, h: f64, tol: Option<f64>) -> (f64, Vec<f64>) {
     let name = CString::new("bench").unwrap();
     let guid = CString::new(GUID).unwrap();
     let cb = fmi2CallbackFunctions {
@@ -21,6 +22,7 @@ fn run_fmu(params: &[(&str, f64)], stop: f64, h: f64) -> (f64, f64) {
     };
     let wall = Instant::now();
     let mut y = [0.0];
+    let mut trace = Vec::new();
     unsafe {
         let c = fmi2Instantiate(
             name.as_ptr(),
@@ -31,7 +33,10 @@ fn run_fmu(params: &[(&str, f64)], stop: f64, h: f64) -> (f64, f64) {
             0,
             0,
         );
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(
+            fmi2SetupExperiment(c, tol.is_some() as i32, tol.unwrap_or(0.0), 0.0, 0, 0.0),
+            FMI2_OK
+        );
         assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
         for (n, v) in params {
             let var = variable_by_name(n).unwrap();
@@ -48,10 +53,16 @@ fn run_fmu(params: &[(&str, f64)], stop: f64, h: f64) -> (f64, f64) {
         for k in 0..n {
             assert_eq!(fmi2DoStep(c, k as f64 * h, h, 1), FMI2_OK);
             assert_eq!(fmi2GetReal(c, &vr, 1, y.as_mut_ptr()), FMI2_OK);
+            trace.push(y[0]);
         }
         fmi2FreeInstance(c);
     }
-    (wall.elapsed().as_secs_f64(), y[0])
+    (wall.elapsed().as_secs_f64(), trace)
+}
+
+fn run_fmu(params: &[(&str, f64)], stop: f64, h: f64) -> (f64, f64) {
+    let (w, t) = run_fmu_tol(params, stop, h, None);
+    (w, t.last().copied().unwrap_or(0.0))
 }
 
 fn best_of<F: FnMut() -> (f64, f64)>(n: usize, mut f: F) -> (f64, f64) {
@@ -61,12 +72,14 @@ fn best_of<F: FnMut() -> (f64, f64)>(n: usize, mut f: F) -> (f64, f64) {
 }
 
 fn main() {
-    println!("real-time factor through the FMI C API, 1 ms communication steps, default tolerance, one core");
+    println!("real-time factor through the FMI C API, 1 ms communication steps, one core;");
+    println!("position error: largest difference from the same FMU at tolerance 1e-10");
     println!(
-        "{:<40} {:>10} {:>10} {:>14}",
-        "scenario", "sim [s]", "wall [s]", "real-time x"
+        "{:<44} {:>8} {:>8} {:>9} {:>12} {:>13}",
+        "scenario", "rtol", "sim [s]", "wall [s]", "real-time x", "pos. err [m]"
     );
     let step: &[(&str, f64)] = &[("reference.kind", 1.0), ("initial.position", -0.185)];
+    let default_sea: &[(&str, f64)] = &[("reference.kind", 3.0)];
     let jonswap: &[(&str, f64)] = &[
         ("reference.kind", 3.0),
         ("wave.height", 1.5),
@@ -75,10 +88,33 @@ fn main() {
     for (name, p, stop) in [
         ("default regular sea (H 0.8 m, T 8 s, 1:5)", &[][..], 30.0),
         ("closed-loop 0.37 m step", step, 4.0),
-        ("JONSWAP sea (Hs 1.5 m, Tp 8 s, 1:5)", jonswap, 120.0),
+        (
+            "default irregular sea (Hs 0.8 m, Tp 8 s, 1:5)",
+            default_sea,
+            600.0,
+        ),
+        ("JONSWAP sea (Hs 1.5 m, Tp 8 s, 1:5)", jonswap, 600.0),
     ] {
-        let (wall, _) = best_of(3, || run_fmu(p, stop, 1e-3));
-        println!("{name:<40} {stop:>10.1} {wall:>10.3} {:>14.0}", stop / wall);
+        let (_, tight) = run_fmu_tol(p, stop, 1e-3, Some(1e-10));
+        for tol in [hydrowave::simulator::DEFAULT_TOLERANCE, 1e-6] {
+            let mut trace = vec![];
+            let wall = (0..3)
+                .map(|_| {
+                    let (w, t) = run_fmu_tol(p, stop, 1e-3, Some(tol));
+                    trace = t;
+                    w
+                })
+                .fold(f64::INFINITY, f64::min);
+            let err = trace
+                .iter()
+                .zip(&tight)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "{name:<44} {tol:>8.0e} {stop:>8.1} {wall:>9.3} {:>12.0} {err:>13.2e}",
+                stop / wall
+            );
+        }
     }
     println!("\ncost of one fmi2DoStep against the communication step (default regular sea, 10 s)");
     println!(

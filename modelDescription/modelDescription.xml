@@ -64,7 +64,7 @@
     <Category name="logSolver" description="Integrator statistics per step"/>
     <Category name="logCalls" description="Every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="30.0" tolerance="1e-06" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="30.0" tolerance="0.0001" stepSize="0.001"/>
   <ModelVariables>
     <!-- 1 --><ScalarVariable name="fluid.density" valueReference="1" causality="parameter" variability="fixed" description="Oil density rho (ISO VG46 mineral oil)">
       <Real unit="kg/m3" start="870" min="500" max="1500"/>

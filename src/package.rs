@@ -126,7 +126,7 @@ or an external reference. Inputs: <code>valve_command</code> (open loop), <code>
 overlap and leak area; regularised turbulent orifice flow; chamber pressures with leakage and entrained-air bulk
 modulus; rod motion with viscous, Stribeck and end-stop forces; ideal or pump + relief supply. Every effect is
 off at its nominal parameter value. An embedded L-stable Rosenbrock integrator (error-controlled; tolerance from
-fmi2SetupExperiment, default 1e-6) restarts at every controller sample.</p>
+fmi2SetupExperiment, default 1e-4) restarts at every controller sample.</p>
 <h2>What it reproduces from the paper</h2>
 <ul>
 <li>Valve step 0 to 5 V: 0-90 % rise 4 ms, overshoot 15 % (paper Fig. 18-19).</li>

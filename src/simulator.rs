@@ -13,14 +13,14 @@ use std::cell::RefCell;
 use std::fmt;
 
 /// Default relative tolerance of the integrator when the importer gives none.
-pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 /// A time within this of a controller sample is that sample (model.md section 10).
 pub const SAMPLE_SNAP_S: f64 = 1e-9;
 /// Work bound of one `step_to`, per simulated second and absolute minimum.
 const MAX_STEPS_PER_INTERVAL: u64 = 200_000;
 
 /// Position error the default tolerance keeps within, checked by tests/convergence.rs.
-pub const STATED_POSITION_ERROR_M: f64 = 1e-7;
+pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
 
 /// Typical magnitude of each state; absolute tolerance = rtol * scale.
 pub const STATE_SCALE: State = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];

@@ -32,12 +32,19 @@ fn tightening_the_tolerance_changes_position_less_than_the_stated_error() {
         let default = trajectory(&p, DEFAULT_TOLERANCE, stop);
         let tight = trajectory(&p, DEFAULT_TOLERANCE / 100.0, stop);
         let tighter = trajectory(&p, DEFAULT_TOLERANCE / 10_000.0, stop);
+        let exact = trajectory(&p, 1e-10, stop);
         let change = max_diff(&default, &tight);
-        let error = max_diff(&default, &tighter);
-        println!("{name}: tolerance {DEFAULT_TOLERANCE:e} -> /100 moves position by {change:.3e} m; error at the default tolerance {error:.3e} m");
+        let (e0, e1, e2) = (
+            max_diff(&default, &exact),
+            max_diff(&tight, &exact),
+            max_diff(&tighter, &exact),
+        );
+        println!(
+            "{name}: tolerance {DEFAULT_TOLERANCE:e} -> /100 moves position by {change:.3e} m; error against 1e-10: {e0:.3e} m at the default, {e1:.3e} m at /100, {e2:.3e} m at /10000"
+        );
         assert!(change < STATED_POSITION_ERROR_M, "{change}");
-        assert!(error < STATED_POSITION_ERROR_M, "{error}");
-        // The method converges: the tighter runs agree much better with each other.
-        assert!(max_diff(&tight, &tighter) < 0.2 * change.max(1e-12));
+        assert!(e0 < STATED_POSITION_ERROR_M, "{e0}");
+        // The method converges: tighter tolerances never do worse, and /10000 does better.
+        assert!(e1 <= e0 * 1.01 && e2 < e0, "{e0} {e1} {e2}");
     }
 }

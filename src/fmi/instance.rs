@@ -444,13 +444,15 @@ impl Instance {
                 let after = sim.s.events;
                 let stats = sim.s.stats;
                 self.report_events(before_events, after, t_end);
-                self.log(
-                    Category::Solver,
-                    format!(
-                        "t = {t_end} s: {} steps, {} rejected in total",
-                        stats.steps, stats.rejected
-                    ),
-                );
+                if self.enabled.contains(&Category::Solver) {
+                    self.log(
+                        Category::Solver,
+                        format!(
+                            "t = {t_end} s: {} steps, {} rejected in total",
+                            stats.steps, stats.rejected
+                        ),
+                    );
+                }
                 Ok(())
             }
             Err(e) => {

@@ -165,18 +165,31 @@ impl Reference {
         };
         let sq = scale.sqrt();
         let (mut e, mut de) = (vec![0.0; n], vec![0.0; n]);
-        for c in components {
-            // Model-scale angular frequency: full-scale times are sqrt(scale) longer.
-            let w = 2.0 * PI * c.frequency_hz * sq;
-            let (mut zs, mut zc) = (w * t0 + c.phase_rad).sin_cos();
-            let (rs, rc) = (w * ts).sin_cos();
-            let (a, aw) = (c.amplitude_m / scale, c.amplitude_m / scale * w);
+        // Four components at a time: four independent rotations keep the multiplier busy.
+        const LANES: usize = 4;
+        for group in components.chunks(LANES) {
+            let (mut zs, mut zc, mut rs, mut rc) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            let (mut a, mut aw) = ([0.0; LANES], [0.0; LANES]);
+            for (l, c) in group.iter().enumerate() {
+                // Model-scale angular frequency: full-scale times are sqrt(scale) longer.
+                let w = 2.0 * PI * c.frequency_hz * sq;
+                (zs[l], zc[l]) = (w * t0 + c.phase_rad).sin_cos();
+                (rs[l], rc[l]) = (w * ts).sin_cos();
+                a[l] = c.amplitude_m / scale;
+                aw[l] = a[l] * w;
+            }
             for j in 0..n {
-                e[j] += a * zc;
-                de[j] -= aw * zs;
-                let (s2, c2) = (zs * rc + zc * rs, zc * rc - zs * rs);
-                zs = s2;
-                zc = c2;
+                let (mut ej, mut dej) = (0.0, 0.0);
+                for l in 0..LANES {
+                    ej += a[l] * zc[l];
+                    dej -= aw[l] * zs[l];
+                    let s2 = zs[l] * rc[l] + zc[l] * rs[l];
+                    zc[l] = zc[l] * rc[l] - zs[l] * rs[l];
+                    zs[l] = s2;
+                }
+                e[j] += ej;
+                de[j] += dej;
             }
         }
         Some(

@@ -2,6 +2,7 @@
 //! interval on which the right-hand side is smooth (the simulator restarts it at every
 //! controller sample and input breakpoint).
 
+mod lu;
 mod rosenbrock;
 
 pub use rosenbrock::{Rosenbrock23, SolverError, SolverStats};

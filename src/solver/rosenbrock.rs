@@ -5,8 +5,9 @@
 //! One-step and L-stable, so restarting at every 1 ms controller sample costs nothing and the
 //! fast modes (spool, oil column, end stops, friction regularisation) are damped, not resolved.
 
+use super::lu::Lu;
 use super::OdeSystem;
-use nalgebra::{Const, DimMin, SMatrix, SVector};
+use nalgebra::SMatrix;
 use std::fmt;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -72,10 +73,7 @@ pub struct Rosenbrock23<const N: usize> {
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
-impl<const N: usize> Rosenbrock23<N>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+impl<const N: usize> Rosenbrock23<N> {
     /// Advances `x` from `t0` to `t1`. `h` is the first trial step on entry and the proposed
     /// next step on return.
     pub fn integrate<S: OdeSystem<N>>(
@@ -110,15 +108,15 @@ where
                 st.jacobians += 1;
                 need_jacobian = false;
             }
-            let lu = (SMatrix::<f64, N, N>::identity() - jac * (hs * D)).lu();
-            let solve = |b: &[f64; N]| -> Result<[f64; N], SolverError> {
-                let v = lu
-                    .solve(&SVector::<f64, N>::from_column_slice(b))
-                    .ok_or(SolverError::SingularMatrix { t })?;
-                let mut o = [0.0; N];
-                o.copy_from_slice(v.as_slice());
-                Ok(o)
-            };
+            let mut w = [[0.0; N]; N];
+            for (i, row) in w.iter_mut().enumerate() {
+                for (j, wij) in row.iter_mut().enumerate() {
+                    *wij = -hs * D * jac[(i, j)];
+                }
+                row[i] += 1.0;
+            }
+            let lu = Lu::new(w).ok_or(SolverError::SingularMatrix { t })?;
+            let solve = |b: &[f64; N]| -> Result<[f64; N], SolverError> { Ok(lu.solve(b)) };
             let k1 = solve(&f0)?;
             let mut x_mid = [0.0; N];
             for i in 0..N {
@@ -155,7 +153,7 @@ where
             let factor = if err == 0.0 {
                 5.0
             } else {
-                (0.8 * err.powf(-1.0 / 3.0)).clamp(0.1, 5.0)
+                (0.8 / err.cbrt()).clamp(0.1, 5.0)
             };
             if err <= 1.0 {
                 st.steps += 1;
