@@ -114,8 +114,11 @@ pub struct Simulator {
     pub s: SimState,
     /// Reference values of one chunk of controller samples; derived data, a pure function of the
     /// sample index, so it never needs saving with the state.
-    reference_cache: RefCell<Option<(u64, Vec<(f64, f64)>)>>,
+    reference_cache: RefCell<Option<ReferenceChunk>>,
 }
+
+/// (chunk index, (r, dr/dt) of each of its samples).
+type ReferenceChunk = (u64, Vec<(f64, f64)>);
 
 /// Controller samples per chunk of the reference cache.
 const REFERENCE_CHUNK: u64 = 1024;

@@ -52,18 +52,18 @@ impl<const N: usize> Lu<N> {
     pub fn solve(&self, b: &[f64; N]) -> [f64; N] {
         let mut x = [0.0; N];
         for i in 0..N {
-            let mut s = b[self.perm[i]];
-            for j in 0..i {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s;
+            let row = &self.lu[i];
+            let s: f64 = row[..i].iter().zip(&x[..i]).map(|(l, xj)| l * xj).sum();
+            x[i] = b[self.perm[i]] - s;
         }
         for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s / self.lu[i][i];
+            let row = &self.lu[i];
+            let s: f64 = row[i + 1..]
+                .iter()
+                .zip(&x[i + 1..])
+                .map(|(u, xj)| u * xj)
+                .sum();
+            x[i] = (x[i] - s) / row[i];
         }
         x
     }
