@@ -148,10 +148,10 @@
       <Real unit="m3" start="0.0001" min="9.9999999999999995e-08" max="0.10000000000000001"/>
     </ScalarVariable>
     <!-- 28 --><ScalarVariable name="cylinder.internal_leakage" valueReference="28" causality="parameter" variability="fixed" description="Leakage conductance across the piston G_i">
-      <Real unit="m3/(s.Pa)" start="1e-13" min="0" max="1e-08"/>
+      <Real unit="m3/(s.Pa)" start="1e-13" min="0" max="1e-10"/>
     </ScalarVariable>
     <!-- 29 --><ScalarVariable name="cylinder.external_leakage" valueReference="29" causality="parameter" variability="fixed" description="Leakage conductance of each chamber to the outside G_e">
-      <Real unit="m3/(s.Pa)" start="0" min="0" max="1e-08"/>
+      <Real unit="m3/(s.Pa)" start="0" min="0" max="1e-10"/>
     </ScalarVariable>
     <!-- 30 --><ScalarVariable name="cylinder.end_stop_stiffness" valueReference="30" causality="parameter" variability="fixed" description="Stiffness of the end stops">
       <Real unit="N/m" start="100000000" min="1000" max="100000000000"/>

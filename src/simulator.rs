@@ -16,8 +16,13 @@ use std::fmt;
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 /// A time within this of a controller sample is that sample (model.md section 10).
 pub const SAMPLE_SNAP_S: f64 = 1e-9;
-/// Work bound of one `step_to`, per simulated second and absolute minimum.
+/// Work bound of one integration interval (at most one controller sample long).
 const MAX_STEPS_PER_INTERVAL: u64 = 200_000;
+/// Work bound of one `step_to`: this many integrator steps (accepted or rejected) plus
+/// `WORK_PER_SAMPLE` per controller sample it spans. The nominal model needs 1 to 3 per sample;
+/// a model made stiff beyond reason fails with `TooManySteps` instead of hanging the importer.
+const WORK_BASE: u64 = 20_000;
+const WORK_PER_SAMPLE: u64 = 2_000;
 
 /// Position error the default tolerance keeps within, checked by tests/convergence.rs.
 pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
@@ -316,6 +321,8 @@ impl Simulator {
             self.s.command = u;
             self.s.delay.push(self.s.time, u);
         }
+        let samples = ((t_end - self.s.time) / self.sample_time()).ceil() as u64 + 1;
+        let mut budget = WORK_BASE.saturating_add(WORK_PER_SAMPLE.saturating_mul(samples));
         while self.s.time < t_end - SAMPLE_SNAP_S {
             if self.sample_due() {
                 let sample = self.command_at_sample();
@@ -345,10 +352,14 @@ impl Simulator {
                 drive,
             };
             let was_at_floor = self.at_floor();
-            let stats = self
-                .solver
+            let solver = Rosenbrock23 {
+                max_steps: budget.min(self.solver.max_steps),
+                ..self.solver.clone()
+            };
+            let stats = solver
                 .integrate(&sys, &mut self.s.x, self.s.time, t_b, &mut self.s.h_next)
                 .map_err(SimError::Solver)?;
+            budget = budget.saturating_sub(stats.steps + stats.rejected);
             self.s.stats.add(&stats);
             self.s.time = t_b;
             if !was_at_floor && self.at_floor() {

@@ -2,7 +2,7 @@
 //! [`Instance`] method inside one panic boundary ([`boundary`]) and forwards the messages to
 //! the importer's logger. Nothing here knows any physics.
 
-use super::instance::{Category, FmiError, FmiResult, Instance};
+use super::instance::{Category, FmiError, FmiResult, Instance, Phase};
 use super::types::*;
 use crate::model::params::{VarKind, GUID};
 use std::ffi::{c_char, CStr, CString};
@@ -415,11 +415,11 @@ fn no_variables_of_type(
     inst.require(
         function,
         &[
-            super::instance::Phase::Instantiated,
-            super::instance::Phase::InitializationMode,
-            super::instance::Phase::StepComplete,
-            super::instance::Phase::StepFailed,
-            super::instance::Phase::Terminated,
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::StepFailed,
+            Phase::Terminated,
         ],
     )?;
     if nvr > 0 {
@@ -638,6 +638,9 @@ fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
     })
 }
 
+/// Where the status functions may be called (FMI 2.0 section 4.2.4).
+const STATUS_PHASES: &[Phase] = &[Phase::StepComplete, Phase::StepFailed, Phase::Terminated];
+
 const ME_ONLY: &str = "a Model Exchange function; this FMU is Co-Simulation only";
 
 #[no_mangle]
@@ -713,12 +716,13 @@ pub unsafe extern "C" fn fmi2GetStatus(
     value: *mut fmi2Status,
 ) -> fmi2Status {
     boundary(c, "fmi2GetStatus", |inst| {
+        inst.require("fmi2GetStatus", STATUS_PHASES)?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
         match s {
             FMI2_DO_STEP_STATUS => {
-                *value = if inst.phase == super::instance::Phase::StepFailed {
+                *value = if inst.phase == Phase::StepFailed {
                     FMI2_DISCARD
                 } else {
                     FMI2_OK
@@ -741,6 +745,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     boundary(c, "fmi2GetRealStatus", |inst| {
+        inst.require("fmi2GetRealStatus", STATUS_PHASES)?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
@@ -780,6 +785,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2GetBooleanStatus", |inst| {
+        inst.require("fmi2GetBooleanStatus", STATUS_PHASES)?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }

@@ -171,6 +171,24 @@ impl Parameters {
                 g(CYLINDER_STROKE)
             )));
         }
+        // The end stops are springs: the piston may enter them. The chamber it closes must keep
+        // oil while it does, or its volume (and the pressure equation) turns negative.
+        let area =
+            std::f64::consts::FRAC_PI_4 * (g(CYLINDER_BORE).powi(2) - g(CYLINDER_ROD).powi(2));
+        let p_max = (1.1 * g(SUPPLY_PRESSURE))
+            .max(g(INITIAL_PRESSURE_A))
+            .max(g(INITIAL_PRESSURE_B));
+        let penetration = 2.0 * area * (p_max - crate::model::chamber::P_FLOOR_PA)
+            / g(CYLINDER_END_STOP_STIFFNESS);
+        if g(CYLINDER_DEAD_VOLUME) <= area * penetration {
+            return Err(ModelError::Inconsistent(format!(
+                "cylinder.dead_volume = {} m3 is smaller than the {:.3e} m3 the piston sweeps when the pressure pushes it {:.3e} m into an end stop (cylinder.end_stop_stiffness = {} N/m): raise the dead volume or the stop stiffness",
+                g(CYLINDER_DEAD_VOLUME),
+                area * penetration,
+                penetration,
+                g(CYLINDER_END_STOP_STIFFNESS)
+            )));
+        }
         if g(SUPPLY_TANK_PRESSURE) >= g(SUPPLY_PRESSURE) {
             return Err(ModelError::Inconsistent(format!(
                 "supply.tank_pressure = {} Pa must be below supply.pressure = {} Pa",

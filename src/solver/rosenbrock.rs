@@ -47,7 +47,7 @@ impl fmt::Display for SolverError {
             ),
             SolverError::TooManySteps { t, steps } => write!(
                 f,
-                "integrator needed more than {steps} steps in one interval ending near t = {t} s"
+                "the integrator reached its work bound ({steps} more steps) near t = {t:.6} s: the model is too stiff or oscillates too fast for the tolerance; loosen the tolerance or check the parameters"
             ),
             SolverError::NonFinite { t } => {
                 write!(f, "the state became NaN or infinite at t = {t} s")

@@ -1,0 +1,193 @@
+//! Property tests of the model's invariants over random parameter sets inside the documented
+//! ranges (modelDescription.xml): pressures never below the vapour floor, the rod inside the
+//! stroke plus what the end stops let it penetrate, and each chamber's oil mass balanced.
+use hydrowave::model::chamber::P_FLOOR_PA;
+use hydrowave::model::params::{input, param, parameter_info, N_INPUTS, N_PARAMS};
+use hydrowave::model::{state, Drive, Parameters, Rig};
+use hydrowave::simulator::{Simulator, DEFAULT_TOLERANCE};
+use hydrowave::solver::{OdeSystem, Rosenbrock23};
+use proptest::prelude::*;
+
+/// Selectors and options a random draw should not flip.
+const KEEP: [usize; 7] = [
+    param::CONTROLLER_MODE,
+    param::REFERENCE_KIND,
+    param::SUPPLY_MODEL,
+    param::WAVE_COMPONENTS,
+    param::WAVE_SEED,
+    param::CONTROLLER_SAMPLE_TIME,
+    param::FLUID_AIR_FRACTION,
+];
+
+/// A value inside [min, max]: log-uniform where the range spans decades above zero.
+fn draw(index: usize, u: f64) -> f64 {
+    let v = parameter_info(index);
+    if v.min > 0.0 && v.max / v.min > 100.0 {
+        (v.min.ln() + u * (v.max.ln() - v.min.ln())).exp()
+    } else {
+        v.min + u * (v.max - v.min)
+    }
+}
+
+fn rig_area(p: &Parameters) -> f64 {
+    std::f64::consts::FRAC_PI_4
+        * (p.get(param::CYLINDER_BORE).powi(2) - p.get(param::CYLINDER_ROD).powi(2))
+}
+
+fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Parameters> {
+    let mut p = Parameters::default();
+    for i in 0..N_PARAMS {
+        if !KEEP.contains(&i) && parameter_info(i).kind == hydrowave::model::params::VarKind::Real {
+            p.set(i, draw(i, us[i])).ok()?;
+        }
+    }
+    p.set(param::CONTROLLER_MODE, mode).ok()?;
+    p.set(param::SUPPLY_MODEL, supply).ok()?;
+    p.set(param::FLUID_AIR_FRACTION, air).ok()?;
+    p.set(param::REFERENCE_KIND, 1.0).ok()?;
+    // Relations no single range expresses: draw these inside the others.
+    p.set(
+        param::CYLINDER_ROD,
+        us[param::CYLINDER_ROD] * 0.9 * p.get(param::CYLINDER_BORE),
+    )
+    .ok()?;
+    p.set(
+        param::VALVE_OVERLAP,
+        us[param::VALVE_OVERLAP] * 0.5 * p.get(param::VALVE_MAX_STROKE),
+    )
+    .ok()?;
+    let tank = (us[param::SUPPLY_TANK_PRESSURE] * 0.5 * p.get(param::SUPPLY_PRESSURE)).min(1e6);
+    p.set(param::SUPPLY_TANK_PRESSURE, tank).ok()?;
+    // The initial position must lie in the stroke, the pressures at or above the floor.
+    let half = p.get(param::CYLINDER_STROKE) / 2.0;
+    p.set(param::INITIAL_POSITION, (us[0] - 0.5) * half).ok()?;
+    p.set(param::REFERENCE_STEP_SIZE, (us[1] - 0.5) * 2.0 * half)
+        .ok()?;
+    p.set(param::REFERENCE_STEP_TIME, 0.01).ok()?;
+    // The dead volume must hold the oil the piston sweeps into an end stop (a rule of
+    // check_consistency): lift a drawn volume that is too small, inside its range.
+    let area = rig_area(&p);
+    let p_max = (1.1 * p.get(param::SUPPLY_PRESSURE))
+        .max(p.get(param::INITIAL_PRESSURE_A))
+        .max(p.get(param::INITIAL_PRESSURE_B));
+    let swept =
+        area * 2.0 * area * (p_max - P_FLOOR_PA) / p.get(param::CYLINDER_END_STOP_STIFFNESS);
+    if p.get(param::CYLINDER_DEAD_VOLUME) <= swept {
+        p.set(param::CYLINDER_DEAD_VOLUME, swept * (2.0 + us[2]))
+            .ok()?;
+    }
+    p.check_consistency().ok()?;
+    Some(p)
+}
+
+fn run(
+    p: Parameters,
+    tol: f64,
+    commands: &[f64],
+    dt: f64,
+    steps_per_command: usize,
+    mut check: impl FnMut(&Simulator),
+) {
+    let mut s = Simulator::new(p, [0.0; N_INPUTS], 0.0, tol).unwrap();
+    let mut k = 0;
+    for &u in commands {
+        s.set_input(input::VALVE_COMMAND, u).unwrap();
+        for _ in 0..steps_per_command {
+            k += 1;
+            // A solver failure is a value, not a panic; the state it leaves stays checkable.
+            if s.step_to(k as f64 * dt).is_err() {
+                check(&s);
+                return;
+            }
+            check(&s);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+
+    #[test]
+    fn pressures_stay_above_the_floor_and_the_rod_inside_the_stroke(
+        us in prop::collection::vec(0.0..1.0f64, N_PARAMS),
+        commands in prop::collection::vec(-12.0..12.0f64, 10),
+        mode in 0u8..2, supply in 0u8..2, air in prop::sample::select(vec![0.0, 0.005, 0.05]),
+    ) {
+        let p = random_parameters(&us, mode as f64, supply as f64, air);
+        prop_assume!(p.is_some());
+        let p = p.unwrap();
+        let rig = hydrowave::model::Rig::new(p.clone()).unwrap();
+        let (a_p, k, m) = (rig.chambers.piston_area_m2, rig.rod.stop_stiffness, rig.rod.mass_kg);
+        let half = rig.chambers.half_stroke_m;
+        // The largest force the oil can exert, and the speed the valve allows: the stop's static
+        // deflection under that force plus the dynamic overshoot of that speed into it.
+        let p_max = p.get(param::SUPPLY_PRESSURE).max(p.get(param::INITIAL_PRESSURE_A)).max(p.get(param::INITIAL_PRESSURE_B)) * 1.2 + 1e6;
+        let f_max = a_p * (p_max - P_FLOOR_PA);
+        let v_max = 4.0 * rig.velocity_capacity_m_s().max(1.0);
+        let penetration = 2.0 * f_max / k + v_max * (m / k).sqrt();
+        let mut worst_p = f64::INFINITY;
+        let mut worst_y = 0.0_f64;
+        run(p, DEFAULT_TOLERANCE, &commands, 1e-3, 20, |s| {
+            let x = s.state();
+            worst_p = worst_p.min(x[state::PRESSURE_A]).min(x[state::PRESSURE_B]);
+            worst_y = worst_y.max(x[state::POSITION].abs());
+        });
+        prop_assert!(worst_p >= P_FLOOR_PA, "pressure {} below the floor", worst_p);
+        prop_assert!(worst_y <= half + penetration, "rod at {} m, stroke +-{} m, allowed penetration {} m", worst_y, half, penetration);
+    }
+
+    #[test]
+    fn each_chamber_balances_its_oil_mass(
+        us in prop::collection::vec(0.0..1.0f64, N_PARAMS),
+        commands in prop::collection::vec(-10.0..10.0f64, 8),
+    ) {
+        let p = random_parameters(&us, 0.0, 0.0, 0.0);
+        prop_assume!(p.is_some());
+        let rig = Rig::new(p.unwrap()).unwrap();
+        let beta = rig.fluid.bulk_modulus_pa;
+        // The rig's states plus the two mass inflows, integrated by the same error-controlled
+        // solver: the balance then tests the equations, free of any quadrature of samples.
+        let mut x = [0.0; 9];
+        x[..7].copy_from_slice(&rig.initial_state());
+        let mass = |x: &[f64; 9]| {
+            let (va, vb) = rig.chambers.volumes(x[state::POSITION]);
+            (va * (x[state::PRESSURE_A] / beta).exp(), vb * (x[state::PRESSURE_B] / beta).exp())
+        };
+        let m0 = mass(&x);
+        let solver = Rosenbrock23::<9> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-15, 1e-15], max_steps: 2_000_000 };
+        let mut h = 1e-6;
+        let mut touched = false;
+        for (k, &u) in commands.iter().enumerate() {
+            let sys = WithMass { rig: &rig, drive: Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0 }, beta };
+            let r = solver.integrate(&sys, &mut x, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut h);
+            prop_assume!(r.is_ok());
+            touched |= x[state::PRESSURE_A] <= P_FLOOR_PA || x[state::PRESSURE_B] <= P_FLOOR_PA;
+        }
+        // Vaporisation below the floor is outside the liquid mass balance.
+        prop_assume!(!touched);
+        let m1 = mass(&x);
+        let (ea, eb) = ((m1.0 - m0.0) - x[7], (m1.1 - m0.1) - x[8]);
+        let scale = (m1.0 - m0.0).abs() + (m1.1 - m0.1).abs() + x[7].abs() + x[8].abs() + 1e-12 * (m0.0 + m0.1);
+        prop_assert!(ea.abs() < 1e-5 * scale && eb.abs() < 1e-5 * scale, "mass error A {} B {} of {}", ea, eb, scale);
+    }
+}
+
+/// The rig plus two quadrature states: d/dt of the oil mass (per rho0) entering each chamber.
+struct WithMass<'a> {
+    rig: &'a Rig,
+    drive: Drive,
+    beta: f64,
+}
+
+impl OdeSystem<9> for WithMass<'_> {
+    fn rhs(&self, x: &[f64; 9], dx: &mut [f64; 9]) {
+        let mut s = [0.0; 7];
+        s.copy_from_slice(&x[..7]);
+        let e = self.rig.evaluate(&s, &self.drive);
+        dx[..7].copy_from_slice(&e.derivative);
+        dx[7] = (x[state::PRESSURE_A] / self.beta).exp()
+            * (e.flows.q_a() + e.internal_leak - e.external_leak_a);
+        dx[8] = (x[state::PRESSURE_B] / self.beta).exp()
+            * (e.flows.q_b() - e.internal_leak - e.external_leak_b);
+    }
+}
