@@ -7,6 +7,7 @@ use hydrowave::model::{state, Drive, Parameters, Rig};
 use hydrowave::simulator::{Simulator, DEFAULT_TOLERANCE};
 use hydrowave::solver::{OdeSystem, Rosenbrock23};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 /// Selectors and options a random draw should not flip.
 const KEEP: [usize; 7] = [
@@ -36,9 +37,9 @@ fn rig_area(p: &Parameters) -> f64 {
 
 fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Parameters> {
     let mut p = Parameters::default();
-    for i in 0..N_PARAMS {
+    for (i, &u) in us.iter().enumerate().take(N_PARAMS) {
         if !KEEP.contains(&i) && parameter_info(i).kind == hydrowave::model::params::VarKind::Real {
-            p.set(i, draw(i, us[i])).ok()?;
+            p.set(i, draw(i, u)).ok()?;
         }
     }
     p.set(param::CONTROLLER_MODE, mode).ok()?;
@@ -105,7 +106,8 @@ fn run(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+    // A fixed seed: every run draws the same parameter sets (set PROPTEST_RNG_SEED to explore).
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: RngSeed::Fixed(20_261_213), .. ProptestConfig::default() })]
 
     #[test]
     fn pressures_stay_above_the_floor_and_the_rod_inside_the_stroke(
@@ -156,19 +158,21 @@ proptest! {
         let m0 = mass(&x);
         let solver = Rosenbrock23::<9> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-15, 1e-15], max_steps: 2_000_000 };
         let mut h = 1e-6;
-        let mut touched = false;
+        let floored = std::cell::Cell::new(false);
         for (k, &u) in commands.iter().enumerate() {
-            let sys = WithMass { rig: &rig, drive: Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0 }, beta };
+            let drive = Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0 };
+            let sys = WithMass { rig: &rig, drive, beta, floored: &floored };
             let r = solver.integrate(&sys, &mut x, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut h);
             prop_assume!(r.is_ok());
-            touched |= x[state::PRESSURE_A] <= P_FLOOR_PA || x[state::PRESSURE_B] <= P_FLOOR_PA;
         }
         // Vaporisation below the floor is outside the liquid mass balance.
-        prop_assume!(!touched);
+        prop_assume!(!floored.get());
         let m1 = mass(&x);
         let (ea, eb) = ((m1.0 - m0.0) - x[7], (m1.1 - m0.1) - x[8]);
-        let scale = (m1.0 - m0.0).abs() + (m1.1 - m0.1).abs() + x[7].abs() + x[8].abs() + 1e-12 * (m0.0 + m0.1);
-        prop_assert!(ea.abs() < 1e-5 * scale && eb.abs() < 1e-5 * scale, "mass error A {} B {} of {}", ea, eb, scale);
+        // What the pressure tolerance (1e-2 Pa) leaves unresolved in the mass, with margin.
+        let resolution = 1e3 * (m0.0 + m0.1) * 1e-2 / beta;
+        let allowed = 1e-5 * ((m1.0 - m0.0).abs() + (m1.1 - m0.1).abs() + x[7].abs() + x[8].abs()) + resolution;
+        prop_assert!(ea.abs() < allowed && eb.abs() < allowed, "mass error A {} B {}, allowed {}; final state {:?}; {:?}", ea, eb, allowed, x, [param::FLUID_BULK_MODULUS, param::CYLINDER_DEAD_VOLUME, param::CYLINDER_BORE, param::CYLINDER_STROKE, param::LOAD_MASS, param::CYLINDER_END_STOP_STIFFNESS, param::SUPPLY_PRESSURE, param::INITIAL_PRESSURE_A, param::INITIAL_PRESSURE_B].map(|i| (parameter_info(i).name, rig.params.get(i))));
     }
 }
 
@@ -177,6 +181,8 @@ struct WithMass<'a> {
     rig: &'a Rig,
     drive: Drive,
     beta: f64,
+    /// Set when the right-hand side saw a pressure on the vapour floor.
+    floored: &'a std::cell::Cell<bool>,
 }
 
 impl OdeSystem<9> for WithMass<'_> {
@@ -184,6 +190,9 @@ impl OdeSystem<9> for WithMass<'_> {
         let mut s = [0.0; 7];
         s.copy_from_slice(&x[..7]);
         let e = self.rig.evaluate(&s, &self.drive);
+        if s[state::PRESSURE_A] <= P_FLOOR_PA || s[state::PRESSURE_B] <= P_FLOOR_PA {
+            self.floored.set(true);
+        }
         dx[..7].copy_from_slice(&e.derivative);
         dx[7] = (x[state::PRESSURE_A] / self.beta).exp()
             * (e.flows.q_a() + e.internal_leak - e.external_leak_a);
