@@ -108,9 +108,12 @@ fn boundary(
             } else {
                 Category::Error
             };
-            comp.instance
-                .pending_log
-                .push((cat, format!("{function}: {message}")));
+            let text = if message.starts_with(function) {
+                message
+            } else {
+                format!("{function}: {message}")
+            };
+            comp.instance.pending_log.push((cat, text));
             if discard {
                 FMI2_DISCARD
             } else {

@@ -1,0 +1,63 @@
+/* Long run of the FMU through the official FMI 2.0 headers, for valgrind (scripts/stress):
+ * N steps of one instance with state get/set/serialize on the way, refused calls mixed in,
+ * and a second instance created and freed many times. Exit status 0 only if every call
+ * returned what it should. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <stdarg.h>
+#include "HydroWave_fmi2.h"
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
+    (void)env; (void)name; (void)status; (void)category; (void)message;
+}
+
+#define CHECK(call, want) do { fmi2Status s_ = (call); if (s_ != (want)) { \
+    fprintf(stderr, "%s:%d: %s returned %d, expected %d\n", __FILE__, __LINE__, #call, s_, want); return 1; } } while (0)
+
+static fmi2Component make(const char *guid, const fmi2CallbackFunctions *cb) {
+    fmi2Component c = fmi2Instantiate("stress", fmi2CoSimulation, guid, "file:///tmp", cb, fmi2False, fmi2False);
+    if (!c) return NULL;
+    if (fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) != fmi2OK) return NULL;
+    if (fmi2EnterInitializationMode(c) != fmi2OK) return NULL;
+    if (fmi2ExitInitializationMode(c) != fmi2OK) return NULL;
+    return c;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 3) { fprintf(stderr, "usage: stress GUID STEPS\n"); return 2; }
+    long steps = atol(argv[2]);
+    fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, NULL};
+    fmi2Component c = make(argv[1], &cb);
+    if (!c) return 3;
+    fmi2ValueReference vr[3] = {201, 205, 211};
+    fmi2Real v[3];
+    fmi2FMUstate saved = NULL;
+    for (long k = 0; k < steps; k++) {
+        CHECK(fmi2DoStep(c, k * 1e-3, 1e-3, fmi2True), fmi2OK);
+        CHECK(fmi2GetReal(c, vr, 3, v), fmi2OK);
+        if (k % 10000 == 0) {
+            CHECK(fmi2GetFMUstate(c, &saved), fmi2OK);
+            size_t n = 0;
+            CHECK(fmi2SerializedFMUstateSize(c, saved, &n), fmi2OK);
+            fmi2Byte *buf = malloc(n);
+            CHECK(fmi2SerializeFMUstate(c, saved, buf, n), fmi2OK);
+            fmi2FMUstate back = NULL;
+            CHECK(fmi2DeSerializeFMUstate(c, buf, n, &back), fmi2OK);
+            CHECK(fmi2SetFMUstate(c, back), fmi2OK);
+            CHECK(fmi2FreeFMUstate(c, &back), fmi2OK);
+            free(buf);
+            CHECK(fmi2DoStep(c, 12345.0, 1e-3, fmi2True), fmi2Error);
+            CHECK(fmi2GetReal(c, NULL, 3, v), fmi2Error);
+            fmi2Component other = make(argv[1], &cb);
+            if (!other) return 4;
+            CHECK(fmi2DoStep(other, 0.0, 1e-3, fmi2True), fmi2OK);
+            fmi2FreeInstance(other);
+        }
+    }
+    CHECK(fmi2FreeFMUstate(c, &saved), fmi2OK);
+    printf("%ld steps, position %.9f m, p_A %.1f Pa, command %.4f V\n", steps, v[0], v[1], v[2]);
+    CHECK(fmi2Terminate(c), fmi2OK);
+    fmi2FreeInstance(c);
+    return 0;
+}
