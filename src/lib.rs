@@ -6,6 +6,7 @@
 //! boundary) or the `hydrowave` CLI.
 
 pub mod checks;
+pub mod diagnose;
 pub mod fmi;
 pub mod model;
 pub mod package;

@@ -66,6 +66,27 @@ enum Command {
         #[arg(long)]
         spectrum_out: Option<PathBuf>,
     },
+    /// Diagnose a rig recording: name the missing effect, fit it, write OUT/report.json,
+    /// report.md with plots and HydroWave.fmu with the corrected model.
+    Diagnose {
+        recording: PathBuf,
+        #[arg(long, default_value = "out/diagnosis")]
+        out: PathBuf,
+        /// The cdylib to package into the corrected FMU (default: beside this executable).
+        #[arg(long)]
+        lib: Option<PathBuf>,
+    },
+    /// Write synthetic recordings with hidden effects (the test suite's data).
+    Synth {
+        #[arg(long, default_value = "out/synth")]
+        out: PathBuf,
+        /// Length of each recording, s.
+        #[arg(long, default_value_t = 8.0)]
+        duration: f64,
+        /// Only the recordings whose name contains this.
+        #[arg(long)]
+        only: Option<String>,
+    },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
         #[arg(long, default_value = "target/include/HydroWave_fmi2.h")]
@@ -149,6 +170,90 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             w.flush().map_err(|e| e.to_string())?;
             println!("wrote {} ({n} samples, Hs {hs} m, Tp {tp} s, gamma {gamma}, {components} components, seed {seed})", out.display());
+        }
+        Command::Diagnose {
+            recording,
+            out,
+            lib,
+        } => {
+            let lib = lib.or_else(package::default_library).ok_or(
+                "no shared library found beside this executable to package the corrected FMU; pass --lib",
+            )?;
+            let wall = std::time::Instant::now();
+            let rec = hydrowave::diagnose::recording::Recording::read(&recording)
+                .map_err(|e| e.to_string())?;
+            let bar = indicatif::ProgressBar::new(7);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "diagnose [{bar:30}] {pos}/{len} fits {msg}",
+                )
+                .map_err(|e| e.to_string())?
+                .progress_chars("=> "),
+            );
+            let progress = |name: &str| {
+                bar.inc(1);
+                bar.set_message(name.to_string());
+            };
+            let d = hydrowave::diagnose::diagnose(&rec, &progress).map_err(|e| e.to_string())?;
+            bar.finish_and_clear();
+            let secs = wall.elapsed().as_secs_f64();
+            hydrowave::diagnose::report::write(&rec, &d, &out, &lib, secs)?;
+            let named = if d.named.is_empty() {
+                "none".to_string()
+            } else {
+                d.named
+                    .iter()
+                    .map(|e| e.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            println!(
+                "{}: named {named}{}",
+                d.recording,
+                if d.unexplained {
+                    " (residual unexplained)"
+                } else {
+                    ""
+                }
+            );
+            println!(
+                "position RMS {:.4} mm -> {:.4} mm ({:.1}x), noise {:.4} mm; {} simulations in {secs:.1} s",
+                d.baseline.position_rms * 1e3,
+                d.final_metrics.position_rms * 1e3,
+                d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),
+                d.position_noise * 1e3,
+                d.simulations
+            );
+            for (k, v) in &d.fitted {
+                println!("  {k} = {v:.4e}");
+            }
+            for (a, b, hint) in &d.confusable {
+                println!(
+                    "  look-alike: {} vs {}; separate with {hint}",
+                    a.name(),
+                    b.name()
+                );
+            }
+            println!(
+                "wrote {}/report.json, report.md, HydroWave.fmu",
+                out.display()
+            );
+        }
+        Command::Synth {
+            out,
+            duration,
+            only,
+        } => {
+            for spec in hydrowave::diagnose::synth::suite(duration) {
+                if only
+                    .as_ref()
+                    .is_some_and(|o| !spec.name.contains(o.as_str()))
+                {
+                    continue;
+                }
+                let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
+                println!("wrote {}", p.display());
+            }
         }
         Command::Header { out } => {
             if let Some(d) = out.parent() {
