@@ -168,6 +168,14 @@ pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result
         )
         .map_err(e)?;
         zip.write_all(&lib).map_err(io)?;
+        if !starts.is_empty() {
+            let map: std::collections::BTreeMap<&str, f64> =
+                starts.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+            let json = serde_json::to_string_pretty(&map).map_err(|e| e.to_string())?;
+            let name = format!("resources/{}", crate::fmi::resources::START_VALUES);
+            zip.start_file(name, opts).map_err(e)?;
+            zip.write_all(json.as_bytes()).map_err(io)?;
+        }
         zip.start_file("documentation/index.html", opts)
             .map_err(e)?;
         zip.write_all(documentation_html().as_bytes()).map_err(io)?;

@@ -224,9 +224,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
             None => return refuse("fmi2Instantiate: fmuGUID is null"),
         }
         let resources = str_arg(fmuResourceLocation).unwrap_or_default();
+        let start = match super::resources::start_values(&resources) {
+            Ok(p) => p,
+            Err(e) => {
+                return refuse(&format!(
+                    "fmi2Instantiate: the FMU's start values are unusable: {e}"
+                ))
+            }
+        };
         let comp = Box::new(Component {
             magic: COMPONENT_MAGIC,
-            instance: Instance::new(&name, &resources, loggingOn != FMI2_FALSE),
+            instance: Instance::new(&name, &resources, loggingOn != FMI2_FALSE, start),
             logger,
             environment: env,
         });

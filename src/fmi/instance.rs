@@ -136,6 +136,8 @@ pub struct Instance {
     pub resource_location: String,
     pub phase: Phase,
     pub params: Parameters,
+    /// The FMU's start values (the defaults, or those its resources carry).
+    pub start: Parameters,
     pub inputs: [f64; N_INPUTS],
     pub experiment: Experiment,
     pub sim: Option<Simulator>,
@@ -150,12 +152,13 @@ pub struct Instance {
 const COMM_POINT_TOLERANCE: f64 = 1e-9;
 
 impl Instance {
-    pub fn new(name: &str, resource_location: &str, logging_on: bool) -> Self {
+    pub fn new(name: &str, resource_location: &str, logging_on: bool, start: Parameters) -> Self {
         Instance {
             name: name.to_string(),
             resource_location: resource_location.to_string(),
             phase: Phase::Instantiated,
-            params: Parameters::default(),
+            params: start.clone(),
+            start,
             inputs: [0.0; N_INPUTS],
             experiment: Experiment::default(),
             sim: None,
@@ -284,7 +287,12 @@ impl Instance {
     }
 
     pub fn reset(&mut self) {
-        let fresh = Instance::new(&self.name, &self.resource_location, self.logging_on);
+        let fresh = Instance::new(
+            &self.name,
+            &self.resource_location,
+            self.logging_on,
+            self.start.clone(),
+        );
         let enabled = std::mem::take(&mut self.enabled);
         let log = std::mem::take(&mut self.pending_log);
         *self = Instance {

@@ -4,5 +4,6 @@
 
 pub mod ffi;
 pub mod instance;
+pub mod resources;
 pub mod state;
 pub mod types;

@@ -1,0 +1,108 @@
+//! Bad recordings get errors that name the file, the line and the column, and nothing is
+//! written to OUT when the diagnosis fails.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SIDECAR: &str = r#"{"format": "hydrowave-recording/1", "mode": "open_loop", "parameters": {"supply.pressure": 1.0e7}}"#;
+
+fn good_rows() -> String {
+    let mut s = String::from("time,position,valve_command\n");
+    for k in 0..20 {
+        s.push_str(&format!("{},{},{}\n", k as f64 * 1e-3, 0.0, 1.0));
+    }
+    s
+}
+
+fn write(dir: &Path, name: &str, csv: &str, sidecar: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join(format!("{name}.csv"));
+    std::fs::write(&p, csv).unwrap();
+    std::fs::write(dir.join(format!("{name}.json")), sidecar).unwrap();
+    p
+}
+
+fn diagnose(csv: &Path, out: &Path) -> (bool, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_hydrowave"))
+        .arg("diagnose")
+        .arg(csv)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_recordings_are_refused_with_file_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("hydrowave-bad-{}", std::process::id()));
+    let rows = good_rows();
+    let cases: Vec<(&str, String, String, Vec<&str>)> = vec![
+        (
+            "missing_column",
+            rows.replace("valve_command", "command_v"),
+            SIDECAR.into(),
+            vec!["line 1", "required column 'valve_command'"],
+        ),
+        (
+            "time_back",
+            rows.replace("\n0.005,", "\n0.001,"),
+            SIDECAR.into(),
+            vec!["line 7", "column 1", "does not increase"],
+        ),
+        (
+            "nan",
+            rows.replace("0.003,0,1", "0.003,NaN,1"),
+            SIDECAR.into(),
+            vec!["line 5", "column 2", "'position'", "not a finite number"],
+        ),
+        (
+            "millimetres",
+            rows.replace("0.004,0,1", "0.004,120,1"),
+            SIDECAR.into(),
+            vec!["line 6", "column 2", "beyond the stroke"],
+        ),
+        (
+            "unknown_parameter",
+            rows.clone(),
+            SIDECAR.replace("supply.pressure", "supply.presure"),
+            vec![
+                "unknown_parameter.json",
+                "unknown parameter 'supply.presure'",
+            ],
+        ),
+        ("empty", String::new(), SIDECAR.into(), vec!["empty"]),
+        (
+            "closed_no_reference",
+            rows.clone(),
+            SIDECAR.replace("open_loop", "closed_loop"),
+            vec!["required column 'position_reference'"],
+        ),
+    ];
+    for (name, csv, side, expect) in cases {
+        let path = write(&dir, name, &csv, &side);
+        let out = dir.join(format!("out_{name}"));
+        let (ok, err) = diagnose(&path, &out);
+        assert!(!ok, "{name}: accepted");
+        assert!(
+            err.contains(&format!("{name}.")),
+            "{name}: the error does not name the file: {err}"
+        );
+        for e in expect {
+            assert!(err.contains(e), "{name}: '{e}' missing from: {err}");
+        }
+        assert!(!out.exists(), "{name}: something was written to OUT");
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains(".partial"))
+            .collect();
+        assert!(
+            leftovers.is_empty(),
+            "{name}: a scratch folder was left behind"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
