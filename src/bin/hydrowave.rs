@@ -86,6 +86,9 @@ enum Command {
         /// Only the recordings whose name contains this.
         #[arg(long)]
         only: Option<String>,
+        /// Sample rate of every recording, Hz (default: 500 Hz and 1 kHz alternately).
+        #[arg(long)]
+        rate: Option<f64>,
     },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
@@ -243,8 +246,12 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             duration,
             only,
+            rate,
         } => {
-            for spec in hydrowave::diagnose::synth::suite(duration) {
+            for mut spec in hydrowave::diagnose::synth::suite(duration) {
+                if let Some(r) = rate {
+                    spec.sample_rate_hz = r;
+                }
                 if only
                     .as_ref()
                     .is_some_and(|o| !spec.name.contains(o.as_str()))
