@@ -2,52 +2,21 @@
 //! factor) for the paper's scenarios at the default tolerance, driven exactly as an importer
 //! drives the FMU (fmi2DoStep of 1 ms through the exported C functions).
 
+#[path = "../tests/common/capi.rs"]
+mod capi;
+
 use hydrowave::fmi::ffi::*;
 use hydrowave::fmi::types::*;
-use hydrowave::model::params::{variable_by_name, GUID};
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
+use hydrowave::model::params::variable_by_name;
 use std::time::Instant;
 
 /// Runs the FMU through the C API; returns (wall seconds, positions after every step).
 fn run_fmu_tol(params: &[(&str, f64)], stop: f64, h: f64, tol: Option<f64>) -> (f64, Vec<f64>) {
-    let name = CString::new("bench").unwrap();
-    let guid = CString::new(GUID).unwrap();
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    };
     let wall = Instant::now();
     let mut y = [0.0];
     let mut trace = Vec::new();
+    let c = capi::initialised("bench", params, tol);
     unsafe {
-        let c = fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &cb,
-            0,
-            0,
-        );
-        assert_eq!(
-            fmi2SetupExperiment(c, tol.is_some() as i32, tol.unwrap_or(0.0), 0.0, 0, 0.0),
-            FMI2_OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        for (n, v) in params {
-            let var = variable_by_name(n).unwrap();
-            let st = if var.kind == hydrowave::model::params::VarKind::Integer {
-                fmi2SetInteger(c, &var.vr, 1, &(*v as i32))
-            } else {
-                fmi2SetReal(c, &var.vr, 1, v)
-            };
-            assert_eq!(st, FMI2_OK);
-        }
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
         let n = (stop / h).round() as usize;
         let vr = variable_by_name("position").unwrap().vr;
         for k in 0..n {

@@ -1,5 +1,7 @@
 //! The C boundary called as C would call it, with null and bad pointers: every refusal is a
 //! status, never a crash, and the instance stays usable.
+mod common;
+
 use hydrowave::fmi::ffi::*;
 use hydrowave::fmi::types::*;
 use hydrowave::model::params::GUID;
@@ -7,26 +9,7 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 fn instantiate() -> fmi2Component {
-    let name = CString::new("t").unwrap();
-    let guid = CString::new(GUID).unwrap();
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    };
-    unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &cb,
-            0,
-            0,
-        )
-    }
+    common::capi::instantiate("t")
 }
 
 #[test]

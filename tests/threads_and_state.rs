@@ -1,48 +1,16 @@
 //! Several instances in several threads, and the serialized FMU state, through the C API.
+mod common;
+
 use hydrowave::fmi::ffi::*;
 use hydrowave::fmi::types::*;
-use hydrowave::model::params::{variable_by_name, GUID};
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
+use hydrowave::model::params::variable_by_name;
+use std::ptr::null_mut;
 
 struct Fmu(fmi2Component);
 
 impl Fmu {
     fn new(params: &[(&str, f64)]) -> Fmu {
-        let name = CString::new("t").unwrap();
-        let guid = CString::new(GUID).unwrap();
-        let cb = fmi2CallbackFunctions {
-            logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: null_mut(),
-        };
-        unsafe {
-            let c = fmi2Instantiate(
-                name.as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                null(),
-                &cb,
-                0,
-                0,
-            );
-            assert!(!c.is_null());
-            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-            assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-            for (n, v) in params {
-                let var = variable_by_name(n).unwrap();
-                let st = if var.kind == hydrowave::model::params::VarKind::Integer {
-                    fmi2SetInteger(c, &var.vr, 1, &(*v as i32))
-                } else {
-                    fmi2SetReal(c, &var.vr, 1, v)
-                };
-                assert_eq!(st, FMI2_OK, "{n}");
-            }
-            assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
-            Fmu(c)
-        }
+        Fmu(common::capi::initialised("t", params, None))
     }
 
     fn run(&self, t0: f64, n: usize) -> Vec<[f64; 3]> {

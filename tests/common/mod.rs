@@ -2,6 +2,8 @@
 //! `../shared/reference/` and a native run of the simulator at 1 ms communication steps.
 #![allow(dead_code)]
 
+pub mod capi;
+
 use hydrowave::model::params::{input, output, variable_by_name, Causality, N_INPUTS, N_OUTPUTS};
 use hydrowave::model::Parameters;
 use hydrowave::simulator::Simulator;
