@@ -201,15 +201,7 @@ fn run(cli: Cli) -> Result<(), String> {
             bar.finish_and_clear();
             let secs = wall.elapsed().as_secs_f64();
             hydrowave::diagnose::report::write(&rec, &d, &out, &lib, secs)?;
-            let named = if d.named.is_empty() {
-                "none".to_string()
-            } else {
-                d.named
-                    .iter()
-                    .map(|e| e.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
+            let named = d.named_label();
             println!(
                 "{}: named {named}{}",
                 d.recording,

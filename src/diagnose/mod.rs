@@ -109,6 +109,21 @@ pub struct Diagnosis {
     pub simulations: usize,
 }
 
+impl Diagnosis {
+    /// The named effects, most important first, or "none".
+    pub fn named_label(&self) -> String {
+        if self.named.is_empty() {
+            "none".to_string()
+        } else {
+            self.named
+                .iter()
+                .map(|e| e.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    }
+}
+
 #[derive(Debug)]
 pub struct DiagnoseError(pub String);
 

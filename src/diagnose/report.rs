@@ -63,15 +63,7 @@ pub fn report_json(d: &Diagnosis) -> Value {
 
 fn report_md(d: &Diagnosis, elapsed_s: f64) -> String {
     let mut s = String::new();
-    let named = if d.named.is_empty() {
-        "none".to_string()
-    } else {
-        d.named
-            .iter()
-            .map(|e| e.name())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let named = d.named_label();
     let _ = writeln!(s, "# Diagnosis of {}\n", d.recording);
     let _ = writeln!(
         s,
