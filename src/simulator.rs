@@ -112,6 +112,36 @@ pub struct SimState {
     pub demand: Demand,
 }
 
+impl SimState {
+    /// Copies this state into `dst`, reusing `dst`'s allocations.
+    pub fn copy_into(&self, dst: &mut SimState) {
+        let SimState {
+            time,
+            start_time,
+            x,
+            pid,
+            command,
+            delay,
+            inputs,
+            h_next,
+            stats,
+            events,
+            demand,
+        } = self;
+        dst.time = *time;
+        dst.start_time = *start_time;
+        dst.x = *x;
+        dst.pid = *pid;
+        dst.command = *command;
+        dst.delay.clone_from(delay);
+        dst.inputs = *inputs;
+        dst.h_next = *h_next;
+        dst.stats = *stats;
+        dst.events = *events;
+        dst.demand = *demand;
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulator {
     pub rig: Rig,

@@ -336,11 +336,10 @@ unsafe fn get_numbers<T: Copy>(
     boundary(c, function, |inst| {
         check_array(vr, nvr, "vr")?;
         check_array(value as *const T, nvr, "value")?;
-        let vals = inst.get_values(slice(vr, nvr), kind, function)?;
-        for (i, v) in vals.into_iter().enumerate() {
-            *value.add(i) = convert(v);
-        }
-        Ok(())
+        // SAFETY: `value` holds `nvr` elements (checked non-null above), i < nvr.
+        inst.get_values(slice(vr, nvr), kind, function, |i, v| {
+            *value.add(i) = convert(v)
+        })
     })
 }
 

@@ -147,6 +147,8 @@ pub struct Instance {
     pub logging_on: bool,
     /// Messages for the logger, drained by the C boundary after each call.
     pub pending_log: Vec<(Category, String)>,
+    /// Scratch copy of the simulator state at the start of a step.
+    rollback: Option<crate::simulator::SimState>,
 }
 
 const COMM_POINT_TOLERANCE: f64 = 1e-9;
@@ -170,6 +172,7 @@ impl Instance {
             },
             logging_on,
             pending_log: vec![],
+            rollback: None,
         }
     }
 
@@ -330,7 +333,15 @@ impl Instance {
             .unwrap_or(&self.params)
     }
 
-    pub fn get_values(&self, vrs: &[u32], kind: VarKind, function: &str) -> FmiResult<Vec<f64>> {
+    /// Hands each requested value to `put(i, value)`, after every reference was checked (a
+    /// refused call writes nothing). No allocation: importers call this after every step.
+    pub fn get_values(
+        &self,
+        vrs: &[u32],
+        kind: VarKind,
+        function: &str,
+        mut put: impl FnMut(usize, f64),
+    ) -> FmiResult<()> {
         self.require(
             function,
             &[
@@ -340,23 +351,27 @@ impl Instance {
                 Phase::Terminated,
             ],
         )?;
-        let vars = vrs
-            .iter()
-            .map(|&vr| self.lookup(vr, kind, function))
-            .collect::<FmiResult<Vec<_>>>()?;
-        let outputs = if vars.iter().any(|v| v.causality == Causality::Output) {
+        let mut any_output = false;
+        for &vr in vrs {
+            any_output |= self.lookup(vr, kind, function)?.causality == Causality::Output;
+        }
+        let outputs = if any_output {
             Some(self.outputs()?)
         } else {
             None
         };
-        Ok(vars
-            .iter()
-            .map(|v| match v.causality {
-                Causality::Parameter => self.current_params().get(v.index),
-                Causality::Input => self.inputs[v.index],
-                Causality::Output => outputs.map(|o| o[v.index]).unwrap_or(0.0),
-            })
-            .collect())
+        for (i, &vr) in vrs.iter().enumerate() {
+            let v = self.lookup(vr, kind, function)?;
+            put(
+                i,
+                match v.causality {
+                    Causality::Parameter => self.current_params().get(v.index),
+                    Causality::Input => self.inputs[v.index],
+                    Causality::Output => outputs.map(|o| o[v.index]).unwrap_or(0.0),
+                },
+            );
+        }
+        Ok(())
     }
 
     /// Sets values atomically: every value is checked before any is stored.
@@ -445,7 +460,11 @@ impl Instance {
             }
         }
         let before_events = sim.s.events;
-        let before = sim.s.clone();
+        // The state to roll back to, copied into a kept buffer (no allocation per step).
+        match self.rollback.as_mut() {
+            Some(r) => sim.s.copy_into(r),
+            None => self.rollback = Some(sim.s.clone()),
+        }
         match sim.step_to(t_end) {
             Ok(()) => {
                 self.last_successful_time = t_end;
@@ -464,7 +483,9 @@ impl Instance {
                 Ok(())
             }
             Err(e) => {
-                sim.s = before;
+                if let Some(r) = &self.rollback {
+                    r.copy_into(&mut sim.s);
+                }
                 self.last_successful_time = t;
                 self.phase = Phase::StepFailed;
                 let discard = matches!(e, SimError::Solver(_));

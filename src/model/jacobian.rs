@@ -11,7 +11,7 @@ pub type Jacobian = SMatrix<f64, N_STATES, N_STATES>;
 impl Rig {
     /// Fills `jac` with df/dx at `x`; `f` is the right-hand side there (for the floor clamps).
     pub fn jacobian(&self, x: &State, drive: &Drive, f: &State, jac: &mut Jacobian) {
-        jac.fill(0.0);
+        *jac = Jacobian::zeros();
         let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
         let a_p = ch.piston_area_m2;
         let pump = self.supply.model == SupplyModel::Pump;

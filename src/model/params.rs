@@ -94,9 +94,31 @@ pub fn variable_by_name(name: &str) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.name == name)
 }
 
-/// Looks a variable up by its value reference.
+/// Looks a variable up by its value reference (the table is in increasing value-reference
+/// order, checked by a test, so this is a binary search on the importer's hot path).
 pub fn variable_by_vr(vr: u32) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.vr == vr)
+    VARIABLES
+        .binary_search_by_key(&vr, |v| v.vr)
+        .ok()
+        .map(|i| &VARIABLES[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_increase_and_are_unique() {
+        assert!(VARIABLES.windows(2).all(|w| w[0].vr < w[1].vr));
+        for v in VARIABLES {
+            assert_eq!(variable_by_vr(v.vr).map(|x| x.name), Some(v.name));
+        }
+        assert!(
+            variable_by_vr(0).is_none()
+                && variable_by_vr(100).is_none()
+                && variable_by_vr(9999).is_none()
+        );
+    }
 }
 
 /// Parameter values, indexed by `param::*`.

@@ -59,9 +59,22 @@ impl Valve {
 /// The command is piecewise constant (it changes only at controller samples or communication
 /// points), so the history is a list of (time, value) changes; the delayed command changes at
 /// `time + dead_time`, which the simulator makes an integration breakpoint.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct CommandDelay {
     changes: VecDeque<(f64, f64)>,
+}
+
+impl Clone for CommandDelay {
+    fn clone(&self) -> Self {
+        CommandDelay {
+            changes: self.changes.clone(),
+        }
+    }
+
+    /// Reuses the allocation: the FMU saves the history at every step for a possible rollback.
+    fn clone_from(&mut self, source: &Self) {
+        self.changes.clone_from(&source.changes);
+    }
 }
 
 impl CommandDelay {

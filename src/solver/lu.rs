@@ -32,15 +32,16 @@ impl<const N: usize> Lu<N> {
                 a.swap(p, k);
                 perm.swap(p, k);
             }
-            let pivot = a[k][k];
+            let inv_pivot = 1.0 / a[k][k];
             let (upper, lower) = a.split_at_mut(k + 1);
-            let row_k = &upper[k];
+            let row_k = &upper[k][k + 1..];
             for row in lower.iter_mut() {
-                let f = row[k] / pivot;
+                let f = row[k] * inv_pivot;
                 row[k] = f;
+                // The iteration matrix is sparse (spool block, supply row): skip zero multipliers.
                 if f != 0.0 {
-                    for j in k + 1..N {
-                        row[j] -= f * row_k[j];
+                    for (x, &u) in row[k + 1..].iter_mut().zip(row_k) {
+                        *x -= f * u;
                     }
                 }
             }
