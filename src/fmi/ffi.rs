@@ -2,7 +2,7 @@
 //! [`Instance`] method inside one panic boundary ([`boundary`]) and forwards the messages to
 //! the importer's logger. Nothing here knows any physics.
 
-use super::instance::{Category, FmiError, FmiResult, Instance, Phase};
+use super::instance::{Category, FmiError, FmiResult, Instance, Phase, GET_PHASES, SET_PHASES};
 use super::types::*;
 use crate::model::params::{VarKind, GUID};
 use std::ffi::{c_char, CStr, CString};
@@ -418,20 +418,12 @@ pub unsafe extern "C" fn fmi2SetInteger(
 fn no_variables_of_type(
     inst: &mut Instance,
     function: &str,
+    phases: &[Phase],
     vr: *const fmi2ValueReference,
     nvr: usize,
 ) -> FmiResult<()> {
     check_array(vr, nvr, "vr")?;
-    inst.require(
-        function,
-        &[
-            Phase::Instantiated,
-            Phase::InitializationMode,
-            Phase::StepComplete,
-            Phase::StepFailed,
-            Phase::Terminated,
-        ],
-    )?;
+    inst.require(function, phases)?;
     if nvr > 0 {
         // SAFETY: checked non-null with nvr > 0.
         let first = unsafe { *vr };
@@ -452,7 +444,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     _value: *mut fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2GetBoolean", |inst| {
-        no_variables_of_type(inst, "fmi2GetBoolean", vr, nvr)
+        no_variables_of_type(inst, "fmi2GetBoolean", GET_PHASES, vr, nvr)
     })
 }
 
@@ -466,7 +458,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     _value: *const fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2SetBoolean", |inst| {
-        no_variables_of_type(inst, "fmi2SetBoolean", vr, nvr)
+        no_variables_of_type(inst, "fmi2SetBoolean", SET_PHASES, vr, nvr)
     })
 }
 
@@ -480,7 +472,7 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     boundary(c, "fmi2GetString", |inst| {
-        no_variables_of_type(inst, "fmi2GetString", vr, nvr)
+        no_variables_of_type(inst, "fmi2GetString", GET_PHASES, vr, nvr)
     })
 }
 
@@ -494,7 +486,7 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const fmi2String,
 ) -> fmi2Status {
     boundary(c, "fmi2SetString", |inst| {
-        no_variables_of_type(inst, "fmi2SetString", vr, nvr)
+        no_variables_of_type(inst, "fmi2SetString", SET_PHASES, vr, nvr)
     })
 }
 

@@ -54,6 +54,20 @@ impl Phase {
     }
 }
 
+/// Where getting values is allowed (FMI 2.0 section 4.2.4).
+pub const GET_PHASES: &[Phase] = &[
+    Phase::InitializationMode,
+    Phase::StepComplete,
+    Phase::StepFailed,
+    Phase::Terminated,
+];
+/// Where setting values is allowed.
+pub const SET_PHASES: &[Phase] = &[
+    Phase::Instantiated,
+    Phase::InitializationMode,
+    Phase::StepComplete,
+];
+
 /// Log categories of modelDescription.xml.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
@@ -342,15 +356,7 @@ impl Instance {
         function: &str,
         mut put: impl FnMut(usize, f64),
     ) -> FmiResult<()> {
-        self.require(
-            function,
-            &[
-                Phase::InitializationMode,
-                Phase::StepComplete,
-                Phase::StepFailed,
-                Phase::Terminated,
-            ],
-        )?;
+        self.require(function, GET_PHASES)?;
         let mut any_output = false;
         for &vr in vrs {
             any_output |= self.lookup(vr, kind, function)?.causality == Causality::Output;
@@ -382,14 +388,7 @@ impl Instance {
         kind: VarKind,
         function: &str,
     ) -> FmiResult<()> {
-        self.require(
-            function,
-            &[
-                Phase::Instantiated,
-                Phase::InitializationMode,
-                Phase::StepComplete,
-            ],
-        )?;
+        self.require(function, SET_PHASES)?;
         let running = self.phase == Phase::StepComplete;
         let mut params = self.params.clone();
         let mut inputs = self.inputs;

@@ -1,5 +1,6 @@
 """The shared library driven directly through ctypes, the way a careless importer might: every
-fmi2 function in every state it is not allowed in, null and huge arrays, unknown references,
+fmi2 function with a state restriction (and every unsupported one) in every state it is not
+allowed in, Instantiated, InitializationMode, StepComplete, StepFailed and Terminated, null and huge arrays, unknown references,
 NaN and infinite values, unphysical parameters, bad steps, a null logger, a solver failure.
 Each refusal returns fmi2Error (fmi2Discard for the failed step), logs a message naming what was
 wrong, and leaves the instance exactly as it was (its serialized state is unchanged)."""
@@ -48,6 +49,14 @@ class Lib:
         d.fmi2GetDirectionalDerivative.argtypes = [C.c_void_p] + [C.c_void_p, C.c_size_t] * 2 + [C.c_void_p] * 2
         d.fmi2SetRealInputDerivatives.argtypes = [C.c_void_p, C.c_void_p, C.c_size_t, C.c_void_p, C.c_void_p]
         d.fmi2GetRealOutputDerivatives.argtypes = [C.c_void_p, C.c_void_p, C.c_size_t, C.c_void_p, C.c_void_p]
+        for name in ("fmi2GetBooleanStatus", "fmi2GetIntegerStatus", "fmi2GetStringStatus"):
+            getattr(d, name).argtypes = [C.c_void_p, C.c_int, C.c_void_p]
+        d.fmi2NewDiscreteStates.argtypes = [C.c_void_p, C.c_void_p]
+        d.fmi2SetTime.argtypes = [C.c_void_p, C.c_double]
+        for name in ("fmi2GetDerivatives", "fmi2GetContinuousStates", "fmi2SetContinuousStates",
+                     "fmi2GetEventIndicators", "fmi2GetNominalsOfContinuousStates"):
+            getattr(d, name).argtypes = [C.c_void_p, C.c_void_p, C.c_size_t]
+        d.fmi2CompletedIntegratorStep.argtypes = [C.c_void_p, C.c_int, C.c_void_p, C.c_void_p]
 
 
 @pytest.fixture(scope="module")
@@ -92,6 +101,18 @@ class Inst:
         d = self.d
         if phase == "Instantiated":
             return self
+        if phase == "StepFailed":
+            # A spool at 10 krad/s, nearly undamped, at tolerance 1e-13: the step exceeds its
+            # work bound and is discarded, which leaves the instance in StepFailed.
+            assert d.fmi2SetupExperiment(self.c, 1, 1e-13, 0.0, 0, 0.0) == OK
+            assert d.fmi2EnterInitializationMode(self.c) == OK
+            for n, v in [("valve.omega_n", 1e4), ("valve.zeta", 0.01), ("load.mass", 0.01), ("controller.kp", 1e6)]:
+                assert self.reals([n], [v])[0] == OK
+            assert d.fmi2ExitInitializationMode(self.c) == OK
+            assert d.fmi2DoStep(self.c, 0.0, 1e-3, 1) == OK
+            assert d.fmi2DoStep(self.c, 1e-3, 0.05, 1) == DISCARD
+            self.t = 1e-3
+            return self
         assert d.fmi2SetupExperiment(self.c, 0, 0.0, 0.0, stop is not None, stop or 0.0) == OK
         assert d.fmi2EnterInitializationMode(self.c) == OK
         if phase == "InitializationMode":
@@ -105,7 +126,7 @@ class Inst:
         return self
 
 
-PHASES = ["Instantiated", "InitializationMode", "StepComplete", "Terminated"]
+PHASES = ["Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated"]
 
 
 def calls(inst):
@@ -118,22 +139,44 @@ def calls(inst):
     ival = (C.c_int * 1)(0)
     out = C.c_int()
     real = C.c_double()
+    text = C.c_char_p()
+    get_phases = {"InitializationMode", "StepComplete", "StepFailed", "Terminated"}
+    set_phases = {"Instantiated", "InitializationMode", "StepComplete"}
+    status_phases = {"StepComplete", "StepFailed", "Terminated"}
+    ivr = (C.c_uint * 1)(inst.vr["controller.mode"])
     return [
         ("fmi2SetupExperiment", lambda: d.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), {"Instantiated"}),
         ("fmi2EnterInitializationMode", lambda: d.fmi2EnterInitializationMode(c), {"Instantiated"}),
         ("fmi2ExitInitializationMode", lambda: d.fmi2ExitInitializationMode(c), {"InitializationMode"}),
-        ("fmi2Terminate", lambda: d.fmi2Terminate(c), {"StepComplete"}),
+        ("fmi2Terminate", lambda: d.fmi2Terminate(c), {"StepComplete", "StepFailed"}),
         ("fmi2DoStep", lambda: d.fmi2DoStep(c, inst.t, 1e-3, 1), {"StepComplete"}),
-        ("fmi2GetReal", lambda: d.fmi2GetReal(c, vr, 1, val), {"InitializationMode", "StepComplete", "Terminated"}),
-        ("fmi2SetReal", lambda: d.fmi2SetReal(c, par, 1, val), {"Instantiated", "InitializationMode", "StepComplete"}),
-        ("fmi2SetInteger", lambda: d.fmi2SetInteger(c, None, 0, ival), {"Instantiated", "InitializationMode", "StepComplete"}),
-        ("fmi2GetStatus", lambda: d.fmi2GetStatus(c, 0, C.byref(out)), {"StepComplete", "Terminated"}),
-        ("fmi2GetRealStatus", lambda: d.fmi2GetRealStatus(c, 2, C.byref(real)), {"StepComplete", "Terminated"}),
+        ("fmi2GetReal", lambda: d.fmi2GetReal(c, vr, 1, val), get_phases),
+        ("fmi2GetInteger", lambda: d.fmi2GetInteger(c, ivr, 1, ival), get_phases),
+        ("fmi2GetBoolean", lambda: d.fmi2GetBoolean(c, None, 0, ival), get_phases),
+        ("fmi2GetString", lambda: d.fmi2GetString(c, None, 0, C.byref(text)), get_phases),
+        ("fmi2SetReal", lambda: d.fmi2SetReal(c, par, 1, val), set_phases),
+        ("fmi2SetInteger", lambda: d.fmi2SetInteger(c, None, 0, ival), set_phases),
+        ("fmi2SetBoolean", lambda: d.fmi2SetBoolean(c, None, 0, ival), set_phases),
+        ("fmi2SetString", lambda: d.fmi2SetString(c, None, 0, C.byref(text)), set_phases),
+        ("fmi2GetStatus", lambda: d.fmi2GetStatus(c, 0, C.byref(out)), status_phases),
+        ("fmi2GetRealStatus", lambda: d.fmi2GetRealStatus(c, 2, C.byref(real)), status_phases),
+        ("fmi2GetBooleanStatus", lambda: d.fmi2GetBooleanStatus(c, 3, C.byref(out)), status_phases),
+        ("fmi2GetIntegerStatus", lambda: d.fmi2GetIntegerStatus(c, 0, C.byref(out)), set()),
+        ("fmi2GetStringStatus", lambda: d.fmi2GetStringStatus(c, 0, C.byref(text)), set()),
         ("fmi2CancelStep", lambda: d.fmi2CancelStep(c), set()),
         ("fmi2GetDirectionalDerivative", lambda: d.fmi2GetDirectionalDerivative(c, vr, 1, par, 1, val, val), set()),
         ("fmi2SetRealInputDerivatives", lambda: d.fmi2SetRealInputDerivatives(c, vr, 1, ival, val), set()),
         ("fmi2GetRealOutputDerivatives", lambda: d.fmi2GetRealOutputDerivatives(c, vr, 1, ival, val), set()),
         ("fmi2EnterEventMode", lambda: d.fmi2EnterEventMode(c), set()),
+        ("fmi2EnterContinuousTimeMode", lambda: d.fmi2EnterContinuousTimeMode(c), set()),
+        ("fmi2NewDiscreteStates", lambda: d.fmi2NewDiscreteStates(c, None), set()),
+        ("fmi2SetTime", lambda: d.fmi2SetTime(c, C.c_double(0.0)), set()),
+        ("fmi2GetDerivatives", lambda: d.fmi2GetDerivatives(c, val, 1), set()),
+        ("fmi2GetContinuousStates", lambda: d.fmi2GetContinuousStates(c, val, 1), set()),
+        ("fmi2SetContinuousStates", lambda: d.fmi2SetContinuousStates(c, val, 1), set()),
+        ("fmi2GetEventIndicators", lambda: d.fmi2GetEventIndicators(c, val, 0), set()),
+        ("fmi2GetNominalsOfContinuousStates", lambda: d.fmi2GetNominalsOfContinuousStates(c, val, 1), set()),
+        ("fmi2CompletedIntegratorStep", lambda: d.fmi2CompletedIntegratorStep(c, 1, C.byref(out), C.byref(out)), set()),
     ]
 
 
