@@ -1,7 +1,7 @@
 //! Scenario files for `hydrowave simulate`: parameters by canonical name, inputs, stop time;
 //! run natively with the same simulator the FMU steps, sampled on a fixed output grid.
 
-use crate::model::params::{input, output, Causality, N_INPUTS, VARIABLES};
+use crate::model::params::{Causality, N_INPUTS, VARIABLES};
 use crate::model::{ModelError, Parameters};
 use crate::simulator::{Demand, EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
 use serde::Deserialize;
@@ -349,7 +349,6 @@ impl Scenario {
                 progress(t);
             }
         }
-        let _ = (input::VALVE_COMMAND, output::POSITION);
         Ok(Run {
             columns,
             rows,

@@ -30,47 +30,16 @@ fn bad_instantiation_returns_null() {
     let name = CString::new("t").unwrap();
     let wrong = CString::new("{not-the-guid}").unwrap();
     let guid = CString::new(GUID).unwrap();
-    unsafe {
-        assert!(fmi2Instantiate(
-            null(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
-        assert!(fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            wrong.as_ptr(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
-        assert!(fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_MODEL_EXCHANGE,
-            guid.as_ptr(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
-        assert!(fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            null(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
+    // (name, type, GUID): a null name, a wrong GUID, Model Exchange, a null GUID.
+    let cases = [
+        (null(), FMI2_CO_SIMULATION, guid.as_ptr()),
+        (name.as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr()),
+        (name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr()),
+        (name.as_ptr(), FMI2_CO_SIMULATION, null()),
+    ];
+    for (n, kind, g) in cases {
+        let c = unsafe { fmi2Instantiate(n, kind, g, null(), null(), 0, 0) };
+        assert!(c.is_null());
     }
 }
 

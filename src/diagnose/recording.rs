@@ -66,16 +66,8 @@ pub struct Recording {
     pub channels: BTreeMap<String, Vec<f64>>,
 }
 
-#[derive(Debug)]
-pub struct RecordingError(pub String);
-
-impl std::fmt::Display for RecordingError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
-    }
-}
-
-impl std::error::Error for RecordingError {}
+/// Recording errors are diagnosis errors: one type, one message that names file, line, column.
+pub use super::DiagnoseError as RecordingError;
 
 fn err<T>(msg: String) -> Result<T, RecordingError> {
     Err(RecordingError(msg))

@@ -794,7 +794,6 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         match s {
             FMI2_TERMINATED => {
                 *value = FMI2_FALSE;
-                let _ = inst;
                 Ok(())
             }
             _ => Err(FmiError::error(format!(

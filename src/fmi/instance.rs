@@ -6,7 +6,7 @@
 
 use super::state::{decode, encode};
 use crate::model::params::{
-    check_value, variable_by_vr, Causality, VarKind, Variable, N_INPUTS, N_OUTPUTS, VARIABLES,
+    check_value, variable_by_vr, Causality, VarKind, Variable, N_INPUTS, N_OUTPUTS,
 };
 use crate::model::{Parameters, Rig};
 use crate::simulator::{EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
@@ -584,11 +584,6 @@ impl Instance {
         let snap = decode(bytes).map_err(FmiError::error)?;
         self.restore(&snap)
     }
-}
-
-/// Names of all variables, for messages.
-pub fn variable_count() -> usize {
-    VARIABLES.len()
 }
 
 /// Warn at the 1st, 10th, 100th, ... occurrence: enough to be told, never a flood.

@@ -3,14 +3,15 @@
 
 use super::chamber::P_FLOOR_PA;
 use super::supply::SupplyModel;
-use super::{state::*, Drive, Rig, State, N_STATES};
+use super::{state::*, Rig, State, N_STATES};
 use nalgebra::SMatrix;
 
 pub type Jacobian = SMatrix<f64, N_STATES, N_STATES>;
 
 impl Rig {
     /// Fills `jac` with df/dx at `x`; `f` is the right-hand side there (for the floor clamps).
-    pub fn jacobian(&self, x: &State, drive: &Drive, f: &State, jac: &mut Jacobian) {
+    /// The drive (command, PTO force) enters f additively, so df/dx does not depend on it.
+    pub fn jacobian(&self, x: &State, f: &State, jac: &mut Jacobian) {
         *jac = Jacobian::zeros();
         let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
         let a_p = ch.piston_area_m2;
@@ -30,7 +31,6 @@ impl Rig {
         jac[(SPOOL_POSITION, SPOOL_VELOCITY)] = 1.0;
         jac[(SPOOL_VELOCITY, SPOOL_POSITION)] = -w * w;
         jac[(SPOOL_VELOCITY, SPOOL_VELOCITY)] = -2.0 * self.valve.zeta * w;
-        let _ = drive;
 
         // Valve flows and their slopes.
         let xv = x[SPOOL_POSITION];
@@ -45,10 +45,7 @@ impl Rig {
         let da_pos = o.area_slope(s_pos) * dx;
         let da_neg = -o.area_slope(s_neg) * dx;
         let (dp_pa, dp_at, dp_pb, dp_bt) = (p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t);
-        let q_pa = o.flow(a_neg, dp_pa);
-        let q_at = o.flow(a_pos, dp_at);
-        let q_pb = o.flow(a_pos, dp_pb);
-        let q_bt = o.flow(a_neg, dp_bt);
+        let flows = o.valve_flows(x_open, p_s, p_t, p_a, p_b);
         let (g_pa, g_at, g_pb, g_bt) = (
             o.flow_ddp(a_neg, dp_pa),
             o.flow_ddp(a_pos, dp_at),
@@ -67,8 +64,8 @@ impl Rig {
             self.fluid.effective_bulk_modulus(p_b),
         );
         let (gi, ge) = (ch.internal_leakage, ch.external_leakage);
-        let n_a = q_pa - q_at + a_p * v + gi * (p_b - p_a) - ge * p_a;
-        let n_b = q_pb - q_bt - a_p * v - gi * (p_b - p_a) - ge * p_b;
+        let n_a = flows.q_a() + a_p * v + gi * (p_b - p_a) - ge * p_a;
+        let n_b = flows.q_b() - a_p * v - gi * (p_b - p_a) - ge * p_b;
         let (ka, kb) = (ba / va, bb / vb);
         let row_a_active = !(x[PRESSURE_A] <= P_FLOOR_PA && f[PRESSURE_A] == 0.0);
         let row_b_active = !(x[PRESSURE_B] <= P_FLOOR_PA && f[PRESSURE_B] == 0.0);
@@ -132,7 +129,6 @@ impl Rig {
                 jac[(SUPPLY_PRESSURE, PRESSURE_B)] = k * g_pb;
             }
         }
-        let _ = (q_pa, q_at, q_pb, q_bt);
     }
 }
 
@@ -140,6 +136,7 @@ impl Rig {
 mod tests {
     use super::*;
     use crate::model::params::param;
+    use crate::model::Drive;
     use crate::model::Parameters;
     use crate::solver::OdeSystem;
 
@@ -199,7 +196,7 @@ mod tests {
             for x in &states {
                 let f = r.evaluate(x, &drive).derivative;
                 let mut ja = Jacobian::zeros();
-                r.jacobian(x, &drive, &f, &mut ja);
+                r.jacobian(x, &f, &mut ja);
                 let jn = numeric(r, x, &drive);
                 for i in 0..N_STATES {
                     for k in 0..N_STATES {

@@ -269,7 +269,7 @@ impl crate::solver::OdeSystem<N_STATES> for DrivenRig<'_> {
         _scale: &State,
         jac: &mut nalgebra::SMatrix<f64, N_STATES, N_STATES>,
     ) {
-        self.rig.jacobian(x, &self.drive, f0, jac);
+        self.rig.jacobian(x, f0, jac);
     }
 
     fn project(&self, x: &mut State) -> bool {

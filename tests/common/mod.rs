@@ -4,7 +4,7 @@
 
 pub mod capi;
 
-use hydrowave::model::params::{input, output, variable_by_name, Causality, N_INPUTS, N_OUTPUTS};
+use hydrowave::model::params::{input, Causality, N_INPUTS, N_OUTPUTS};
 use hydrowave::model::Parameters;
 use hydrowave::simulator::Simulator;
 use std::collections::HashMap;
@@ -100,7 +100,5 @@ pub fn worst_deviation(r: &Reference, out: &[[f64; N_OUTPUTS]]) -> HashMap<Strin
             worst.insert(v.name.to_string(), w);
         }
     }
-    let _ = output::POSITION;
-    let _ = variable_by_name;
     worst
 }
