@@ -26,3 +26,13 @@ build_fmu() {
   export HYDROWAVE_FMU="$ROOT/target/fmu/HydroWave.fmu"
   export HYDROWAVE_BIN="$ROOT/target/release/hydrowave"
 }
+
+# Debian's chromium renders report.html in the tests (a real browser, headless). Installed only
+# where missing and only when we may (root, as on CI); elsewhere the test says it is missing.
+ensure_chromium() {
+  if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "== installing Debian's chromium (report.html test)"
+    apt-get update -qq >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+  fi
+}

@@ -1,126 +1,238 @@
-//! The hidden-effect suite: recordings made with one effect switched on (LuGre friction, a
-//! tighter solver, 500 Hz or 1 kHz, sensor noise and 16-bit quantisation, sidecars that do not
-//! say the effect), diagnosed by the workflow. Prints the confusion matrix, false positives on
-//! `none`, parameter recovery and the RMS ratios; asserts what issue 4 asks.
+//! The trust suite: recordings made with hidden effects (LuGre friction, a tighter solver, 500 Hz
+//! or 1 kHz, sensor noise and 16-bit quantisation, sidecars that never say the effect), two
+//! effects at once, DAQ faults, wrong stated values and look-alikes in position-only closed
+//! loop. Prints the confusion matrix by verdict and the interval coverage; asserts what issue 8
+//! asks: no confidently wrong name, no spurious extra effect, every ambiguous (or rivalled)
+//! verdict holds the truth and its next test, diagnosed jointly, resolves it; wrong stated values
+//! come first among the suspects; faults are never named.
 use hydrowave::diagnose::effects::Effect;
+use hydrowave::diagnose::next_test::write_csv;
 use hydrowave::diagnose::recording::Recording;
-use hydrowave::diagnose::synth::{suite, synthesize};
-use hydrowave::diagnose::{diagnose, NONE_RATIO};
+use hydrowave::diagnose::select::Verdict;
+use hydrowave::diagnose::synth::{suite, synthesize, trust_suite, InputSignal, Spec};
+use hydrowave::diagnose::{diagnose, Diagnosis};
+use hydrowave::model::params::param;
 use rayon::prelude::*;
+use std::path::Path;
 
-fn truth_value(effect: Effect, magnitude: usize) -> Option<(&'static str, f64)> {
-    let pick = |a: f64, b: f64| if magnitude == 0 { a } else { b };
-    Some(match effect {
-        Effect::CoulombFriction => ("friction.coulomb", pick(150.0, 400.0)),
-        Effect::ValveDeadTime => ("valve.dead_time", pick(4e-3, 12e-3)),
-        Effect::SpoolOverlap => ("valve.overlap", pick(40e-6, 120e-6)),
-        Effect::InternalLeakage => ("cylinder.internal_leakage", pick(3e-12, 2e-11)),
-        Effect::EntrainedAir => ("fluid.air_fraction", pick(0.01, 0.05)),
-        Effect::SupplyPressureDroop => ("supply.pump_flow", pick(1.5e-4, 0.8e-4)),
-    })
+fn run(csvs: &[std::path::PathBuf]) -> Diagnosis {
+    let recs: Vec<Recording> = csvs.iter().map(|c| Recording::read(c).unwrap()).collect();
+    diagnose(&recs, &|_| {}).unwrap()
+}
+
+fn truth_effects(spec: &Spec) -> Vec<Effect> {
+    spec.effect
+        .iter()
+        .chain(spec.second.iter())
+        .copied()
+        .collect()
+}
+
+/// Every effect label among the answer and its alternatives.
+fn offered(d: &Diagnosis) -> Vec<String> {
+    let mut v: Vec<String> = d.named.iter().map(|e| e.name().to_string()).collect();
+    for a in &d.selection.alternatives {
+        v.extend(
+            a.fit
+                .hypothesis
+                .effects()
+                .iter()
+                .map(|e| e.name().to_string()),
+        );
+    }
+    v
+}
+
+struct Case {
+    spec: Spec,
+    first: Diagnosis,
+    /// The joint diagnosis with the proposed next test, when there was one.
+    joint: Option<Diagnosis>,
+}
+
+fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
+    let csv = synthesize(spec, dir).unwrap();
+    let first = run(std::slice::from_ref(&csv));
+    let joint = first.next_test.as_ref().map(|t| {
+        let input = dir.join(format!("{}_input.csv", spec.name));
+        write_csv(t, &input).unwrap();
+        let next = spec.playing(
+            &format!("{}_next", spec.name),
+            InputSignal::read(&input).unwrap(),
+        );
+        let next_csv = synthesize(&next, dir).unwrap();
+        run(&[csv.clone(), next_csv])
+    });
+    Case {
+        spec: spec.clone(),
+        first,
+        joint,
+    }
+}
+
+/// What the suite demands of one case; an empty list is a pass.
+fn failures(c: &Case) -> Vec<String> {
+    let mut f = vec![];
+    let (spec, d) = (&c.spec, &c.first);
+    let truth = truth_effects(spec);
+    let names: Vec<Effect> = d.named.clone();
+    let wrong_value = spec.wrong_stated.map(|w| w.0);
+    if d.verdict() == Verdict::Named {
+        if wrong_value.is_some() && spec.effect.is_none() {
+            f.push(format!("named {:?} for a wrong stated value", names));
+        }
+        if names.iter().any(|e| !truth.contains(e)) && spec.effect.is_some() {
+            f.push(format!(
+                "confidently wrong or spurious: named {:?}, truth {:?}",
+                names, truth
+            ));
+        }
+        if spec.effect.is_none() && wrong_value.is_none() {
+            f.push(format!("named {:?} on a recording without effect", names));
+        }
+    }
+    if let Some(w) = wrong_value {
+        if spec.effect.is_none() && d.suspects.first().map(|s| s.index) != Some(w) {
+            f.push(format!(
+                "wrong stated {} is not the first suspect ({:?})",
+                hydrowave::model::params::parameter_info(w).name,
+                d.suspects.first().map(|s| s.fit.label())
+            ));
+        }
+    }
+    let contested = matches!(d.verdict(), Verdict::Ambiguous | Verdict::Inconclusive)
+        || (d.verdict() == Verdict::Unexplained && !d.selection.alternatives.is_empty());
+    if contested && !truth.is_empty() && wrong_value.is_none() {
+        let offered = offered(d);
+        if !truth
+            .iter()
+            .all(|t| offered.contains(&t.name().to_string()))
+        {
+            f.push(format!(
+                "{} verdict without the truth {:?} in {:?}",
+                d.verdict().name(),
+                truth,
+                offered
+            ));
+        }
+        match &c.joint {
+            None => f.push("no next test for a contested verdict".into()),
+            Some(j) => {
+                let resolved = j.verdict() == Verdict::Named && j.named.first() == truth.first();
+                let wrong =
+                    j.verdict() == Verdict::Named && j.named.iter().any(|e| !truth.contains(e));
+                // LuGre friction is a law outside the fitted Stribeck form: its joint fit may stay
+                // unexplained (an honest answer), but never turn into a wrong name.
+                let lugre = truth.contains(&Effect::CoulombFriction);
+                if wrong || (!resolved && !lugre) {
+                    f.push(format!(
+                        "the next test did not resolve it: joint verdict {} {:?}, truth {:?}",
+                        j.verdict().name(),
+                        j.named,
+                        truth
+                    ));
+                }
+            }
+        }
+    }
+    f
+}
+
+/// Whether the truth of the named effect's main parameter lies in its interval (None when the
+/// law differs: LuGre friction is fitted with the Stribeck form).
+fn covers(spec: &Spec, d: &Diagnosis) -> Option<bool> {
+    let (index, value) = *spec.truths().first()?;
+    if index == param::FRICTION_COULOMB
+        || spec.second.is_some()
+        || d.named.first() != spec.effect.as_ref()
+    {
+        return None;
+    }
+    let (_, v, (lo, hi)) = d
+        .final_fit
+        .parameter_values()
+        .into_iter()
+        .find(|p| p.0 == index)?;
+    let ok = lo <= value && value <= hi;
+    if !ok {
+        println!(
+            "{}: truth {value:.4e} outside [{lo:.4e}, {hi:.4e}] (fitted {v:.4e})",
+            spec.name
+        );
+    }
+    Some(ok)
 }
 
 #[test]
-fn hidden_effects_are_named_fitted_and_the_gap_shrinks() {
-    let dir = std::env::temp_dir().join(format!("hydrowave-suite-{}", std::process::id()));
-    let specs = suite(8.0);
-    let results: Vec<_> = specs
-        .par_iter()
-        .map(|spec| {
-            let csv = synthesize(spec, &dir).unwrap();
-            let rec = Recording::read(&csv).unwrap();
-            let d = diagnose(&rec, &|_| {}).unwrap();
-            (spec.clone(), d)
-        })
-        .collect();
-    let _ = std::fs::remove_dir_all(&dir);
-
-    let labels: Vec<&str> = hydrowave::diagnose::effects::ALL
-        .iter()
-        .map(|e| e.name())
-        .chain(["none"])
-        .collect();
-    let mut matrix = vec![vec![0usize; labels.len()]; labels.len()];
-    let idx = |name: &str| labels.iter().position(|l| *l == name).unwrap();
+fn diagnosis_is_never_confidently_wrong_and_its_next_test_decides() {
+    let dir = std::env::temp_dir().join(format!("hydrowave-trust-{}", std::process::id()));
+    let mut specs = suite(8.0);
+    specs.extend(trust_suite(8.0));
+    let cases: Vec<Case> = specs.par_iter().map(|s| diagnose_case(s, &dir)).collect();
+    std::fs::remove_dir_all(&dir).ok();
     println!(
-        "\n{:<34} {:>7} {:>10} {:>10} {:>7}  named (first)            fitted vs truth",
-        "recording", "vis.", "RMS0 [mm]", "RMS1 [mm]", "ratio"
+        "\n{:<34} {:>8} {:<12} {:<36} {:<28} joint",
+        "recording", "vis.", "verdict", "named", "first suspect"
     );
-    let mut failures = vec![];
-    for (spec, d) in &results {
-        let truth = spec.effect.map(|e| e.name()).unwrap_or("none");
-        let first = d.named.first().map(|e| e.name()).unwrap_or("none");
-        matrix[idx(truth)][idx(first)] += 1;
-        let ratio = d.baseline.position_rms / d.final_metrics.position_rms;
-        let recovery = spec
-            .effect
-            .and_then(|e| truth_value(e, spec.magnitude))
-            .and_then(|(k, v)| {
-                d.fitted.iter().find(|f| f.0 == k).map(|f| {
-                    format!(
-                        "{k} {:.3e} vs {v:.3e} ({:+.0} %)",
-                        f.1,
-                        100.0 * (f.1 / v - 1.0)
-                    )
-                })
-            });
+    let mut all = vec![];
+    let verdicts = ["named", "ambiguous", "inconclusive", "unexplained", "none"];
+    let mut matrix: std::collections::BTreeMap<String, [usize; 5]> = Default::default();
+    let (mut covered, mut intervals) = (0, 0);
+    for c in &cases {
+        let d = &c.first;
         println!(
-            "{:<34} {:>7.2} {:>10.4} {:>10.4} {:>7.1}  {:<24} {}",
-            spec.name,
+            "{:<34} {:>8.2} {:<12} {:<36} {:<28} {}",
+            c.spec.name,
             d.noise_ratio,
-            d.baseline.position_rms * 1e3,
-            d.final_metrics.position_rms * 1e3,
-            ratio,
-            d.named
-                .iter()
-                .map(|e| e.name())
-                .collect::<Vec<_>>()
-                .join("+"),
-            recovery.unwrap_or_default()
+            d.verdict().name(),
+            d.named_label(),
+            d.suspects
+                .first()
+                .map(|s| s.fit.label())
+                .unwrap_or_default(),
+            c.joint
+                .as_ref()
+                .map(|j| format!("{} {}", j.verdict().name(), j.named_label()))
+                .unwrap_or_default()
         );
-        // Visible above noise: decided from the data, the nominal residual over all channels.
-        let visible = d.noise_ratio > NONE_RATIO;
-        if spec.effect.is_none() && !d.named.is_empty() {
-            failures.push(format!(
-                "{}: named {first} on a recording without effect",
-                spec.name
-            ));
+        let truth = match (c.spec.effect, c.spec.second, c.spec.wrong_stated) {
+            (Some(a), Some(b), _) => format!("{}+{}", a.name(), b.name()),
+            (Some(a), None, Some(_)) => format!("{} + wrong value", a.name()),
+            (Some(a), None, None) => a.name().to_string(),
+            (None, _, Some(_)) => "wrong stated value".into(),
+            (None, _, None) => "none".into(),
+        };
+        let col = verdicts
+            .iter()
+            .position(|v| *v == d.verdict().name())
+            .unwrap();
+        matrix.entry(truth).or_default()[col] += 1;
+        if let Some(ok) = covers(&c.spec, d) {
+            intervals += 1;
+            covered += ok as usize;
         }
-        if spec.effect.is_some() && visible && first != truth {
-            failures.push(format!(
-                "{}: named {first} first, the recording hides {truth}",
-                spec.name
-            ));
-        }
-        // A 3x shrink needs room: the fit cannot go below the noise (1.5x it, as the threshold).
-        if spec.effect.is_some()
-            && d.baseline.position_rms > 3.0 * NONE_RATIO * d.position_noise
-            && ratio < 3.0
-        {
-            failures.push(format!(
-                "{}: position RMS shrank only {ratio:.2}x",
-                spec.name
-            ));
-        }
+        all.extend(
+            failures(c)
+                .into_iter()
+                .map(|f| format!("{}: {f}", c.spec.name)),
+        );
     }
-    println!("\nconfusion matrix (rows: hidden effect, columns: named first)");
-    print!("{:<24}", "");
-    for l in &labels {
-        print!("{:>8}", &l[..l.len().min(7)]);
+    println!(
+        "\nconfusion by verdict (rows: truth)\n{:<40} {:>10} {:>10} {:>13} {:>12} {:>6}",
+        "", "named", "ambiguous", "inconclusive", "unexplained", "none"
+    );
+    for (truth, row) in &matrix {
+        println!(
+            "{truth:<40} {:>10} {:>10} {:>13} {:>12} {:>6}",
+            row[0], row[1], row[2], row[3], row[4]
+        );
     }
-    println!();
-    for (i, row) in matrix.iter().enumerate() {
-        print!("{:<24}", labels[i]);
-        for c in row {
-            print!("{c:>8}");
-        }
-        println!();
-    }
-    let nones = results.iter().filter(|(s, _)| s.effect.is_none()).count();
-    let fp = results
-        .iter()
-        .filter(|(s, d)| s.effect.is_none() && !d.named.is_empty())
-        .count();
-    println!("false positives on none: {fp} of {nones}");
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    println!("95 % intervals holding the true value: {covered} of {intervals}");
+    // 95 % nominal: with n intervals, fewer than n - 3 covered is below the binomial 2.5 % tail
+    // for the n of this suite (about 20).
+    assert!(
+        covered + 3 >= intervals,
+        "interval coverage {covered}/{intervals}"
+    );
+    assert!(all.is_empty(), "{}", all.join("\n"));
 }

@@ -66,10 +66,14 @@ enum Command {
         #[arg(long)]
         spectrum_out: Option<PathBuf>,
     },
-    /// Diagnose a rig recording: name the missing effect, fit it, write OUT/report.json,
-    /// report.md with plots and HydroWave.fmu with the corrected model.
+    /// Diagnose rig recordings: say whether an effect is missing and how sure, fit it, write
+    /// OUT/report.html, report.json, report.md, plots, next_test.csv (when the data cannot
+    /// decide) and HydroWave.fmu with the final model. Progress goes to stderr, a line a stage.
     Diagnose {
-        recording: PathBuf,
+        /// One or more recordings of the same rig (NAME.csv with NAME.json beside each); several
+        /// are fitted jointly, e.g. a recording and the next test it proposed.
+        #[arg(required = true)]
+        recordings: Vec<PathBuf>,
         #[arg(long, default_value = "out/diagnosis")]
         out: PathBuf,
         /// The cdylib to package into the corrected FMU (default: beside this executable).
@@ -89,6 +93,25 @@ enum Command {
         /// Sample rate of every recording, Hz (default: 500 Hz and 1 kHz alternately).
         #[arg(long)]
         rate: Option<f64>,
+        /// Also write the trust suite: two effects, DAQ faults, wrong stated values, look-alikes.
+        #[arg(long)]
+        trust: bool,
+        /// DAQ fault: this many outlier spikes per channel.
+        #[arg(long, default_value_t = 0)]
+        spikes: usize,
+        /// DAQ fault: this many empty cells per channel, plus one 0.3 s dropout.
+        #[arg(long, default_value_t = 0)]
+        dropouts: usize,
+        /// DAQ fault: sample times jittered by up to +-this, s.
+        #[arg(long, default_value_t = 0.0)]
+        jitter: f64,
+        /// A wrong stated value in the sidecar, as name=value (the rig keeps its true value).
+        #[arg(long = "wrong", value_parser = parse_start)]
+        wrong: Option<(String, f64)>,
+        /// Play this input CSV (e.g. a diagnosis's next_test.csv) on each selected recording's
+        /// rig and truth; writes NAME_next.csv.
+        #[arg(long)]
+        input: Option<PathBuf>,
     },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
@@ -175,80 +198,49 @@ fn run(cli: Cli) -> Result<(), String> {
             println!("wrote {} ({n} samples, Hs {hs} m, Tp {tp} s, gamma {gamma}, {components} components, seed {seed})", out.display());
         }
         Command::Diagnose {
-            recording,
+            recordings,
             out,
             lib,
-        } => {
-            let lib = lib.or_else(package::default_library).ok_or(
-                "no shared library found beside this executable to package the corrected FMU; pass --lib",
-            )?;
-            let wall = std::time::Instant::now();
-            let rec = hydrowave::diagnose::recording::Recording::read(&recording)
-                .map_err(|e| e.to_string())?;
-            let bar = indicatif::ProgressBar::new(7);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "diagnose [{bar:30}] {pos}/{len} fits {msg}",
-                )
-                .map_err(|e| e.to_string())?
-                .progress_chars("=> "),
-            );
-            let progress = |name: &str| {
-                bar.inc(1);
-                bar.set_message(name.to_string());
-            };
-            let d = hydrowave::diagnose::diagnose(&rec, &progress).map_err(|e| e.to_string())?;
-            bar.finish_and_clear();
-            let secs = wall.elapsed().as_secs_f64();
-            hydrowave::diagnose::report::write(&rec, &d, &out, &lib, secs)?;
-            let named = d.named_label();
-            println!(
-                "{}: named {named}{}",
-                d.recording,
-                if d.unexplained {
-                    " (residual unexplained)"
-                } else {
-                    ""
-                }
-            );
-            println!(
-                "position RMS {:.4} mm -> {:.4} mm ({:.1}x), noise {:.4} mm; {} simulations in {secs:.1} s",
-                d.baseline.position_rms * 1e3,
-                d.final_metrics.position_rms * 1e3,
-                d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),
-                d.position_noise * 1e3,
-                d.simulations
-            );
-            for (k, v) in &d.fitted {
-                println!("  {k} = {v:.4e}");
-            }
-            for (a, b, hint) in &d.confusable {
-                println!(
-                    "  look-alike: {} vs {}; separate with {hint}",
-                    a.name(),
-                    b.name()
-                );
-            }
-            println!(
-                "wrote {}/report.json, report.md, HydroWave.fmu",
-                out.display()
-            );
-        }
+        } => run_diagnose(&recordings, &out, lib)?,
         Command::Synth {
             out,
             duration,
             only,
             rate,
+            trust,
+            spikes,
+            dropouts,
+            jitter,
+            wrong,
+            input,
         } => {
-            for mut spec in hydrowave::diagnose::synth::suite(duration) {
-                if let Some(r) = rate {
-                    spec.sample_rate_hz = r;
-                }
+            let input = input
+                .map(|p| hydrowave::diagnose::synth::InputSignal::read(&p))
+                .transpose()?;
+            let mut specs = hydrowave::diagnose::synth::suite(duration);
+            if trust {
+                specs.extend(hydrowave::diagnose::synth::trust_suite(duration));
+            }
+            for mut spec in specs {
                 if only
                     .as_ref()
                     .is_some_and(|o| !spec.name.contains(o.as_str()))
                 {
                     continue;
+                }
+                if let Some(r) = rate {
+                    spec.sample_rate_hz = r;
+                }
+                spec.faults.spikes += spikes;
+                spec.faults.dropouts += dropouts;
+                spec.faults.jitter_s = spec.faults.jitter_s.max(jitter);
+                if let Some((name, v)) = &wrong {
+                    let info = hydrowave::model::params::variable_by_name(name)
+                        .ok_or(format!("--wrong: unknown parameter '{name}'"))?;
+                    spec.wrong_stated = Some((info.index, *v));
+                }
+                if let Some(i) = &input {
+                    spec = spec.playing(&format!("{}_next", spec.name), i.clone());
                 }
                 let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
                 println!("wrote {}", p.display());
@@ -383,4 +375,68 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn run_diagnose(
+    recordings: &[PathBuf],
+    out: &std::path::Path,
+    lib: Option<PathBuf>,
+) -> Result<(), String> {
+    let lib = lib.or_else(package::default_library).ok_or(
+        "no shared library found beside this executable to package the corrected FMU; pass --lib",
+    )?;
+    let wall = std::time::Instant::now();
+    let recs = recordings
+        .iter()
+        .map(|r| hydrowave::diagnose::recording::Recording::read(r).map_err(|e| e.to_string()))
+        .collect::<Result<Vec<_>, _>>()?;
+    eprintln!(
+        "diagnose: {} recording(s), {} rows",
+        recs.len(),
+        recs.iter().map(|r| r.len()).sum::<usize>()
+    );
+    let d = hydrowave::diagnose::diagnose(&recs, &|line: &str| eprintln!("{line}"))
+        .map_err(|e| e.to_string())?;
+    let secs = wall.elapsed().as_secs_f64();
+    hydrowave::diagnose::report::write(&recs[0], &d, out, &lib, secs)?;
+    println!(
+        "{}: {}",
+        d.recording,
+        hydrowave::diagnose::html::headline(&d)
+    );
+    println!(
+        "position RMS {:.4} mm -> {:.4} mm ({:.1}x), noise {:.4} mm; {} simulations in {secs:.1} s",
+        d.baseline.position_rms * 1e3,
+        d.final_metrics.position_rms * 1e3,
+        d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),
+        d.position_noise * 1e3,
+        d.simulations
+    );
+    for (i, v, (lo, hi)) in d.final_fit.parameter_values() {
+        let info = hydrowave::model::params::parameter_info(i);
+        println!(
+            "  {} = {v:.4e} {} (95 % [{lo:.3e}, {hi:.3e}])",
+            info.name, info.unit
+        );
+    }
+    for w in &d.selection.probabilities {
+        if w.probability >= 0.01 {
+            println!("  p({}) = {:.2}", w.label, w.probability);
+        }
+    }
+    println!(
+        "wrote {}/report.html, report.json, report.md{}, HydroWave.fmu{}",
+        out.display(),
+        if d.next_test.is_some() {
+            ", next_test.csv"
+        } else {
+            ""
+        },
+        if d.changes_model() {
+            ""
+        } else {
+            " (unchanged: the nominal model)"
+        }
+    );
+    Ok(())
 }

@@ -10,6 +10,9 @@ pub enum Scale {
     Log,
 }
 
+/// One fitted coordinate. `ratio_to` makes it a multiple of another parameter (applied after
+/// it), which is how a physical order such as `friction.static >= friction.coulomb` holds in
+/// every fit: the static level is fitted as a ratio in [1, 4] of the Coulomb level.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FitParameter {
     pub index: usize,
@@ -18,6 +21,37 @@ pub struct FitParameter {
     pub scale: Scale,
     /// Starting points of the coarse scan before the local fit.
     pub scan: &'static [f64],
+    pub ratio_to: Option<usize>,
+}
+
+impl FitParameter {
+    pub fn new(index: usize, lo: f64, hi: f64, scale: Scale, scan: &'static [f64]) -> Self {
+        FitParameter {
+            index,
+            lo,
+            hi,
+            scale,
+            scan,
+            ratio_to: None,
+        }
+    }
+
+    /// The parameter value this coordinate value gives, once `p` holds the others.
+    pub fn parameter_value(&self, p: &Parameters, coordinate: f64) -> f64 {
+        match self.ratio_to {
+            Some(base) => coordinate * p.get(base),
+            None => coordinate,
+        }
+    }
+
+    /// The coordinate value that reproduces parameter value `value` in `p`.
+    pub fn coordinate_of(&self, p: &Parameters) -> f64 {
+        match self.ratio_to {
+            Some(base) if p.get(base) > 0.0 => p.get(self.index) / p.get(base),
+            Some(_) => self.lo,
+            None => p.get(self.index),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -51,15 +85,10 @@ impl Effect {
         }
     }
 
-    /// The parameters fitted for this effect (model.md names), with their search ranges.
+    /// The parameters fitted for this effect (model.md names), with their search ranges; the
+    /// first is the main one (the effect is absent at its low end).
     pub fn parameters(self) -> Vec<FitParameter> {
-        let p = |index, lo, hi, scale, scan| FitParameter {
-            index,
-            lo,
-            hi,
-            scale,
-            scan,
-        };
+        let p = FitParameter::new;
         match self {
             Effect::CoulombFriction => vec![
                 p(
@@ -69,59 +98,52 @@ impl Effect {
                     Scale::Log,
                     &[20.0, 80.0, 300.0, 1000.0],
                 ),
-                p(
-                    param::FRICTION_STATIC,
-                    1.0,
-                    4000.0,
-                    Scale::Log,
-                    &[30.0, 100.0, 400.0, 1300.0],
-                ),
+                FitParameter {
+                    ratio_to: Some(param::FRICTION_COULOMB),
+                    ..p(
+                        param::FRICTION_STATIC,
+                        1.0,
+                        4.0,
+                        Scale::Linear,
+                        &[1.3, 1.6, 1.3, 1.3],
+                    )
+                },
             ],
-            Effect::ValveDeadTime => {
-                vec![p(
-                    param::VALVE_DEAD_TIME,
-                    1e-4,
-                    0.05,
-                    Scale::Log,
-                    &[0.5e-3, 2e-3, 6e-3, 15e-3, 35e-3],
-                )]
-            }
-            Effect::SpoolOverlap => {
-                vec![p(
-                    param::VALVE_OVERLAP,
-                    1e-6,
-                    0.5e-3,
-                    Scale::Log,
-                    &[10e-6, 30e-6, 80e-6, 200e-6, 400e-6],
-                )]
-            }
-            Effect::InternalLeakage => {
-                vec![p(
-                    param::CYLINDER_INTERNAL_LEAKAGE,
-                    1e-13,
-                    1e-10,
-                    Scale::Log,
-                    &[3e-13, 2e-12, 1e-11, 5e-11],
-                )]
-            }
-            Effect::EntrainedAir => {
-                vec![p(
-                    param::FLUID_AIR_FRACTION,
-                    1e-4,
-                    0.3,
-                    Scale::Log,
-                    &[1e-3, 5e-3, 0.02, 0.08],
-                )]
-            }
-            Effect::SupplyPressureDroop => {
-                vec![p(
-                    param::SUPPLY_PUMP_FLOW,
-                    1e-5,
-                    4e-4,
-                    Scale::Log,
-                    &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
-                )]
-            }
+            Effect::ValveDeadTime => vec![p(
+                param::VALVE_DEAD_TIME,
+                1e-4,
+                0.05,
+                Scale::Log,
+                &[0.5e-3, 2e-3, 6e-3, 15e-3, 35e-3],
+            )],
+            Effect::SpoolOverlap => vec![p(
+                param::VALVE_OVERLAP,
+                1e-6,
+                0.5e-3,
+                Scale::Log,
+                &[10e-6, 30e-6, 80e-6, 200e-6, 400e-6],
+            )],
+            Effect::InternalLeakage => vec![p(
+                param::CYLINDER_INTERNAL_LEAKAGE,
+                1e-13,
+                1e-10,
+                Scale::Log,
+                &[3e-13, 2e-12, 1e-11, 5e-11],
+            )],
+            Effect::EntrainedAir => vec![p(
+                param::FLUID_AIR_FRACTION,
+                1e-4,
+                0.3,
+                Scale::Log,
+                &[1e-3, 5e-3, 0.02, 0.08],
+            )],
+            Effect::SupplyPressureDroop => vec![p(
+                param::SUPPLY_PUMP_FLOW,
+                1e-5,
+                4e-4,
+                Scale::Log,
+                &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
+            )],
         }
     }
 
@@ -133,21 +155,44 @@ impl Effect {
         Ok(())
     }
 
-    /// Which extra channel or excitation separates this effect from a look-alike.
-    pub fn confusable_with(self, other: Effect) -> Option<&'static str> {
+    /// The excitation and channel that show this effect most plainly (used when it has to be
+    /// told apart from nothing at all, or from a wrong stated value).
+    pub fn signature(self) -> &'static str {
+        match self {
+            Effect::CoulombFriction => "slow velocity reversals (a slow triangle): stick-slip and a pressure difference that jumps at each reversal",
+            Effect::ValveDeadTime => "large command steps with spool_feedback recorded: the spool itself starts late",
+            Effect::SpoolOverlap => "small commands around centre (a small multisine): nothing moves inside the dead band",
+            Effect::InternalLeakage => "a hold under load with the valve centred: the chamber pressures equalise and the rod creeps",
+            Effect::EntrainedAir => "fast steps with the chamber pressures recorded: the pressure rises slowly at low pressure and stiffens as it rises",
+            Effect::SupplyPressureDroop => "large open-valve demands with supply_pressure recorded: the supply pressure sags while the flow is high",
+        }
+    }
+
+    /// What tells this effect from another one of the vocabulary: every pair has a rule.
+    pub fn separated_from(self, other: Effect) -> &'static str {
         use Effect::*;
-        let pair = |a, b| (self == a && other == b) || (self == b && other == a);
-        if pair(SpoolOverlap, CoulombFriction) {
-            Some("chamber pressures across a slow triangle command: a dead band holds the pressures still around centre, Coulomb friction makes them jump at each reversal")
-        } else if pair(ValveDeadTime, SpoolOverlap) || pair(ValveDeadTime, CoulombFriction) {
-            Some("the spool_feedback channel or a large command step: a dead time shifts the spool itself, a dead band or friction only the rod")
-        } else if pair(InternalLeakage, EntrainedAir)
-            || pair(InternalLeakage, SupplyPressureDroop)
-            || pair(EntrainedAir, SupplyPressureDroop)
-        {
-            Some("the supply_pressure channel (droop shows there) and a pressure-holding test with the valve centred (leakage lets the chamber pressures equalise, air only softens transients)")
+        let (a, b) = if self <= other {
+            (self, other)
         } else {
-            None
+            (other, self)
+        };
+        match (a, b) {
+            (CoulombFriction, ValveDeadTime) => "a large command step with spool_feedback: a dead time delays the spool itself, friction only the rod, and only until the force exceeds breakaway",
+            (CoulombFriction, SpoolOverlap) => "chamber pressures across a slow triangle: a dead band holds the pressures still around centre, Coulomb friction makes them jump at each reversal",
+            (CoulombFriction, InternalLeakage) => "a hold under load with the valve centred: friction holds a pressure difference at rest, leakage lets it decay and the rod creep",
+            (CoulombFriction, EntrainedAir) => "pressure steps at rest: air makes the pressure rise slow and pressure-dependent, friction leaves it and only offsets the force at motion",
+            (CoulombFriction, SupplyPressureDroop) => "supply_pressure at high flow: droop sags the supply, friction does not; at slow reversals friction sticks, droop is absent",
+            (ValveDeadTime, SpoolOverlap) => "command steps of several sizes: a dead time delays every step by the same time, a dead band swallows small steps and barely delays large ones",
+            (ValveDeadTime, InternalLeakage) => "a hold under load: leakage makes the rod creep with the valve centred, a dead time only delays responses to command changes",
+            (ValveDeadTime, EntrainedAir) => "spool_feedback on a step: a dead time delays the spool, air delays only the pressure build-up after it",
+            (ValveDeadTime, SupplyPressureDroop) => "supply_pressure at large openings: droop sags it, a dead time leaves it and shifts every response in time",
+            (SpoolOverlap, InternalLeakage) => "a hold under load with the valve centred: overlap seals better than nominal (no creep), leakage creeps faster",
+            (SpoolOverlap, EntrainedAir) => "small commands around centre: overlap gives no motion at all, air moves the rod with a softened start",
+            (SpoolOverlap, SupplyPressureDroop) => "small versus large commands: overlap bites only near centre, droop only at large flow (supply_pressure sags)",
+            (InternalLeakage, EntrainedAir) => "a pressure hold with the valve centred: leakage lets the chamber pressures equalise, air only softens transients",
+            (InternalLeakage, SupplyPressureDroop) => "the supply_pressure channel at high flow (droop shows there) and a centred hold under load (leakage creeps)",
+            (EntrainedAir, SupplyPressureDroop) => "supply_pressure at high flow: droop sags the supply, air softens the chambers at low pressure and leaves the supply",
+            _ => "the same effect",
         }
     }
 }

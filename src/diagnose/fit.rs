@@ -1,57 +1,348 @@
-//! Fitting parameters by simulation error: a coarse scan for a start, then Levenberg-Marquardt
-//! (the `levenberg-marquardt` crate) on noise-weighted residuals of every measured channel.
-//! Bounded parameters are reached through a tanh map, so the optimiser works unconstrained.
+//! Fitting a hypothesis by simulation error: a coarse scan for a start, then Levenberg-Marquardt
+//! (the `levenberg-marquardt` crate) on noise-weighted residuals of every measured channel of
+//! every recording, then a 95 % interval from the curvature of the fit. Bounded parameters are
+//! reached through a tanh map, so the optimiser works unconstrained.
+//!
+//! Memory is bounded by design: a fit only simulates each recording's analysis window (at most
+//! `MAX_ANALYSIS_ROWS` rows), and keeps one residual vector and one Jacobian of that size.
 
 use super::effects::{FitParameter, Scale};
+use super::hypothesis::Hypothesis;
 use super::recording::Recording;
 use super::replay::{replay, Trace};
 use crate::model::Parameters;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use std::cell::RefCell;
+use std::ops::Range;
 
 /// Channels compared with the model, when the recording has them.
-pub const FIT_CHANNELS: [&str; 4] = ["position", "pressure_a", "pressure_b", "supply_pressure"];
+pub const FIT_CHANNELS: [&str; 5] = [
+    "position",
+    "pressure_a",
+    "pressure_b",
+    "supply_pressure",
+    "spool_feedback",
+];
 
-/// What the residual is computed over.
+/// Rows of one recording that fits see (the first ones; at 1 kHz, 60 s). Longer recordings are
+/// still replayed whole for the baseline and final figures, once each.
+pub const MAX_ANALYSIS_ROWS: usize = 60_000;
+
+/// A fit coordinate beyond this sits at its bound (tanh(4) = 0.9993).
+const PINNED_THETA: f64 = 4.0;
+
+/// Model-form tolerance of the intervals, noise units RMS: the replay is not the rig (nor the
+/// generator of a synthetic recording: another integrator, another tolerance), so values that
+/// change the prediction by less than this are not told apart, however long the recording.
+const MODEL_FORM: f64 = 0.05;
+
+/// Finite-difference step of the Jacobian in fit coordinates: wide enough that the adaptive
+/// integrator's own error (relative 1e-4) does not drown the derivative.
+const FD_STEP: f64 = 1e-2;
+
+/// Starts lie within tanh(2.5) = 0.987 of the range's middle-to-bound distance.
+const START_THETA: f64 = 2.5;
+
+/// Block length of the autocorrelation estimate, s.
+const BLOCK_S: f64 = 0.25;
+
 #[derive(Clone, Debug)]
-pub struct Objective<'a> {
-    pub rec: &'a Recording,
-    /// Rows that count (the training segment).
-    pub rows: std::ops::Range<usize>,
-    /// (channel, measured, noise) of each compared channel.
-    pub channels: Vec<(&'static str, &'a [f64], f64)>,
+pub struct Channel<'a> {
+    pub name: &'static str,
+    pub measured: &'a [f64],
+    pub noise: f64,
 }
 
-impl<'a> Objective<'a> {
-    pub fn new(rec: &'a Recording, rows: std::ops::Range<usize>) -> Self {
-        let channels = FIT_CHANNELS
+/// One recording as the fits see it: its analysis window, split into training rows and
+/// held-out rows (the last third of the window, contiguous).
+#[derive(Clone, Debug)]
+pub struct Part<'a> {
+    pub rec: &'a Recording,
+    pub window: usize,
+    pub train: Range<usize>,
+    pub held: Range<usize>,
+    pub channels: Vec<Channel<'a>>,
+    pub block_rows: usize,
+}
+
+/// Every recording of the rig, with the parameters the sidecar declares uncertain (calibrated
+/// inside every hypothesis).
+#[derive(Clone, Debug)]
+pub struct Dataset<'a> {
+    pub parts: Vec<Part<'a>>,
+    pub uncertain: Vec<FitParameter>,
+    /// Where every fit starts the uncertain parameters: the middle of their ranges (a start at the
+    /// nominal calibration would carry its bias, often a bound, into every hypothesis).
+    pub uncertain_start: Vec<f64>,
+}
+
+/// Which rows a score is taken over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rows {
+    Train,
+    Held,
+    Window,
+}
+
+/// Modelled channels over each part's window.
+pub type Prediction = Vec<Trace>;
+
+/// Noise-weighted squared residuals: total and per channel name (mean over its rows).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Score {
+    pub rss: f64,
+    pub n: usize,
+    /// (channel, mean squared residual in noise units, rows)
+    pub per_channel: Vec<(&'static str, f64, usize)>,
+}
+
+impl Score {
+    /// The largest per-channel RMS in noise units.
+    pub fn max_ratio(&self) -> f64 {
+        self.per_channel
             .iter()
-            .filter_map(|&c| rec.channel(c).map(|m| (c, m, rec.noise(c).max(1e-12))))
+            .map(|c| c.1.sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    pub fn channel_ms(&self, name: &str) -> f64 {
+        self.per_channel
+            .iter()
+            .find(|c| c.0 == name)
+            .map(|c| c.1)
+            .unwrap_or(0.0)
+    }
+}
+
+fn part_rows(p: &Part, which: Rows) -> Range<usize> {
+    match which {
+        Rows::Train => p.train.clone(),
+        Rows::Held => p.held.clone(),
+        Rows::Window => 0..p.window,
+    }
+}
+
+impl<'a> Dataset<'a> {
+    pub fn new(recs: &'a [Recording]) -> Self {
+        let parts = recs
+            .iter()
+            .map(|rec| {
+                let window = rec.len().min(MAX_ANALYSIS_ROWS);
+                let split = 2 * window / 3;
+                let channels = FIT_CHANNELS
+                    .iter()
+                    .filter_map(|&c| {
+                        rec.channel(c).map(|m| Channel {
+                            name: c,
+                            measured: m,
+                            noise: rec.noise(c).max(1e-12),
+                        })
+                    })
+                    .collect();
+                let span = rec.time[window - 1] - rec.time[0];
+                let block_rows = ((BLOCK_S / span * window as f64).round() as usize).max(8);
+                Part {
+                    rec,
+                    window,
+                    train: 0..split,
+                    held: split..window,
+                    channels,
+                    block_rows,
+                }
+            })
             .collect();
-        Objective {
-            rec,
-            rows,
-            channels,
+        let uncertain: Vec<FitParameter> =
+            recs.first().map(uncertain_parameters).unwrap_or_default();
+        let uncertain_start = uncertain.iter().map(|p| 0.5 * (p.lo + p.hi)).collect();
+        Dataset {
+            parts,
+            uncertain,
+            uncertain_start,
         }
     }
 
-    /// Noise-normalised residuals; a failed simulation gives large ones (the optimiser backs off).
-    pub fn residuals(&self, trace: Option<&Trace>) -> DVector<f64> {
-        let n = self.rows.len() * self.channels.len();
-        let Some(tr) = trace else {
+    /// Indices of the uncertain parameters.
+    pub fn uncertain_indices(&self) -> Vec<usize> {
+        self.uncertain.iter().map(|p| p.index).collect()
+    }
+
+    /// The free parameters of `h`: its own, then the uncertain nominal ones.
+    pub fn free(&self, h: &Hypothesis) -> Vec<FitParameter> {
+        let mut free = h.free(&self.parts[0].rec.params);
+        free.extend(self.uncertain.iter().copied());
+        free
+    }
+
+    /// Simulates each part's window with `h` at `values`; None if a parameter set is refused or
+    /// the model fails.
+    pub fn predict(
+        &self,
+        h: &Hypothesis,
+        free: &[FitParameter],
+        values: &[f64],
+    ) -> Option<Prediction> {
+        self.parts
+            .iter()
+            .map(|p| {
+                let params = apply(h, free, values, &p.rec.params)?;
+                replay(p.rec, &params, p.window).ok()
+            })
+            .collect()
+    }
+
+    /// Noise-normalised residuals over `which` rows; a failed simulation gives large ones.
+    pub fn residuals(&self, pred: Option<&Prediction>, which: Rows) -> DVector<f64> {
+        let n: usize = self
+            .parts
+            .iter()
+            .map(|p| part_rows(p, which).len() * p.channels.len())
+            .sum();
+        let Some(pred) = pred else {
             return DVector::from_element(n, 1e4);
         };
         let mut r = Vec::with_capacity(n);
-        for &(c, meas, sigma) in &self.channels {
-            let model = tr.channel(c).expect("fit channels are traced");
-            for k in self.rows.clone() {
-                let d = meas[k] - model[k];
-                r.push(if d.is_finite() { d / sigma } else { 0.0 });
+        for (p, tr) in self.parts.iter().zip(pred) {
+            for c in &p.channels {
+                let model = tr.channel(c.name).expect("fit channels are traced");
+                for k in part_rows(p, which) {
+                    let d = (c.measured[k] - model[k]) / c.noise;
+                    r.push(if d.is_finite() { d } else { 0.0 });
+                }
             }
         }
         DVector::from_vec(r)
     }
+
+    /// The score of a prediction over `which` rows (missing samples left out).
+    pub fn score(&self, pred: &Prediction, which: Rows) -> Score {
+        let mut per: Vec<(&'static str, f64, usize)> = vec![];
+        for (p, tr) in self.parts.iter().zip(pred) {
+            for c in &p.channels {
+                let model = tr.channel(c.name).expect("fit channels are traced");
+                let (mut s, mut n) = (0.0, 0usize);
+                for k in part_rows(p, which) {
+                    let d = (c.measured[k] - model[k]) / c.noise;
+                    if d.is_finite() {
+                        s += d * d;
+                        n += 1;
+                    }
+                }
+                match per.iter_mut().find(|x| x.0 == c.name) {
+                    Some(x) => {
+                        x.1 += s;
+                        x.2 += n;
+                    }
+                    None => per.push((c.name, s, n)),
+                }
+            }
+        }
+        let rss = per.iter().map(|x| x.1).sum();
+        let n = per.iter().map(|x| x.2).sum();
+        for x in per.iter_mut() {
+            x.1 /= x.2.max(1) as f64;
+        }
+        Score {
+            rss,
+            n,
+            per_channel: per,
+        }
+    }
+
+    /// max over channels of the RMS difference of two predictions in noise units, over the
+    /// windows: how visibly two hypotheses differ on this data.
+    pub fn difference(&self, a: &Prediction, b: &Prediction) -> f64 {
+        let mut worst: f64 = 0.0;
+        for (p, (ta, tb)) in self.parts.iter().zip(a.iter().zip(b)) {
+            for c in &p.channels {
+                let (xa, xb) = (
+                    ta.channel(c.name).expect("traced"),
+                    tb.channel(c.name).expect("traced"),
+                );
+                let (mut s, mut n) = (0.0, 0usize);
+                for k in 0..p.window {
+                    if c.measured[k].is_finite() {
+                        s += ((xa[k] - xb[k]) / c.noise).powi(2);
+                        n += 1;
+                    }
+                }
+                worst = worst.max((s / n.max(1) as f64).sqrt());
+            }
+        }
+        worst
+    }
+
+    /// Variance inflation of a sum of residuals by their autocorrelation (batch means over
+    /// blocks of `BLOCK_S`), the largest over channels, at least 1: n / tau rows carry
+    /// independent information.
+    pub fn autocorrelation_time(&self, residual: &DVector<f64>) -> f64 {
+        let mut tau: f64 = 1.0;
+        let mut offset = 0;
+        for p in &self.parts {
+            let rows = p.train.len();
+            for _ in &p.channels {
+                let r = &residual.as_slice()[offset..offset + rows];
+                offset += rows;
+                tau = tau.max(batch_inflation(r, p.block_rows));
+            }
+        }
+        tau
+    }
+
+    /// Training rows (of all parts), the count BIC is taken over.
+    pub fn train_rows(&self) -> usize {
+        self.parts.iter().map(|p| p.train.len()).sum()
+    }
+}
+
+fn batch_inflation(r: &[f64], block: usize) -> f64 {
+    let nb = r.len() / block;
+    if nb < 4 {
+        return 1.0;
+    }
+    let n = (nb * block) as f64;
+    let mean = r[..nb * block].iter().sum::<f64>() / n;
+    let var = r[..nb * block]
+        .iter()
+        .map(|x| (x - mean).powi(2))
+        .sum::<f64>()
+        / n;
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let sums: Vec<f64> = r
+        .chunks_exact(block)
+        .map(|c| c.iter().map(|x| x - mean).sum::<f64>())
+        .collect();
+    let var_sums = sums.iter().map(|s| s * s).sum::<f64>() / nb as f64;
+    (var_sums / (block as f64 * var)).max(1.0)
+}
+
+fn uncertain_parameters(rec: &Recording) -> Vec<FitParameter> {
+    rec.uncertain
+        .iter()
+        .filter_map(|(name, lo, hi)| {
+            let v = crate::model::params::variable_by_name(name)?;
+            Some(FitParameter::new(v.index, *lo, *hi, Scale::Linear, &[]))
+        })
+        .collect()
+}
+
+/// The rig's parameters under `h` with its free parameters at `values`.
+pub fn apply(
+    h: &Hypothesis,
+    free: &[FitParameter],
+    values: &[f64],
+    base: &Parameters,
+) -> Option<Parameters> {
+    let mut p = base.clone();
+    h.enable(&mut p)?;
+    for (fp, &v) in free.iter().zip(values) {
+        let value = fp.parameter_value(&p, v);
+        p.set(fp.index, value).ok()?;
+    }
+    p.check_consistency().ok()?;
+    Some(p)
 }
 
 /// A parameter value from the optimiser's coordinate.
@@ -73,30 +364,33 @@ pub fn to_theta(p: &FitParameter, value: f64) -> f64 {
     (2.0 * u - 1.0).atanh()
 }
 
-/// One fit problem: the base parameters and which of them are free.
-pub struct Problem<'a> {
-    pub objective: &'a Objective<'a>,
-    pub base: Parameters,
-    pub free: Vec<FitParameter>,
+/// One fit problem: a hypothesis and its free coordinates.
+struct Problem<'a> {
+    data: &'a Dataset<'a>,
+    hypothesis: &'a Hypothesis,
+    free: &'a [FitParameter],
     theta: DVector<f64>,
     cache: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
-    pub simulations: RefCell<usize>,
+    simulations: RefCell<usize>,
 }
 
 impl<'a> Problem<'a> {
-    pub fn new(
-        objective: &'a Objective<'a>,
-        base: Parameters,
-        free: Vec<FitParameter>,
+    fn new(
+        data: &'a Dataset<'a>,
+        hypothesis: &'a Hypothesis,
+        free: &'a [FitParameter],
         start: &[f64],
     ) -> Self {
         let theta = DVector::from_iterator(
             free.len(),
-            free.iter().zip(start).map(|(p, &v)| to_theta(p, v)),
+            // A start at a bound would have no slope to leave it by.
+            free.iter()
+                .zip(start)
+                .map(|(p, &v)| to_theta(p, v).clamp(-START_THETA, START_THETA)),
         );
         Problem {
-            objective,
-            base,
+            data,
+            hypothesis,
             free,
             theta,
             cache: RefCell::new(None),
@@ -104,19 +398,10 @@ impl<'a> Problem<'a> {
         }
     }
 
-    pub fn parameters_at(&self, theta: &DVector<f64>) -> Option<Parameters> {
-        let mut p = self.base.clone();
-        for (fp, &t) in self.free.iter().zip(theta.iter()) {
-            p.set(fp.index, to_value(fp, t)).ok()?;
-        }
-        p.check_consistency().ok()?;
-        Some(p)
-    }
-
-    pub fn values(&self) -> Vec<f64> {
+    fn values_at(&self, theta: &DVector<f64>) -> Vec<f64> {
         self.free
             .iter()
-            .zip(self.theta.iter())
+            .zip(theta.iter())
             .map(|(p, &t)| to_value(p, t))
             .collect()
     }
@@ -128,16 +413,29 @@ impl<'a> Problem<'a> {
             }
         }
         *self.simulations.borrow_mut() += 1;
-        let trace = self
-            .parameters_at(theta)
-            .and_then(|p| replay(self.objective.rec, &p).ok());
-        let r = self.objective.residuals(trace.as_ref());
+        let pred = self
+            .data
+            .predict(self.hypothesis, self.free, &self.values_at(theta));
+        let r = self.data.residuals(pred.as_ref(), Rows::Train);
         *self.cache.borrow_mut() = Some((theta.clone(), r.clone()));
         r
     }
 
-    pub fn cost(&self) -> f64 {
+    fn cost(&self) -> f64 {
         self.residuals_at(&self.theta).norm_squared()
+    }
+
+    fn jacobian_at(&self, theta: &DVector<f64>) -> DMatrix<f64> {
+        let r0 = self.residuals_at(theta);
+        let mut j = DMatrix::zeros(r0.len(), theta.len());
+        for c in 0..theta.len() {
+            let mut t = theta.clone();
+            let h = FD_STEP * (1.0 + t[c].abs());
+            t[c] += h;
+            let r = self.residuals_at(&t);
+            j.set_column(c, &((r - &r0) / h));
+        }
+        j
     }
 }
 
@@ -159,77 +457,235 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let r0 = self.residuals_at(&self.theta);
-        let mut j = DMatrix::zeros(r0.len(), self.theta.len());
-        for c in 0..self.theta.len() {
-            let mut t = self.theta.clone();
-            let h = 1e-3 * (1.0 + t[c].abs());
-            t[c] += h;
-            let r = self.residuals_at(&t);
-            j.set_column(c, &((r - &r0) / h));
-        }
-        // Leave the cache on the current point for the next residuals() call.
-        let _ = self.residuals_at(&self.theta);
-        Some(j)
+        Some(self.jacobian_at(&self.theta))
     }
 }
 
-/// The fitted values, the weighted residual sum of squares and the simulations it took.
+/// A fitted hypothesis with its evidence on the data.
 #[derive(Clone, Debug)]
-pub struct FitResult {
+pub struct Fitted {
+    pub hypothesis: Hypothesis,
+    pub free: Vec<FitParameter>,
+    /// Coordinate values of `free` (a ratio for ratio parameters).
     pub values: Vec<f64>,
+    /// 95 % interval of each coordinate.
+    pub ci95: Vec<(f64, f64)>,
+    /// Parameter values of the rig (first recording), for reports and the corrected FMU.
     pub params: Parameters,
-    pub rss: f64,
+    pub train: Score,
+    pub held: Score,
+    pub window: Score,
+    pub bic: f64,
+    pub k: usize,
+    /// Autocorrelation time of its training residuals (variance inflation, >= 1).
+    pub tau: f64,
+    pub prediction: Prediction,
     pub simulations: usize,
 }
 
-/// Scans the start points (column-wise across the free parameters), then refines with LM.
-pub fn fit(
-    objective: &Objective,
-    base: &Parameters,
+impl Fitted {
+    pub fn label(&self) -> String {
+        self.hypothesis.label()
+    }
+
+    /// The effect's main parameter came out at the "absent" end of its range (within a factor 2
+    /// of a log range's low end or 2 % of a linear one): the fit switched it off.
+    pub fn at_absent_bound(&self) -> bool {
+        let Some(last) = self.hypothesis.effects().last() else {
+            return false;
+        };
+        let main = last.parameters()[0];
+        let v = self.params.get(main.index);
+        match main.scale {
+            Scale::Log => v < 2.0 * main.lo,
+            Scale::Linear => v < main.lo + 0.02 * (main.hi - main.lo),
+        }
+    }
+
+    /// (parameter index, value, ci95 of the value) of every free parameter.
+    pub fn parameter_values(&self) -> Vec<(usize, f64, (f64, f64))> {
+        self.free
+            .iter()
+            .zip(self.values.iter().zip(&self.ci95))
+            .map(|(fp, (&v, &(lo, hi)))| {
+                let scale = fp.parameter_value(&self.params, 1.0);
+                match fp.ratio_to {
+                    Some(_) => (fp.index, v * scale, (lo * scale, hi * scale)),
+                    None => (fp.index, v, (lo, hi)),
+                }
+            })
+            .collect()
+    }
+}
+
+fn bic(rss: f64, n: usize, k: usize) -> f64 {
+    let n = n as f64;
+    n * (rss / n).max(1e-300).ln() + k as f64 * n.ln()
+}
+
+/// The start points: column i of the scan takes each parameter's i-th point (or its current
+/// value), plus the caller's.
+fn start_points(
+    data: &Dataset,
     free: &[FitParameter],
-    extra_starts: &[Vec<f64>],
-) -> FitResult {
-    // Column i of the scan: each parameter's i-th start point (its base value if it has none).
+    base: &Parameters,
+    extra: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
     let n_scan = free.iter().map(|p| p.scan.len()).max().unwrap_or(1).max(1);
+    let start_of = |p: &FitParameter| {
+        match data.uncertain.iter().position(|u| u.index == p.index) {
+            Some(u) => data.uncertain_start[u],
+            // Inside the range, away from the bounds where the tanh map has no slope.
+            None => p.coordinate_of(base).clamp(p.lo, p.hi),
+        }
+    };
     let mut starts: Vec<Vec<f64>> = (0..n_scan)
         .map(|i| {
             free.iter()
                 .map(|p| match p.scan.len() {
-                    0 => base.get(p.index).clamp(p.lo, p.hi),
+                    0 => start_of(p),
                     m => p.scan[i.min(m - 1)],
                 })
                 .collect()
         })
         .collect();
-    starts.extend(extra_starts.iter().cloned());
-    let mut sims = 0;
-    let mut best: Option<(f64, Vec<f64>)> = None;
-    for s in &starts {
-        let prob = Problem::new(objective, base.clone(), free.to_vec(), s);
-        let c = prob.cost();
-        sims += *prob.simulations.borrow();
-        if best.as_ref().is_none_or(|b| c < b.0) {
-            best = Some((c, s.clone()));
-        }
-    }
-    let start = best.map(|b| b.1).unwrap_or_default();
-    let prob = Problem::new(objective, base.clone(), free.to_vec(), &start);
-    let (prob, _report) = LevenbergMarquardt::new()
+    starts.extend(extra.iter().cloned());
+    starts
+}
+
+/// 95 % intervals from the curvature J^T J at the optimum, scaled by the residual variance and
+/// the residuals' autocorrelation time, mapped through the tanh coordinates (so they stay
+/// inside the search range).
+fn intervals(prob: &Problem, rss: f64, tau: f64) -> Vec<(f64, f64)> {
+    let theta = prob.params();
+    let j = prob.jacobian_at(&theta);
+    let m = j.nrows() as f64;
+    let k = j.ncols();
+    let s2 = rss / (m - k as f64).max(1.0);
+    let jtj = j.transpose() * &j;
+    // A coordinate pinned at its bound has no curvature to speak of: it is left out of the joint
+    // inverse (which it would make singular) and gets its own one-sided curvature.
+    let active: Vec<usize> = (0..k).filter(|&i| theta[i].abs() < PINNED_THETA).collect();
+    let sub = DMatrix::from_fn(active.len(), active.len(), |a, b| {
+        jtj[(active[a], active[b])]
+    });
+    let cov_sub = sub.try_inverse();
+    let variance = |i: usize| -> f64 {
+        let joint = active
+            .iter()
+            .position(|&a| a == i)
+            .and_then(|a| cov_sub.as_ref().map(|c| c[(a, a)]));
+        joint.unwrap_or(1.0 / jtj[(i, i)].max(1e-300))
+    };
+    prob.free
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let sd = (variance(i).max(0.0) * (s2 * tau + MODEL_FORM * MODEL_FORM * m))
+                .sqrt()
+                .min(50.0);
+            let (a, b) = (
+                to_value(p, theta[i] - 1.96 * sd),
+                to_value(p, theta[i] + 1.96 * sd),
+            );
+            (a.min(b), a.max(b))
+        })
+        .collect()
+}
+
+fn minimize(prob: Problem) -> Problem {
+    LevenbergMarquardt::new()
         .with_patience(12)
         .with_xtol(1e-6)
         .with_ftol(1e-8)
-        .minimize(prob);
-    sims += *prob.simulations.borrow();
-    let values = prob.values();
-    let rss = prob.cost();
-    let params = prob
-        .parameters_at(&prob.params())
-        .unwrap_or_else(|| base.clone());
-    FitResult {
-        values,
-        params,
-        rss,
-        simulations: sims,
+        .minimize(prob)
+        .0
+}
+
+/// Fits `h` on the training rows: scan, Levenberg-Marquardt, interval, evidence.
+pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<Fitted> {
+    let free = data.free(h);
+    let base = data.parts[0].rec.params.clone();
+    let mut sims = 0;
+    // A pair starts where its first member's fit ended: no scan.
+    let starts = if h.effects().len() > 1 && !extra_starts.is_empty() {
+        extra_starts.to_vec()
+    } else {
+        start_points(data, &free, &base, extra_starts)
+    };
+    let mut costs: Vec<f64> = vec![];
+    for s in &starts {
+        let prob = Problem::new(data, h, &free, s);
+        costs.push(prob.cost());
+        sims += *prob.simulations.borrow();
     }
+    // Refine around the best scan column: the midpoints (in fit coordinates) to its neighbours,
+    // so that a plateau between scan points (a dead band wider than every command) is not
+    // where the descent starts.
+    let i_best = (0..costs.len()).min_by(|&a, &b| costs[a].total_cmp(&costs[b]))?;
+    let mut best = (costs[i_best], starts[i_best].clone());
+    for j in [i_best.wrapping_sub(1), i_best + 1] {
+        let Some(other) = starts.get(j) else { continue };
+        let mid: Vec<f64> = free
+            .iter()
+            .zip(starts[i_best].iter().zip(other))
+            .map(|(p, (&a, &b))| to_value(p, 0.5 * (to_theta(p, a) + to_theta(p, b))))
+            .collect();
+        let prob = Problem::new(data, h, &free, &mid);
+        let c = prob.cost();
+        sims += *prob.simulations.borrow();
+        if c < best.0 {
+            best = (c, mid);
+        }
+    }
+    let best = Some(best);
+    let start = best.map(|b| b.1).unwrap_or_default();
+    let mut prob = Problem::new(data, h, &free, &start);
+    if !free.is_empty() {
+        prob = minimize(prob);
+        // A coordinate that ran into its bound may have been led there by the others' start: one
+        // more descent with it brought back inside, kept if it ends lower.
+        let theta = prob.params();
+        if theta.iter().any(|t| t.abs() > PINNED_THETA) {
+            let again: Vec<f64> = free
+                .iter()
+                .zip(theta.iter())
+                .map(|(p, &t)| to_value(p, if t.abs() > PINNED_THETA { 0.0 } else { t }))
+                .collect();
+            let mut retry = minimize(Problem::new(data, h, &free, &again));
+            if retry.cost() < prob.cost() {
+                std::mem::swap(&mut prob, &mut retry);
+            }
+            sims += *retry.simulations.borrow();
+        }
+    }
+    let theta = prob.params();
+    let values = prob.values_at(&theta);
+    let residual = prob.residuals_at(&theta);
+    let tau = data.autocorrelation_time(&residual);
+    let rss = residual.norm_squared();
+    let ci95 = if free.is_empty() {
+        vec![]
+    } else {
+        intervals(&prob, rss, tau)
+    };
+    sims += *prob.simulations.borrow();
+    let prediction = data.predict(h, &free, &values)?;
+    let params = apply(h, &free, &values, &base)?;
+    let train = data.score(&prediction, Rows::Train);
+    Some(Fitted {
+        hypothesis: h.clone(),
+        bic: bic(train.rss, train.n, free.len()),
+        k: free.len(),
+        held: data.score(&prediction, Rows::Held),
+        window: data.score(&prediction, Rows::Window),
+        train,
+        free,
+        values,
+        ci95,
+        params,
+        tau,
+        prediction,
+        simulations: sims + 1,
+    })
 }

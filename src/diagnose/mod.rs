@@ -1,34 +1,40 @@
-//! The diagnosis workflow (`hydrowave diagnose`): replay a rig recording through the nominal
-//! model, localise where they disagree, name the missing physical effect from the vocabulary of
-//! spec/measurement.md, fit it, and show the gap shrink.
+//! The diagnosis workflow (`hydrowave diagnose`): replay rig recordings through the nominal
+//! model, say where they disagree, name the missing physical effect from the vocabulary (or say
+//! why it cannot), fit it with intervals, and show the gap shrink.
 //!
-//! Decision rules, all relative to the measured noise (none of them knows the answer):
-//! - `none` when the nominal model's residual, over every measured channel in units of that
-//!   channel's noise, is below `NONE_RATIO`;
-//! - a candidate is named when it lowers BIC by more than `BIC_MARGIN` on the training rows
-//!   *and* lowers the noise-weighted residual of the held-out rows (the last third, not random
-//!   samples) by at least `HELDOUT_GAIN`, and its main parameter is not at the "absent" end of
-//!   its range; a second effect must add the same again on top of the first;
-//! - `unexplained` when the final model still leaves more than `UNEXPLAINED_RATIO` x the noise.
+//! The pipeline is a sequence of named stages, each a function with typed input and output:
+//! screen (data quality) -> calibrate (the nominal model) -> fit hypotheses (every effect) ->
+//! suspects (every stated parameter alone) -> pairs (a second effect on the best) -> decide
+//! (verdict, probabilities, alternatives) -> next test (when the data cannot decide) ->
+//! correct (the final model over every row) -> localise (regime windows). The decision rules
+//! are written once, in `rules.rs`.
 
 pub mod effects;
 pub mod fit;
+pub mod html;
+pub mod hypothesis;
+pub mod next_test;
+pub mod quality;
 pub mod recording;
 pub mod regimes;
 pub mod replay;
 pub mod report;
+pub mod rules;
+pub mod select;
 pub mod synth;
 
-use effects::{Effect, FitParameter, Scale, ALL};
-use fit::{fit, Objective};
-use rayon::prelude::*;
+use effects::Effect;
+use fit::{fit, Dataset, Fitted};
+use hypothesis::Hypothesis;
+use next_test::NextTest;
+use quality::DataQuality;
 use recording::Recording;
 use replay::{replay, Trace};
+use select::{Evidence, Selection, Suspect, Verdict};
+use std::sync::Mutex;
+use std::time::Instant;
 
-pub const NONE_RATIO: f64 = 1.5;
-pub const UNEXPLAINED_RATIO: f64 = 1.5;
-pub const BIC_MARGIN: f64 = 10.0;
-pub const HELDOUT_GAIN: f64 = 0.2;
+pub use rules::{BIC_MARGIN, HELDOUT_GAIN, NONE_RATIO, SEPARATION, UNEXPLAINED_RATIO};
 
 /// Position agreement over a set of rows.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -38,74 +44,84 @@ pub struct Metrics {
 }
 
 pub fn metrics(measured: &[f64], model: &[f64], rows: std::ops::Range<usize>) -> Metrics {
-    let pairs: Vec<(f64, f64)> = rows
-        .filter(|&k| measured[k].is_finite())
-        .map(|k| (measured[k], model[k]))
-        .collect();
-    if pairs.is_empty() {
+    let (mut n, mut sum) = (0usize, 0.0);
+    for k in rows.clone().filter(|&k| measured[k].is_finite()) {
+        n += 1;
+        sum += measured[k];
+    }
+    if n == 0 {
         return Metrics::default();
     }
-    let n = pairs.len() as f64;
-    let mean = pairs.iter().map(|p| p.0).sum::<f64>() / n;
-    let err = pairs.iter().map(|p| (p.0 - p.1).powi(2)).sum::<f64>();
-    let spread = pairs.iter().map(|p| (p.0 - mean).powi(2)).sum::<f64>();
+    let mean = sum / n as f64;
+    let (mut err, mut spread) = (0.0, 0.0);
+    for k in rows.filter(|&k| measured[k].is_finite()) {
+        err += (measured[k] - model[k]).powi(2);
+        spread += (measured[k] - mean).powi(2);
+    }
     Metrics {
-        position_rms: (err / n).sqrt(),
+        position_rms: (err / n as f64).sqrt(),
         fit_percent: 100.0 * (1.0 - (err / spread.max(1e-300)).sqrt()),
     }
 }
 
-#[derive(Clone, Debug)]
-pub struct Candidate {
-    pub effects: Vec<Effect>,
-    pub values: Vec<(&'static str, f64)>,
-    /// The sidecar's uncertain nominal parameters, refitted together with the effect.
-    pub calibrated: Vec<(&'static str, f64)>,
-    /// Whether the effect's main parameter came out at the "absent" end of its range.
-    pub at_absent_bound: bool,
-    pub position_rms: f64,
-    pub heldout: Metrics,
-    /// Noise-weighted residual sum of squares of every channel over the held-out rows.
-    pub heldout_cost: f64,
-    pub bic: f64,
-    pub simulations: usize,
+#[derive(Debug)]
+pub struct DiagnoseError(pub String);
+
+impl std::fmt::Display for DiagnoseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
 }
 
-impl Candidate {
-    pub fn name(&self) -> String {
-        self.effects
-            .iter()
-            .map(|e| e.name())
-            .collect::<Vec<_>>()
-            .join("+")
-    }
+impl std::error::Error for DiagnoseError {}
+
+/// A window where the nominal model stands out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Standout {
+    pub t_start: f64,
+    pub t_end: f64,
+    pub regime: &'static str,
+    pub position_rms: f64,
+}
+
+/// One recording's agreement before and after.
+#[derive(Clone, Debug)]
+pub struct RecordingResult {
+    pub name: String,
+    pub rows: usize,
+    pub quality: DataQuality,
+    pub baseline: Metrics,
+    pub final_metrics: Metrics,
 }
 
 #[derive(Clone, Debug)]
 pub struct Diagnosis {
+    /// The first recording's name (the report's `recording`).
     pub recording: String,
-    pub rows: usize,
+    pub recordings: Vec<RecordingResult>,
     pub train: std::ops::Range<usize>,
     pub heldout_rows: std::ops::Range<usize>,
     pub position_noise: f64,
-    pub calibrated: Vec<(String, f64)>,
-    pub baseline: Metrics,
-    pub baseline_heldout: Metrics,
-    pub baseline_bic: f64,
-    /// The nominal model's residual over every measured channel, in units of each one's noise.
-    pub noise_ratio: f64,
-    pub final_metrics: Metrics,
+    /// The nominal model with the uncertain parameters calibrated.
+    pub nominal_fit: Fitted,
+    pub singles: Vec<Fitted>,
+    pub pairs: Vec<Fitted>,
+    pub suspects: Vec<Suspect>,
+    pub selection: Selection,
     pub named: Vec<Effect>,
-    pub fitted: Vec<(&'static str, f64)>,
-    pub candidates: Vec<Candidate>,
+    /// The final model: the winner of a named or ambiguous verdict, else the nominal one.
+    pub final_fit: Fitted,
+    pub baseline: Metrics,
+    pub final_metrics: Metrics,
+    /// The nominal residual, worst channel, in noise units.
+    pub noise_ratio: f64,
     pub unexplained: bool,
-    pub confusable: Vec<(Effect, Effect, &'static str)>,
-    pub windows: Vec<(f64, f64, &'static str, f64)>,
+    pub windows: Vec<Standout>,
     pub regimes_before: Vec<(&'static str, f64, usize)>,
     pub regimes_after: Vec<(&'static str, f64, usize)>,
     pub nominal: Trace,
     pub corrected: Trace,
-    pub final_params: crate::model::Parameters,
+    pub next_test: Option<NextTest>,
     pub simulations: usize,
 }
 
@@ -122,353 +138,310 @@ impl Diagnosis {
                 .join(", ")
         }
     }
-}
 
-#[derive(Debug)]
-pub struct DiagnoseError(pub String);
+    pub fn verdict(&self) -> Verdict {
+        self.selection.verdict
+    }
 
-impl std::fmt::Display for DiagnoseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
+    /// Whether the corrected FMU differs from the nominal one.
+    pub fn changes_model(&self) -> bool {
+        !self.named.is_empty() || !self.nominal_fit.free.is_empty()
     }
 }
 
-impl std::error::Error for DiagnoseError {}
-
-fn bic(rss: f64, n: usize, k: usize) -> f64 {
-    let n = n as f64;
-    n * (rss / n).max(1e-300).ln() + k as f64 * n.ln()
+/// Progress as lines a log can keep: the stage, the share done, the time spent and left.
+pub struct Progress<'a> {
+    sink: &'a (dyn Fn(&str) + Sync),
+    start: Instant,
+    done: Mutex<f64>,
 }
 
-fn uncertain_parameters(rec: &Recording) -> Vec<FitParameter> {
-    rec.uncertain
-        .iter()
-        .filter_map(|(name, lo, hi)| {
-            let v = crate::model::params::variable_by_name(name)?;
-            Some(FitParameter {
-                index: v.index,
-                lo: *lo,
-                hi: *hi,
-                scale: Scale::Linear,
-                scan: &[],
-            })
-        })
-        .collect()
+/// Expected share of the work of each stage (they add up to 100).
+const WORK: [(&str, f64); 8] = [
+    ("screen", 1.0),
+    ("calibrate", 3.0),
+    ("fit effects", 36.0),
+    ("suspects", 20.0),
+    ("pairs", 30.0),
+    ("next test", 2.0),
+    ("correct", 6.0),
+    ("localise", 2.0),
+];
+
+impl<'a> Progress<'a> {
+    pub fn new(sink: &'a (dyn Fn(&str) + Sync)) -> Self {
+        Progress {
+            sink,
+            start: Instant::now(),
+            done: Mutex::new(0.0),
+        }
+    }
+
+    fn weight(stage: &str) -> f64 {
+        WORK.iter()
+            .find(|w| w.0 == stage)
+            .map(|w| w.1)
+            .unwrap_or(0.0)
+    }
+
+    /// Adds `share` of `stage`'s work as done and reports `what`.
+    pub fn advance(&self, stage: &str, share: f64, what: &str) {
+        let done = {
+            let mut d = self.done.lock().unwrap_or_else(|e| e.into_inner());
+            *d = (*d + share * Self::weight(stage)).min(100.0);
+            *d
+        };
+        let spent = self.start.elapsed().as_secs_f64();
+        let left = if done > 0.5 {
+            spent * (100.0 - done) / done
+        } else {
+            f64::NAN
+        };
+        (self.sink)(&format!(
+            "diagnose: {stage}: {what} ({done:.0} % after {spent:.1} s, about {left:.0} s left)"
+        ));
+    }
 }
 
-/// Runs the whole workflow on a recording; `progress` is told each finished fit.
-pub fn diagnose(
-    rec: &Recording,
-    progress: &(dyn Fn(&str) + Sync),
-) -> Result<Diagnosis, DiagnoseError> {
-    let n = rec.len();
-    let train = 0..(2 * n / 3);
-    let held = (2 * n / 3)..n;
-    let measured = rec
-        .channel("position")
-        .expect("position is a required channel");
-    let objective = Objective::new(rec, train.clone());
-    let n_res = train.len() * objective.channels.len();
-    let sim_err = |e: crate::simulator::SimError| {
-        DiagnoseError(format!(
-            "the nominal model cannot replay the recording: {e}"
-        ))
-    };
+/// Stage 1: data quality of every recording, outliers set aside: the position's on the raw
+/// data, every channel's on its residual against the nominal model.
+fn screen(recs: &mut [Recording]) -> Vec<DataQuality> {
+    let mut found: Vec<DataQuality> = recs.iter_mut().map(quality::screen).collect();
+    for (rec, q) in recs.iter_mut().zip(found.iter_mut()) {
+        let Ok(nominal) = replay(rec, &rec.params, rec.len()) else {
+            continue;
+        };
+        let residual = |name: &str, x: &[f64]| -> Vec<f64> {
+            let model = nominal.channel(name).unwrap_or(&[]);
+            x.iter().zip(model).map(|(a, b)| a - b).collect()
+        };
+        quality::set_aside(rec, &quality::MEASURED, &residual, &mut q.outliers);
+    }
+    found
+}
 
-    // 1. Baseline: the nominal model, with the sidecar's uncertain parameters calibrated.
-    let uncertain = uncertain_parameters(rec);
-    let mut simulations = 0;
-    let (base_params, calibrated) = if uncertain.is_empty() {
-        (rec.params.clone(), vec![])
-    } else {
-        let mids: Vec<f64> = uncertain.iter().map(|p| 0.5 * (p.lo + p.hi)).collect();
-        let lows: Vec<f64> = uncertain
-            .iter()
-            .map(|p| p.lo + 0.1 * (p.hi - p.lo))
-            .collect();
-        let highs: Vec<f64> = uncertain
-            .iter()
-            .map(|p| p.lo + 0.9 * (p.hi - p.lo))
-            .collect();
-        let f = fit(&objective, &rec.params, &uncertain, &[mids, lows, highs]);
-        simulations += f.simulations;
-        let cal = uncertain
-            .iter()
-            .zip(&f.values)
-            .map(|(p, &v)| {
-                (
-                    crate::model::params::parameter_info(p.index)
-                        .name
-                        .to_string(),
-                    v,
-                )
-            })
-            .collect();
-        (f.params, cal)
-    };
-    progress("baseline");
-    let nominal = replay(rec, &base_params).map_err(sim_err)?;
-    simulations += 1;
-    let baseline = metrics(measured, &nominal.position, 0..n);
-    let baseline_heldout = metrics(measured, &nominal.position, held.clone());
-    let baseline_rss = objective.residuals(Some(&nominal)).norm_squared();
-    let baseline_bic = bic(baseline_rss, n_res, uncertain.len());
-    let held_objective = Objective::new(rec, held.clone());
-    let baseline_heldout_cost = held_objective.residuals(Some(&nominal)).norm_squared();
-    let noise = rec.noise("position");
-    let v_cap = crate::model::Rig::new(base_params.clone())
-        .map(|r| r.velocity_capacity_m_s())
-        .unwrap_or(0.2);
-    let windows = regimes::tag(rec, v_cap);
-    let residual_before: Vec<f64> = measured
+/// Stage 2: the nominal model, the sidecar's uncertain parameters calibrated.
+fn calibrate(data: &Dataset) -> Result<Fitted, DiagnoseError> {
+    let mids: Vec<f64> = data.uncertain.iter().map(|p| 0.5 * (p.lo + p.hi)).collect();
+    let lows = data
+        .uncertain
         .iter()
-        .zip(&nominal.position)
-        .map(|(m, s)| m - s)
+        .map(|p| p.lo + 0.1 * (p.hi - p.lo))
         .collect();
+    let highs = data
+        .uncertain
+        .iter()
+        .map(|p| p.lo + 0.9 * (p.hi - p.lo))
+        .collect();
+    let starts = if data.uncertain.is_empty() {
+        vec![]
+    } else {
+        vec![mids, lows, highs]
+    };
+    fit(data, &Hypothesis::Nominal, &starts).ok_or_else(|| {
+        DiagnoseError(
+            "the nominal model cannot replay the recording (the sidecar's parameters are refused or the model fails)".into(),
+        )
+    })
+}
 
-    // 2. Every hypothesis, fitted in parallel: its parameters plus the freed nominal ones.
-    let fit_candidate =
-        |effects: &[Effect], start: &crate::model::Parameters| -> Option<Candidate> {
-            let mut base = start.clone();
-            let mut free = vec![];
-            for e in effects {
-                e.enable(&mut base).ok()?;
-                free.extend(e.parameters());
-            }
-            free.extend(uncertain.iter().copied());
-            // A pair starts from the first effect's fitted values (carried in `start`).
-            let extra = if effects.len() > 1 {
-                let first: Vec<usize> = effects[0].parameters().iter().map(|p| p.index).collect();
-                vec![free
-                    .iter()
-                    .map(|p| {
-                        if first.contains(&p.index) || p.scan.is_empty() {
-                            start.get(p.index)
-                        } else {
-                            p.scan[p.scan.len() / 2]
-                        }
-                    })
-                    .collect()]
-            } else {
-                vec![]
-            };
-            let f = fit(&objective, &base, &free, &extra);
-            let trace = replay(rec, &f.params).ok()?;
-            let k = free.len();
-            let is_uncertain = |p: &FitParameter| uncertain.iter().any(|u| u.index == p.index);
-            let name = |p: &FitParameter| crate::model::params::parameter_info(p.index).name;
-            let values = free
-                .iter()
-                .zip(&f.values)
-                .filter(|(p, _)| !is_uncertain(p))
-                .map(|(p, &v)| (name(p), v))
-                .collect();
-            let calibrated = free
-                .iter()
-                .zip(&f.values)
-                .filter(|(p, _)| is_uncertain(p))
-                .map(|(p, &v)| (name(p), v))
-                .collect();
-            // The last effect's main parameter (its first) within a factor 2 of the range's low end
-            // (or 2 % of a linear range) means the fit switched it off.
-            let last = effects[effects.len() - 1].parameters()[0];
-            let v_last = f.params.get(last.index);
-            let at_absent_bound = match last.scale {
-                Scale::Log => v_last < 2.0 * last.lo,
-                Scale::Linear => v_last < last.lo + 0.02 * (last.hi - last.lo),
-            };
-            progress(
-                &effects
-                    .iter()
-                    .map(|e| e.name())
-                    .collect::<Vec<_>>()
-                    .join("+"),
-            );
-            Some(Candidate {
-                effects: effects.to_vec(),
-                values,
-                calibrated,
-                at_absent_bound,
-                position_rms: metrics(measured, &trace.position, 0..n).position_rms,
-                heldout: metrics(measured, &trace.position, held.clone()),
-                heldout_cost: held_objective.residuals(Some(&trace)).norm_squared(),
-                bic: bic(f.rss, n_res, k),
-                simulations: f.simulations + 1,
+/// Stage: the final model over every row of each recording.
+fn correct(
+    recs: &[Recording],
+    quality: Vec<DataQuality>,
+    nominal: &Fitted,
+    final_fit: &Fitted,
+) -> Result<(Vec<RecordingResult>, Trace, Trace), DiagnoseError> {
+    let mut results = vec![];
+    let mut traces = None;
+    for (rec, q) in recs.iter().zip(quality) {
+        let run = |f: &Fitted| {
+            let p = fit::apply(&f.hypothesis, &f.free, &f.values, &rec.params)
+                .ok_or_else(|| DiagnoseError("the fitted parameters are refused".into()))?;
+            replay(rec, &p, rec.len()).map_err(|e| {
+                DiagnoseError(format!(
+                    "the model cannot replay {}: {e}",
+                    rec.csv.display()
+                ))
             })
         };
-    let mut candidates: Vec<Candidate> = ALL
-        .par_iter()
-        .filter_map(|&e| fit_candidate(&[e], &base_params))
-        .collect();
-    simulations += candidates.iter().map(|c| c.simulations).sum::<usize>();
-    candidates.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+        let before = run(nominal)?;
+        let after = if final_fit.hypothesis == nominal.hypothesis {
+            before.clone()
+        } else {
+            run(final_fit)?
+        };
+        let measured = rec.channel("position").unwrap_or(&[]);
+        results.push(RecordingResult {
+            name: file_name(rec),
+            rows: rec.len(),
+            quality: q,
+            baseline: metrics(measured, &before.position, 0..rec.len()),
+            final_metrics: metrics(measured, &after.position, 0..rec.len()),
+        });
+        if traces.is_none() {
+            traces = Some((before, after));
+        }
+    }
+    let (before, after) = traces.ok_or_else(|| DiagnoseError("no recording".into()))?;
+    Ok((results, before, after))
+}
 
-    // 3. Name: the best candidate must beat the nominal model on BIC and on the held-out rows.
-    let convincing = |c: &Candidate, than_bic: f64, than_heldout: f64| {
-        !c.at_absent_bound
-            && c.bic < than_bic - BIC_MARGIN
-            && c.heldout_cost < (1.0 - HELDOUT_GAIN) * than_heldout
-    };
-    let mut named: Vec<Effect> = vec![];
-    let mut best: Option<Candidate> = None;
-    // Visible: the nominal model's residual, over every measured channel in units of its noise.
-    let noise_ratio = (baseline_rss / n_res.max(1) as f64).sqrt();
-    let visible = noise_ratio > NONE_RATIO;
-    if visible {
-        if let Some(c) = candidates
+/// Stage: the windows where the nominal model stands out, worst first, and RMS by regime.
+type Localised = (
+    Vec<Standout>,
+    Vec<(&'static str, f64, usize)>,
+    Vec<(&'static str, f64, usize)>,
+);
+
+fn localise(rec: &Recording, nominal: &Trace, corrected: &Trace, v_cap: f64) -> Localised {
+    let measured = rec.channel("position").unwrap_or(&[]);
+    let noise = rec.noise("position");
+    let windows = regimes::tag(rec, v_cap);
+    let residual = |m: &Trace| -> Vec<f64> {
+        measured
             .iter()
-            .find(|c| convincing(c, baseline_bic, baseline_heldout_cost))
-        {
-            named = c.effects.clone();
-            best = Some(c.clone());
-        }
-    }
-    // A second effect, when the first leaves structure: refit both together.
-    if let Some(first) = best.clone() {
-        if first.position_rms > UNEXPLAINED_RATIO * noise {
-            let mut start = base_params.clone();
-            for &(name, v) in &first.values {
-                let _ = start.set_by_name(name, v);
-            }
-            let _ = first.effects[0].enable(&mut start);
-            let pairs: Vec<Candidate> = ALL
-                .par_iter()
-                .filter(|&&e| e != first.effects[0])
-                .filter_map(|&e| fit_candidate(&[first.effects[0], e], &start))
-                .collect();
-            simulations += pairs.iter().map(|c| c.simulations).sum::<usize>();
-            if let Some(c) = pairs
-                .iter()
-                .filter(|c| {
-                    !c.at_absent_bound
-                        && c.bic < first.bic - BIC_MARGIN
-                        && c.heldout_cost < 0.9 * first.heldout_cost
-                })
-                .min_by(|a, b| a.bic.total_cmp(&b.bic))
-            {
-                // The single effect that won on BIC stays first: it explains the most.
-                let order = c.effects.clone();
-                named = order;
-                best = Some(c.clone());
-            }
-            candidates.extend(pairs);
-        }
-    }
-
-    // 4. Confusable pairs: another single effect that explains nearly as much.
-    let mut confusable = vec![];
-    if let Some(b) = &best {
-        let gain = baseline_bic - b.bic;
-        for c in candidates
-            .iter()
-            .filter(|c| c.effects.len() == 1 && c.effects[0] != b.effects[0])
-        {
-            if baseline_bic - c.bic > 0.5 * gain {
-                if let Some(hint) = b.effects[0].confusable_with(c.effects[0]) {
-                    confusable.push((b.effects[0], c.effects[0], hint));
-                }
-            }
-        }
-    }
-
-    // 5. The corrected model over the whole recording.
-    let mut final_params = base_params.clone();
-    let mut fitted = vec![];
-    if let Some(b) = &best {
-        for e in &b.effects {
-            e.enable(&mut final_params)
-                .map_err(|e| DiagnoseError(e.to_string()))?;
-        }
-        for &(name, v) in &b.values {
-            final_params
-                .set_by_name(name, v)
-                .map_err(|e| DiagnoseError(e.to_string()))?;
-            fitted.push((name, v));
-        }
-        for &(name, v) in &b.calibrated {
-            final_params
-                .set_by_name(name, v)
-                .map_err(|e| DiagnoseError(e.to_string()))?;
-        }
-        if b.effects.contains(&Effect::SupplyPressureDroop) {
-            fitted.push(("supply.model", 1.0));
-        }
-    }
-    let corrected = if best.is_some() {
-        replay(rec, &final_params).map_err(sim_err)?
-    } else {
-        nominal.clone()
+            .zip(&m.position)
+            .map(|(a, b)| a - b)
+            .collect()
     };
-    let final_metrics = metrics(measured, &corrected.position, 0..n);
-    let residual_after: Vec<f64> = measured
-        .iter()
-        .zip(&corrected.position)
-        .map(|(m, s)| m - s)
-        .collect();
-    let final_rss = Objective::new(rec, 0..n)
-        .residuals(Some(&corrected))
-        .norm_squared();
-    let unexplained =
-        visible && (final_rss / (n * objective.channels.len()) as f64).sqrt() > UNEXPLAINED_RATIO;
-    let calibrated = match &best {
-        Some(b) if !b.calibrated.is_empty() => b
-            .calibrated
-            .iter()
-            .map(|(k, v)| (k.to_string(), *v))
-            .collect(),
-        _ => calibrated,
-    };
-
-    // 6. Where the nominal model stands out, worst first.
-    let mut standout: Vec<(f64, f64, &'static str, f64)> = windows
+    let (before, after) = (residual(nominal), residual(corrected));
+    let mut standout: Vec<Standout> = windows
         .iter()
         .filter_map(|w| {
-            let seg: Vec<f64> = residual_before[w.start..w.end]
+            let seg: Vec<f64> = before[w.start..w.end]
                 .iter()
                 .copied()
                 .filter(|e| e.is_finite())
                 .collect();
             let rms = (seg.iter().map(|e| e * e).sum::<f64>() / seg.len().max(1) as f64).sqrt();
-            (rms > 2.0 * noise).then(|| {
-                (
-                    rec.time[w.start] - rec.time[0],
-                    rec.time[w.end - 1] - rec.time[0],
-                    w.regime,
-                    rms,
-                )
+            (rms > 2.0 * noise).then(|| Standout {
+                t_start: rec.time[w.start] - rec.time[0],
+                t_end: rec.time[w.end - 1] - rec.time[0],
+                regime: w.regime,
+                position_rms: rms,
             })
         })
         .collect();
-    standout.sort_by(|a, b| b.3.total_cmp(&a.3));
+    standout.sort_by(|a, b| b.position_rms.total_cmp(&a.position_rms));
     standout.truncate(12);
+    (
+        standout,
+        regimes::rms_by_regime(&windows, &before),
+        regimes::rms_by_regime(&windows, &after),
+    )
+}
 
+fn file_name(rec: &Recording) -> String {
+    rec.csv
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// Runs the whole workflow on one or more recordings of the same rig (fitted jointly).
+pub fn diagnose(
+    recs: &[Recording],
+    sink: &(dyn Fn(&str) + Sync),
+) -> Result<Diagnosis, DiagnoseError> {
+    let progress = Progress::new(sink);
+    let mut recs = recs.to_vec();
+    if recs.is_empty() {
+        return Err(DiagnoseError("no recording to diagnose".into()));
+    }
+    let quality = screen(&mut recs);
+    progress.advance(
+        "screen",
+        1.0,
+        &format!("{} recording(s) screened", recs.len()),
+    );
+    let data = Dataset::new(&recs);
+    let nominal = calibrate(&data)?;
+    progress.advance("calibrate", 1.0, "nominal model replayed");
+    let n_effects = effects::ALL.len() as f64;
+    let singles = select::fit_singles(&data, &|name| {
+        progress.advance("fit effects", 1.0 / n_effects, name)
+    });
+    let visible = rules::visible(&nominal);
+    let suspects = if visible {
+        select::fit_suspects(&data, &nominal)
+    } else {
+        vec![]
+    };
+    progress.advance(
+        "suspects",
+        1.0,
+        &format!("{} stated values fitted", suspects.len()),
+    );
+    let first = singles
+        .iter()
+        .filter(|f| rules::Comparison::of(&data, f, &nominal).convincing())
+        .min_by(|a, b| a.bic.total_cmp(&b.bic));
+    let pairs = match first {
+        Some(f) if rules::leaves_residual(f) => select::fit_pairs(&data, f, &|name| {
+            progress.advance("pairs", 1.0 / (n_effects - 1.0), name)
+        }),
+        _ => {
+            progress.advance("pairs", 1.0, "no second effect needed");
+            vec![]
+        }
+    };
+    let selection = select::decide(&Evidence {
+        data: &data,
+        nominal: &nominal,
+        singles: &singles,
+        pairs: &pairs,
+        suspects: &suspects,
+    });
+    let next_test = selection
+        .contest
+        .as_ref()
+        .and_then(|(a, b)| next_test::design(&recs[0], a, b));
+    progress.advance(
+        "next test",
+        1.0,
+        if next_test.is_some() {
+            "designed"
+        } else {
+            "not needed"
+        },
+    );
+    let final_fit = selection.winner.clone().unwrap_or_else(|| nominal.clone());
+    let (recordings, nominal_trace, corrected) = correct(&recs, quality, &nominal, &final_fit)?;
+    progress.advance("correct", 1.0, "final model replayed over every row");
+    let v_cap = crate::model::Rig::new(recs[0].params.clone())
+        .map(|r| r.velocity_capacity_m_s())
+        .unwrap_or(0.2);
+    let (windows, regimes_before, regimes_after) =
+        localise(&recs[0], &nominal_trace, &corrected, v_cap);
+    progress.advance("localise", 1.0, "regimes tagged");
+    let simulations = nominal.simulations
+        + singles.iter().map(|f| f.simulations).sum::<usize>()
+        + pairs.iter().map(|f| f.simulations).sum::<usize>()
+        + suspects.iter().map(|s| s.fit.simulations).sum::<usize>();
     Ok(Diagnosis {
-        recording: rec
-            .csv
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        rows: n,
-        train,
-        heldout_rows: held,
-        position_noise: noise,
-        calibrated,
-        baseline,
-        baseline_heldout,
-        baseline_bic,
-        noise_ratio,
-        final_metrics,
-        named,
-        fitted,
-        candidates,
-        unexplained,
-        confusable,
-        windows: standout,
-        regimes_before: regimes::rms_by_regime(&windows, &residual_before),
-        regimes_after: regimes::rms_by_regime(&windows, &residual_after),
-        nominal,
+        recording: file_name(&recs[0]),
+        train: data.parts[0].train.clone(),
+        heldout_rows: data.parts[0].held.clone(),
+        position_noise: recs[0].noise("position"),
+        baseline: recordings[0].baseline,
+        final_metrics: recordings[0].final_metrics,
+        noise_ratio: nominal.window.max_ratio(),
+        unexplained: visible && rules::leaves_residual(&final_fit),
+        named: final_fit.hypothesis.effects().to_vec(),
+        recordings,
+        nominal_fit: nominal,
+        singles,
+        pairs,
+        suspects,
+        selection,
+        final_fit,
+        windows,
+        regimes_before,
+        regimes_after,
+        nominal: nominal_trace,
         corrected,
-        final_params,
+        next_test,
         simulations,
     })
 }

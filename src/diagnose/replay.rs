@@ -14,6 +14,8 @@ pub struct Trace {
     pub pressure_b: Vec<f64>,
     pub supply_pressure: Vec<f64>,
     pub spool_feedback: Vec<f64>,
+    /// The clamped valve command the model applied (V).
+    pub command: Vec<f64>,
 }
 
 impl Trace {
@@ -24,6 +26,7 @@ impl Trace {
             "pressure_b" => &self.pressure_b,
             "supply_pressure" => &self.supply_pressure,
             "spool_feedback" => &self.spool_feedback,
+            "command" => &self.command,
             _ => return None,
         })
     }
@@ -44,14 +47,21 @@ fn inputs_at(rec: &Recording, k: usize, held: &mut [f64; N_INPUTS]) {
     }
 }
 
-/// Simulates `params` over the rows of `rec`.
-pub fn replay(rec: &Recording, params: &Parameters) -> Result<Trace, SimError> {
+/// Simulates `params` over the first `rows` rows of `rec`.
+pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace, SimError> {
     let t0 = rec.time[0];
     let mut held = [0.0; N_INPUTS];
     inputs_at(rec, 0, &mut held);
     let mut sim = Simulator::new(params.clone(), held, 0.0, DEFAULT_TOLERANCE)?;
-    let n = rec.len();
-    let mut tr = Trace::default();
+    let n = rows.min(rec.len());
+    let mut tr = Trace {
+        position: Vec::with_capacity(n),
+        pressure_a: Vec::with_capacity(n),
+        pressure_b: Vec::with_capacity(n),
+        supply_pressure: Vec::with_capacity(n),
+        spool_feedback: Vec::with_capacity(n),
+        command: Vec::with_capacity(n),
+    };
     for k in 0..n {
         inputs_at(rec, k, &mut held);
         for (i, &v) in held.iter().enumerate() {
@@ -63,6 +73,7 @@ pub fn replay(rec: &Recording, params: &Parameters) -> Result<Trace, SimError> {
         tr.pressure_b.push(o[output::PRESSURE_B]);
         tr.supply_pressure.push(o[output::SUPPLY_PRESSURE]);
         tr.spool_feedback.push(o[output::SPOOL_FEEDBACK]);
+        tr.command.push(o[output::COMMAND]);
         if k + 1 < n {
             sim.step_to(rec.time[k + 1] - t0)?;
         }

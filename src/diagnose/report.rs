@@ -1,255 +1,259 @@
-//! What `hydrowave diagnose` leaves in OUT: report.json (spec/measurement.md), report.md with
-//! plots, and HydroWave.fmu carrying the corrected model. Written to a scratch folder first and
+//! What `hydrowave diagnose` leaves in OUT: report.json (format hydrowave-diagnosis/2),
+//! report.html (self-contained, read first), report.md, the plots, next_test.csv when the data
+//! cannot decide, and HydroWave.fmu with the final model. Written to a scratch folder first and
 //! moved into place at the end, so that a failure leaves nothing half-written.
 
+use super::fit::Fitted;
 use super::recording::Recording;
-use super::{Diagnosis, BIC_MARGIN, HELDOUT_GAIN, NONE_RATIO, UNEXPLAINED_RATIO};
+use super::rules;
+use super::Diagnosis;
+use crate::model::params::parameter_info;
 use crate::plot::{plot_panels, Panel};
 use plotters::style::{BLACK, BLUE, RED};
-use serde_json::{json, Value};
-use std::fmt::Write as _;
+use serde_json::{json, Map, Value};
 use std::path::Path;
 
-pub fn report_json(d: &Diagnosis) -> Value {
-    let fitted: serde_json::Map<String, Value> = d
-        .fitted
-        .iter()
-        .map(|(k, v)| (k.to_string(), json!(v)))
-        .collect();
-    let calibrated: serde_json::Map<String, Value> = d
-        .calibrated
-        .iter()
-        .map(|(k, v)| (k.clone(), json!(v)))
-        .collect();
-    let candidates: Vec<Value> = d
-        .candidates
-        .iter()
-        .map(|c| {
-            let params: serde_json::Map<String, Value> = c.values.iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
-            json!({ "effect": c.name(), "parameters": params, "position_rms": c.position_rms, "score": c.bic,
-                    "heldout_fit_percent": c.heldout.fit_percent, "heldout_position_rms": c.heldout.position_rms })
+/// How the intervals are made (said in the report).
+pub const INTERVAL_METHOD: &str = "curvature of the fit (Gauss-Newton J^T J at the optimum), scaled by the residual variance times the residuals' autocorrelation time plus a model-form tolerance of 0.05 noise standard deviations per row, mapped through the bounded fit coordinates";
+pub const OUTLIER_METHOD: &str = "Hampel filter: 11-sample window, |x - median| > 6 robust deviations and > 8 noise standard deviations; set aside as missing";
+
+fn position_rms_of(f: &Fitted, d: &Diagnosis, rec: &Recording) -> (f64, f64) {
+    let measured = rec.channel("position").unwrap_or(&[]);
+    let pos = &f.prediction[0].position;
+    let all = super::metrics(measured, pos, 0..pos.len());
+    let held = super::metrics(measured, pos, d.heldout_rows.clone());
+    (all.position_rms, held.fit_percent)
+}
+
+fn parameters_map(f: &Fitted, calibrated: bool, uncertain: &[usize]) -> Map<String, Value> {
+    f.parameter_values()
+        .into_iter()
+        .filter(|(i, _, _)| uncertain.contains(i) == calibrated)
+        .map(|(i, v, _)| (parameter_info(i).name.to_string(), json!(v)))
+        .collect()
+}
+
+fn uncertainty(f: &Fitted) -> Map<String, Value> {
+    f.parameter_values()
+        .into_iter()
+        .map(|(i, _, (lo, hi))| {
+            let info = parameter_info(i);
+            (
+                info.name.to_string(),
+                json!({ "ci95": [lo, hi], "unit": info.unit }),
+            )
         })
+        .collect()
+}
+
+fn candidates(d: &Diagnosis, rec: &Recording, uncertain: &[usize]) -> Vec<Value> {
+    let pool = d
+        .singles
+        .iter()
+        .chain(&d.pairs)
+        .chain(d.suspects.iter().map(|s| &s.fit));
+    pool.map(|c| {
+        let (rms, held_fit) = position_rms_of(c, d, rec);
+        json!({ "effect": c.label(), "parameters": parameters_map(c, false, uncertain),
+                "position_rms": rms, "score": c.bic, "heldout_fit_percent": held_fit,
+                "probability": rules::probability_of(&d.selection.probabilities, &c.label()) })
+    })
+    .collect()
+}
+
+fn data_quality(d: &Diagnosis) -> Value {
+    let q = &d.recordings[0].quality;
+    json!({ "rows": q.rows, "missing": q.missing, "outliers": q.outlier_count(),
+            "outliers_by_channel": q.outliers.iter().map(|(c, n)| (c.to_string(), json!(n))).collect::<Map<_, _>>(),
+            "outlier_method": OUTLIER_METHOD,
+            "gaps": q.gaps.iter().map(|g| json!([g.0, g.1])).collect::<Vec<_>>(),
+            "rate_hz": q.rate_hz, "time_jitter_s": q.time_jitter_s })
+}
+
+fn next_test_json(d: &Diagnosis) -> Value {
+    match &d.next_test {
+        None => Value::Null,
+        Some(t) => json!({
+            "separates": t.separates, "input_csv": "next_test.csv",
+            "mode": if t.excitation.mode == super::recording::Mode::OpenLoop { "open_loop" } else { "closed_loop" },
+            "excitation": t.excitation.name, "duration_s": super::next_test::TEST_S,
+            "channels": t.channels, "predicted_difference_noise_ratio": t.predicted_difference_noise_ratio,
+            "tried": t.tried.iter().map(|(n, r, ok)| json!({"excitation": n, "predicted_difference_noise_ratio": r, "within_limits": ok})).collect::<Vec<_>>() }),
+    }
+}
+
+/// The fitted effect parameters of the final model (and `supply.model` when droop is named).
+pub fn fitted_parameters(d: &Diagnosis, uncertain: &[usize]) -> Map<String, Value> {
+    let mut fitted = if d.named.is_empty() {
+        Map::new()
+    } else {
+        parameters_map(&d.final_fit, false, uncertain)
+    };
+    if d.named
+        .contains(&super::effects::Effect::SupplyPressureDroop)
+    {
+        fitted.insert("supply.model".into(), json!(1.0));
+    }
+    fitted
+}
+
+pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
+    let uncertain: Vec<usize> = rec
+        .uncertain
+        .iter()
+        .filter_map(|u| crate::model::params::variable_by_name(&u.0).map(|v| v.index))
+        .collect();
+    let sel = &d.selection;
+    let alternatives: Vec<Value> = sel
+        .alternatives
+        .iter()
+        .map(|a| json!({ "effect": a.fit.label(), "probability": rules::probability_of(&sel.probabilities, &a.fit.label()),
+                         "separated_by": a.separated_by }))
+        .collect();
+    let suspects: Vec<Value> = d
+        .suspects
+        .iter()
+        .filter(|s| s.explains_percent >= rules::SUSPECT_LISTED_PERCENT)
+        .map(|s| json!({ "name": parameter_info(s.index).name, "stated": s.stated, "would_be": s.would_be,
+                         "explains_percent": s.explains_percent, "unit": parameter_info(s.index).unit }))
         .collect();
     let windows: Vec<Value> = d
         .windows
         .iter()
-        .map(|w| json!({ "t_start": w.0, "t_end": w.1, "regime": w.2, "position_rms": w.3 }))
-        .collect();
-    let confusable: Vec<Value> = d
-        .confusable
-        .iter()
-        .map(|(a, b, hint)| json!({ "effects": [a.name(), b.name()], "separate_with": hint }))
+        .map(|w| json!({ "t_start": w.t_start, "t_end": w.t_end, "regime": w.regime, "position_rms": w.position_rms }))
         .collect();
     json!({
-        "format": "hydrowave-diagnosis/1",
+        "format": "hydrowave-diagnosis/2",
         "recording": d.recording,
+        "recordings": d.recordings.iter().map(|r| json!({ "recording": r.name, "rows": r.rows,
+            "baseline": { "position_rms": r.baseline.position_rms, "fit_percent": r.baseline.fit_percent },
+            "final": { "position_rms": r.final_metrics.position_rms, "fit_percent": r.final_metrics.fit_percent } })).collect::<Vec<_>>(),
+        "verdict": sel.verdict.name(),
+        "reason": sel.reason,
         "named_effects": d.named.iter().map(|e| e.name()).collect::<Vec<_>>(),
-        "fitted_parameters": fitted,
-        "calibrated_parameters": calibrated,
+        "fitted_parameters": fitted_parameters(d, &uncertain),
+        "calibrated_parameters": parameters_map(&d.final_fit, true, &uncertain),
+        "parameter_uncertainty": uncertainty(&d.final_fit),
+        "parameter_uncertainty_method": INTERVAL_METHOD,
+        "alternatives": alternatives,
+        "probabilities": sel.probabilities.iter().map(|w| (w.label.clone(), json!(w.probability))).collect::<Map<_, _>>(),
+        "suspect_parameters": suspects,
+        "next_test": next_test_json(d),
+        "data_quality": data_quality(d),
         "baseline": { "position_rms": d.baseline.position_rms, "fit_percent": d.baseline.fit_percent },
         "final": { "position_rms": d.final_metrics.position_rms, "fit_percent": d.final_metrics.fit_percent },
         "windows": windows,
         "criterion": "BIC",
-        "heldout": format!("rows {}-{} (the last third)", d.heldout_rows.start + 1, d.heldout_rows.end),
-        "candidates": candidates,
+        "heldout": format!("rows {}-{} (the last third of the analysed rows)", d.heldout_rows.start + 1, d.heldout_rows.end),
+        "candidates": candidates(d, rec, &uncertain),
         "unexplained": d.unexplained,
-        "confusable": confusable,
         "noise": { "position_std": d.position_noise, "nominal_residual_over_noise": d.noise_ratio },
-        "thresholds": { "none_below_noise_ratio": NONE_RATIO, "unexplained_above_noise_ratio": UNEXPLAINED_RATIO,
-                        "bic_margin": BIC_MARGIN, "heldout_gain": HELDOUT_GAIN },
-        "calibrated_fmu": "HydroWave.fmu"
+        "thresholds": { "none_below_noise_ratio": rules::NONE_RATIO, "unexplained_above_noise_ratio": rules::UNEXPLAINED_RATIO,
+                        "bic_margin": rules::BIC_MARGIN, "heldout_gain": rules::HELDOUT_GAIN,
+                        "separation_noise_ratio": rules::SEPARATION, "close_odds": rules::CLOSE_ODDS },
+        "calibrated_fmu": "HydroWave.fmu",
+        "fmu_changed": d.changes_model()
     })
 }
 
-fn report_md(d: &Diagnosis, elapsed_s: f64) -> String {
-    let mut s = String::new();
-    let named = d.named_label();
-    let _ = writeln!(s, "# Diagnosis of {}\n", d.recording);
-    let _ = writeln!(
-        s,
-        "**Named effect(s): {named}**{}\n",
-        if d.unexplained {
-            " (a structured residual remains unexplained)"
-        } else {
-            ""
-        }
-    );
-    let _ = writeln!(
-        s,
-        "Position RMS {:.4} mm -> {:.4} mm ({:.1}x); fit {:.2} % -> {:.2} %; position noise {:.4} mm. {} rows, {} simulations, {:.1} s.\n",
-        d.baseline.position_rms * 1e3,
-        d.final_metrics.position_rms * 1e3,
-        d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),
-        d.baseline.fit_percent,
-        d.final_metrics.fit_percent,
-        d.position_noise * 1e3,
-        d.rows,
-        d.simulations,
-        elapsed_s
-    );
-    if !d.fitted.is_empty() {
-        let _ = writeln!(
-            s,
-            "Fitted: {}\n",
-            d.fitted
-                .iter()
-                .map(|(k, v)| format!("`{k}` = {v:.4e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    if !d.calibrated.is_empty() {
-        let _ = writeln!(
-            s,
-            "Calibrated nominal parameters (the sidecar's `uncertain`): {}\n",
-            d.calibrated
-                .iter()
-                .map(|(k, v)| format!("`{k}` = {v:.4e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    let _ = writeln!(
-        s,
-        "![overview](overview.png)\n\n![worst window](worst_window.png)\n"
-    );
-    let _ = writeln!(
-        s,
-        "## Candidates (fitted on rows {}-{}, held out: rows {}-{})\n",
-        d.train.start + 1,
-        d.train.end,
-        d.heldout_rows.start + 1,
-        d.heldout_rows.end
-    );
-    let _ = writeln!(s, "| hypothesis | parameters | position RMS [mm] | BIC | held-out fit [%] |\n|---|---|---|---|---|");
-    let _ = writeln!(
-        s,
-        "| nominal | | {:.4} | {:.1} | {:.2} |",
-        d.baseline.position_rms * 1e3,
-        d.baseline_bic,
-        d.baseline_heldout.fit_percent
-    );
-    for c in &d.candidates {
-        let p = c
-            .values
-            .iter()
-            .map(|(k, v)| format!("{k} = {v:.3e}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let _ = writeln!(
-            s,
-            "| {} | {p} | {:.4} | {:.1} | {:.2} |",
-            c.name(),
-            c.position_rms * 1e3,
-            c.bic,
-            c.heldout.fit_percent
-        );
-    }
-    let _ = writeln!(s, "\n## Residual by regime, before and after\n\n| regime | rows | nominal RMS [mm] | corrected RMS [mm] |\n|---|---|---|---|");
-    for (r, before, n) in &d.regimes_before {
-        let after = d
-            .regimes_after
-            .iter()
-            .find(|x| x.0 == *r)
-            .map(|x| x.1)
-            .unwrap_or(f64::NAN);
-        let _ = writeln!(
-            s,
-            "| {r} | {n} | {:.4} | {:.4} |",
-            before * 1e3,
-            after * 1e3
-        );
-    }
-    let _ = writeln!(s, "\n## Windows where the nominal model stands out (RMS > 2x noise)\n\n| from [s] | to [s] | regime | RMS [mm] |\n|---|---|---|---|");
-    for w in &d.windows {
-        let _ = writeln!(
-            s,
-            "| {:.3} | {:.3} | {} | {:.4} |",
-            w.0,
-            w.1,
-            w.2,
-            w.3 * 1e3
-        );
-    }
-    if !d.confusable.is_empty() {
-        let _ = writeln!(s, "\n## Look-alikes\n");
-        for (a, b, hint) in &d.confusable {
-            let _ = writeln!(s, "- `{}` and `{}` explain this recording almost equally well; to separate them use {hint}.", a.name(), b.name());
-        }
-    }
-    let _ = writeln!(
-        s,
-        "\n`HydroWave.fmu` carries the corrected model as start values."
-    );
-    s
+/// Every n-th row, so that a plot of a long recording keeps its shape without millions of points.
+fn decimate(len: usize) -> Vec<usize> {
+    let step = (len / 4000).max(1);
+    (0..len).step_by(step).collect()
 }
 
 fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
     let t: Vec<f64> = rec.time.iter().map(|x| x - rec.time[0]).collect();
     let meas = rec.channel("position").unwrap_or(&[]);
-    let mm = |v: &[f64]| v.iter().map(|x| x * 1e3).collect::<Vec<_>>();
+    let overview = position_panels(&t, meas, d, &decimate(t.len()));
+    plot_panels(
+        &dir.join("overview.png"),
+        &format!("{}: measured, nominal and final model", d.recording),
+        &decimate(t.len()).iter().map(|&k| t[k]).collect::<Vec<_>>(),
+        &overview,
+    )?;
+    let (a, b) = d
+        .windows
+        .first()
+        .map(|w| (w.t_start, w.t_end))
+        .unwrap_or((0.0, t.last().copied().unwrap_or(1.0).min(1.0)));
+    let pad = 0.5 * (b - a).max(0.1);
+    let idx: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= a - pad && t[k] <= b + pad)
+        .collect();
+    plot_panels(
+        &dir.join("worst_window.png"),
+        &format!("{}: the worst window, {:.2}-{:.2} s", d.recording, a, b),
+        &idx.iter().map(|&k| t[k]).collect::<Vec<_>>(),
+        &position_panels(&t, meas, d, &idx),
+    )?;
+    if let Some(nt) = &d.next_test {
+        let mm = |v: &[f64]| v.iter().map(|x| x * 1e3).collect::<Vec<_>>();
+        let drive_label = match nt.excitation.mode {
+            super::recording::Mode::OpenLoop => "command [V]",
+            super::recording::Mode::ClosedLoop => "reference [mm]",
+        };
+        let drive = match nt.excitation.mode {
+            super::recording::Mode::OpenLoop => nt.excitation.drive.clone(),
+            super::recording::Mode::ClosedLoop => mm(&nt.excitation.drive),
+        };
+        let mut panels = vec![
+            Panel {
+                y_label: drive_label,
+                series: vec![("input", drive, BLACK)],
+            },
+            Panel {
+                y_label: "position [mm]",
+                series: vec![
+                    (nt.separates[0].as_str(), mm(&nt.predicted[0]), BLUE),
+                    (nt.separates[1].as_str(), mm(&nt.predicted[1]), RED),
+                ],
+            },
+        ];
+        if nt.excitation.pto_force.iter().any(|f| *f != 0.0) {
+            panels.insert(
+                1,
+                Panel {
+                    y_label: "PTO load [N]",
+                    series: vec![("pto_force", nt.excitation.pto_force.clone(), BLACK)],
+                },
+            );
+        }
+        plot_panels(
+            &dir.join("next_test.png"),
+            &format!("next test: {}", nt.excitation.name),
+            &nt.excitation.time,
+            &panels,
+        )?;
+    }
+    Ok(())
+}
+
+fn position_panels<'a>(t: &[f64], meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<'a>> {
+    let _ = t;
+    let pick = |v: &[f64], scale: f64| idx.iter().map(|&k| v[k] * scale).collect::<Vec<_>>();
     let res = |model: &[f64]| {
-        meas.iter()
-            .zip(model)
-            .map(|(m, s)| (m - s) * 1e3)
+        idx.iter()
+            .map(|&k| (meas[k] - model[k]) * 1e3)
             .collect::<Vec<_>>()
     };
-    let panels = [
+    vec![
         Panel {
             y_label: "position [mm]",
             series: vec![
-                ("measured", mm(meas), BLACK),
-                ("nominal", mm(&d.nominal.position), RED),
-                ("corrected", mm(&d.corrected.position), BLUE),
+                ("measured", pick(meas, 1e3), BLACK),
+                ("nominal", pick(&d.nominal.position, 1e3), RED),
+                ("final", pick(&d.corrected.position, 1e3), BLUE),
             ],
         },
         Panel {
             y_label: "residual [mm]",
             series: vec![
                 ("nominal", res(&d.nominal.position), RED),
-                ("corrected", res(&d.corrected.position), BLUE),
+                ("final", res(&d.corrected.position), BLUE),
             ],
         },
-    ];
-    plot_panels(
-        &dir.join("overview.png"),
-        &format!("{}: measured vs nominal vs corrected", d.recording),
-        &t,
-        &panels,
-    )?;
-    let (a, b) = d
-        .windows
-        .first()
-        .map(|w| (w.0, w.1))
-        .unwrap_or((0.0, t.last().copied().unwrap_or(1.0).min(1.0)));
-    let pad = 0.5 * (b - a).max(0.1);
-    let idx: Vec<usize> = (0..t.len())
-        .filter(|&k| t[k] >= a - pad && t[k] <= b + pad)
-        .collect();
-    let pick = |v: &[f64]| idx.iter().map(|&k| v[k]).collect::<Vec<_>>();
-    let zoom = [
-        Panel {
-            y_label: "position [mm]",
-            series: vec![
-                ("measured", pick(&mm(meas)), BLACK),
-                ("nominal", pick(&mm(&d.nominal.position)), RED),
-                ("corrected", pick(&mm(&d.corrected.position)), BLUE),
-            ],
-        },
-        Panel {
-            y_label: "residual [mm]",
-            series: vec![
-                ("nominal", pick(&res(&d.nominal.position)), RED),
-                ("corrected", pick(&res(&d.corrected.position)), BLUE),
-            ],
-        },
-    ];
-    plot_panels(
-        &dir.join("worst_window.png"),
-        &format!("{}: the worst window", d.recording),
-        &pick(&t),
-        &zoom,
-    )
+    ]
 }
 
 /// Writes OUT atomically: a scratch folder beside it, renamed into place when complete.
@@ -271,25 +275,14 @@ pub fn write(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
     let scratch = parent.join(format!(".{name}.partial-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&scratch);
-    let result = (|| -> Result<(), String> {
-        std::fs::create_dir_all(&scratch)
-            .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;
-        let json = serde_json::to_string_pretty(&report_json(d)).map_err(|e| e.to_string())?;
-        std::fs::write(scratch.join("report.json"), json).map_err(|e| e.to_string())?;
-        std::fs::write(scratch.join("report.md"), report_md(d, elapsed_s))
-            .map_err(|e| e.to_string())?;
-        plots(rec, d, &scratch)?;
-        let starts: Vec<(String, f64)> = crate::model::params::VARIABLES
-            .iter()
-            .filter(|v| v.causality == crate::model::params::Causality::Parameter)
-            .filter(|v| d.final_params.get(v.index) != v.start)
-            .map(|v| (v.name.to_string(), d.final_params.get(v.index)))
-            .collect();
-        crate::package::write_fmu(&scratch.join("HydroWave.fmu"), library, &starts)
-    })();
+    if scratch.exists() {
+        std::fs::remove_dir_all(&scratch)
+            .map_err(|e| format!("cannot clear {}: {e}", scratch.display()))?;
+    }
+    let result = write_all(rec, d, &scratch, library, elapsed_s);
     if let Err(e) = result {
-        let _ = std::fs::remove_dir_all(&scratch);
+        // The scratch folder is ours; failing to remove it must not hide the first error.
+        std::fs::remove_dir_all(&scratch).ok();
         return Err(e);
     }
     if out.exists() {
@@ -298,4 +291,38 @@ pub fn write(
     }
     std::fs::rename(&scratch, out)
         .map_err(|e| format!("cannot move the report to {}: {e}", out.display()))
+}
+
+fn write_all(
+    rec: &Recording,
+    d: &Diagnosis,
+    dir: &Path,
+    library: &Path,
+    elapsed_s: f64,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let report = report_json(d, rec);
+    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("report.json"), json).map_err(|e| e.to_string())?;
+    plots(rec, d, dir)?;
+    if let Some(t) = &d.next_test {
+        super::next_test::write_csv(t, &dir.join("next_test.csv"))?;
+    }
+    std::fs::write(
+        dir.join("report.md"),
+        super::html::markdown(d, &report, elapsed_s),
+    )
+    .map_err(|e| e.to_string())?;
+    std::fs::write(
+        dir.join("report.html"),
+        super::html::html(d, &report, dir, elapsed_s)?,
+    )
+    .map_err(|e| e.to_string())?;
+    let starts: Vec<(String, f64)> = crate::model::params::VARIABLES
+        .iter()
+        .filter(|v| v.causality == crate::model::params::Causality::Parameter)
+        .filter(|v| d.final_fit.params.get(v.index) != v.start)
+        .map(|v| (v.name.to_string(), d.final_fit.params.get(v.index)))
+        .collect();
+    crate::package::write_fmu(&dir.join("HydroWave.fmu"), library, &starts)
 }

@@ -60,6 +60,156 @@ pub struct Spec {
     pub seed: u64,
     /// Whether the sidecar declares the viscous friction uncertain (and the rig's differs).
     pub uncertain_viscous: bool,
+    /// A second hidden effect (at the same magnitude), for two-effect recordings.
+    pub second: Option<Effect>,
+    /// Data-acquisition faults written into the recording.
+    pub faults: Faults,
+    /// A stated value the sidecar gets wrong: (parameter index, value written in the sidecar).
+    pub wrong_stated: Option<(usize, f64)>,
+    /// Record the position only (no pressure channels).
+    pub position_only: bool,
+    /// Play these inputs instead of the excitation (a next_test.csv).
+    pub input: Option<InputSignal>,
+}
+
+/// The faults of a data acquisition (spec: never to be named as effects).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Faults {
+    /// Outlier spikes per channel, 30-100 noise standard deviations, at random rows.
+    pub spikes: usize,
+    /// Empty cells: this many random single cells plus one stretch of 0.3 s in every channel.
+    pub dropouts: usize,
+    /// Sample times jittered uniformly by up to +-this many seconds.
+    pub jitter_s: f64,
+}
+
+/// Inputs read from a CSV (time, valve_command or position_reference, optional pto_force), held
+/// between rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputSignal {
+    pub closed_loop: bool,
+    pub time: Vec<f64>,
+    pub drive: Vec<f64>,
+    pub pto_force: Vec<f64>,
+}
+
+impl InputSignal {
+    pub fn read(path: &Path) -> Result<InputSignal, String> {
+        let mut rdr =
+            csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let headers: Vec<String> = rdr
+            .headers()
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
+        let col = |n: &str| headers.iter().position(|h| h == n);
+        let (closed_loop, drive_col) = match (col("valve_command"), col("position_reference")) {
+            (Some(c), _) => (false, c),
+            (None, Some(c)) => (true, c),
+            _ => {
+                return Err(format!(
+                    "{}: needs a valve_command or position_reference column",
+                    path.display()
+                ))
+            }
+        };
+        let (t_col, f_col) = (
+            col("time").ok_or(format!("{}: no time column", path.display()))?,
+            col("pto_force"),
+        );
+        let mut sig = InputSignal {
+            closed_loop,
+            time: vec![],
+            drive: vec![],
+            pto_force: vec![],
+        };
+        for (line, r) in rdr.records().enumerate() {
+            let r = r.map_err(|e| format!("{}: line {}: {e}", path.display(), line + 2))?;
+            let num = |c: usize| -> Result<f64, String> {
+                r.get(c)
+                    .unwrap_or("")
+                    .trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("{}: line {}: not a number", path.display(), line + 2))
+            };
+            sig.time.push(num(t_col)?);
+            sig.drive.push(num(drive_col)?);
+            sig.pto_force
+                .push(f_col.map(num).transpose()?.unwrap_or(0.0));
+        }
+        if sig.time.len() < 2 {
+            return Err(format!("{}: fewer than two rows", path.display()));
+        }
+        Ok(sig)
+    }
+
+    /// (drive, pto_force) held from the last row at or before t.
+    fn at(&self, t: f64) -> (f64, f64) {
+        let k = self
+            .time
+            .partition_point(|&x| x <= t + 1e-9)
+            .saturating_sub(1);
+        (self.drive[k], self.pto_force[k])
+    }
+
+    fn duration(&self) -> f64 {
+        self.time[self.time.len() - 1] - self.time[0]
+    }
+}
+
+impl Spec {
+    /// A 8 s open-loop step recording without effect, faults or mistakes, to build on.
+    pub fn plain() -> Spec {
+        Spec {
+            name: "plain".into(),
+            effect: None,
+            magnitude: 0,
+            excitation: Excitation::OpenSteps,
+            noise: 0,
+            duration_s: 8.0,
+            sample_rate_hz: 500.0,
+            seed: 1,
+            uncertain_viscous: false,
+            second: None,
+            faults: Faults::default(),
+            wrong_stated: None,
+            position_only: false,
+            input: None,
+        }
+    }
+
+    fn closed(&self) -> bool {
+        match &self.input {
+            Some(i) => i.closed_loop,
+            None => self.excitation.closed(),
+        }
+    }
+
+    /// The same rig and hidden truth playing `input` instead (the next test of a diagnosis).
+    pub fn playing(&self, name: &str, input: InputSignal) -> Spec {
+        Spec {
+            name: name.to_string(),
+            duration_s: input.duration(),
+            seed: self.seed + 5000,
+            faults: Faults::default(),
+            input: Some(input),
+            ..self.clone()
+        }
+    }
+
+    /// The values the recording's truth was generated with (effect parameter, value).
+    pub fn truths(&self) -> Vec<(usize, f64)> {
+        let mut p = Parameters::default();
+        let mut out = vec![];
+        for e in self.effect.iter().chain(self.second.iter()) {
+            match apply_truth(*e, self.magnitude, &mut p) {
+                Some(l) => out.push((param::FRICTION_COULOMB, l.coulomb)),
+                None => out.push((e.parameters()[0].index, p.get(e.parameters()[0].index))),
+            }
+        }
+        out
+    }
 }
 
 /// LuGre friction: bristle stiffness, micro-damping, and the Stribeck curve g(v) it settles to.
@@ -183,19 +333,21 @@ impl OdeSystem<8> for WithLuGre<'_> {
 /// Clean trajectories (position, p_A, p_B, p_S) at the recording's rows.
 fn simulate(
     p: &Parameters,
-    ex: Excitation,
+    closed: bool,
     times: &[f64],
-    drive: &dyn Fn(f64) -> f64,
+    drive: &dyn Fn(f64) -> (f64, f64),
     lugre: Option<LuGre>,
 ) -> Vec<[f64; 4]> {
     const TOL: f64 = 1e-7;
     let row_inputs = |t: f64| {
         let mut u = [0.0; N_INPUTS];
-        if ex.closed() {
-            u[input::POSITION_REFERENCE] = drive(t);
+        let (d, f) = drive(t);
+        if closed {
+            u[input::POSITION_REFERENCE] = d;
         } else {
-            u[input::VALVE_COMMAND] = drive(t);
+            u[input::VALVE_COMMAND] = d;
         }
+        u[input::PTO_FORCE] = f;
         u
     };
     let mut out = Vec::with_capacity(times.len());
@@ -275,7 +427,7 @@ fn simulate(
                         rig: &rig,
                         drive: Drive {
                             command_v: command,
-                            pto_force_n: 0.0,
+                            pto_force_n: u[input::PTO_FORCE],
                         },
                     },
                     lugre: l,
@@ -298,24 +450,75 @@ fn quantize(v: f64, step: f64) -> f64 {
     (v / step).round() * step
 }
 
+/// The rig's true parameters and the LuGre friction of `spec`'s hidden effects.
+fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), String> {
+    let mut p = Parameters::default();
+    let closed = spec.closed();
+    let e = |e: crate::model::ModelError| e.to_string();
+    p.set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })
+        .map_err(e)?;
+    p.set(param::REFERENCE_KIND, 0.0).map_err(e)?;
+    p.set(param::PTO_DAMPING, 4000.0).map_err(e)?;
+    if spec.uncertain_viscous {
+        p.set(param::LOAD_VISCOUS_FRICTION, 1800.0).map_err(e)?;
+    }
+    let mut lugre = None;
+    for effect in spec.effect.iter().chain(spec.second.iter()) {
+        lugre = apply_truth(*effect, spec.magnitude, &mut p).or(lugre);
+    }
+    Ok((p, lugre))
+}
+
+/// Sample times: on the grid, or jittered (the recorded times are the true sampling instants).
+fn sample_times(spec: &Spec, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let n = (spec.duration_s * spec.sample_rate_hz).round() as usize + 1;
+    let dt = 1.0 / spec.sample_rate_hz;
+    let j = spec.faults.jitter_s.min(0.4 * dt);
+    (0..n)
+        .map(|k| {
+            let t = k as f64 * dt;
+            if k == 0 || j == 0.0 {
+                t
+            } else {
+                t + rng.gen_range(-j..j)
+            }
+        })
+        .collect()
+}
+
+/// The recorded value of one measured channel: noise, quantisation, spikes, dropouts.
+struct Channel {
+    noise: f64,
+    step: f64,
+}
+
+fn noisy(v: f64, c: &Channel, rng: &mut ChaCha8Rng) -> f64 {
+    quantize(v + c.noise * gaussian(rng), c.step)
+}
+
+/// Rows (per channel) turned into spikes and into empty cells.
+fn fault_rows(spec: &Spec, n: usize, rate: f64, rng: &mut ChaCha8Rng) -> (Vec<usize>, Vec<usize>) {
+    let spikes = (0..spec.faults.spikes)
+        .map(|_| rng.gen_range(5..n - 5))
+        .collect();
+    let mut empty: Vec<usize> = (0..spec.faults.dropouts)
+        .map(|_| rng.gen_range(1..n))
+        .collect();
+    if spec.faults.dropouts > 0 {
+        let start = rng.gen_range(n / 4..n / 2);
+        empty.extend(start..(start + (0.3 * rate) as usize).min(n));
+    }
+    (spikes, empty)
+}
+
 /// Writes `dir/NAME.csv` and `dir/NAME.json`; returns the CSV path.
 pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let mut p = Parameters::default();
-    let closed = spec.excitation.closed();
-    p.set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })
-        .map_err(|e| e.to_string())?;
-    p.set(param::REFERENCE_KIND, 0.0)
-        .map_err(|e| e.to_string())?;
-    p.set(param::PTO_DAMPING, 4000.0)
-        .map_err(|e| e.to_string())?;
-    if spec.uncertain_viscous {
-        p.set(param::LOAD_VISCOUS_FRICTION, 1800.0)
-            .map_err(|e| e.to_string())?;
+    let closed = spec.closed();
+    let (p, lugre) = truth(spec)?;
+    if lugre.is_some() && spec.faults.jitter_s > 0.0 {
+        return Err("jittered sample times are not supported with (LuGre) friction".into());
     }
-    let lugre = spec
-        .effect
-        .and_then(|e| apply_truth(e, spec.magnitude, &mut p));
     let levels: Vec<f64> = (0..16)
         .map(|_| {
             if closed {
@@ -326,17 +529,27 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
         })
         .collect();
     let phases: Vec<f64> = (0..4).map(|_| rng.gen_range(0.0..2.0 * PI)).collect();
-    let drive = |t: f64| drive_signal(spec.excitation, t, &levels, &phases);
-    let n = (spec.duration_s * spec.sample_rate_hz).round() as usize + 1;
-    let times: Vec<f64> = (0..n).map(|k| k as f64 / spec.sample_rate_hz).collect();
-    let clean = simulate(&p, spec.excitation, &times, &drive, lugre);
-
+    let drive = |t: f64| match &spec.input {
+        Some(i) => i.at(t),
+        None => (drive_signal(spec.excitation, t, &levels, &phases), 0.0),
+    };
+    let times = sample_times(spec, &mut rng);
+    let clean = simulate(&p, closed, &times, &drive, lugre);
     let (pos_noise, p_noise) = if spec.noise == 0 {
         (1e-5, 2e3)
     } else {
         (5e-5, 1e4)
     };
     let (pos_q, p_q) = (0.5 / 65536.0, 250e5 / 65536.0);
+    let pos = Channel {
+        noise: pos_noise,
+        step: pos_q,
+    };
+    let pres = Channel {
+        noise: p_noise,
+        step: p_q,
+    };
+    let (spikes, empty) = fault_rows(spec, times.len(), spec.sample_rate_hz, &mut rng);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let csv_path = dir.join(format!("{}.csv", spec.name));
     let mut w = csv::Writer::from_path(&csv_path).map_err(|e| e.to_string())?;
@@ -345,32 +558,56 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     } else {
         "valve_command"
     };
-    w.write_record([
-        "time",
-        "position",
-        drive_name,
-        "pressure_a",
-        "pressure_b",
-        "supply_pressure",
-    ])
-    .map_err(|e| e.to_string())?;
+    let mut header = vec!["time", "position", drive_name, "pto_force"];
+    if !spec.position_only {
+        header.extend(["pressure_a", "pressure_b", "supply_pressure"]);
+    }
+    w.write_record(&header).map_err(|e| e.to_string())?;
     for (k, &t) in times.iter().enumerate() {
-        let [y, pa, pb, ps] = clean[k];
-        let noisy =
-            |v: f64, s: f64, q: f64, rng: &mut ChaCha8Rng| quantize(v + s * gaussian(rng), q);
-        let row = [
-            format!("{t:.6}"),
-            format!("{:.9e}", noisy(y, pos_noise, pos_q, &mut rng)),
-            format!("{:.9e}", drive(t)),
-            format!("{:.6e}", noisy(pa, p_noise, p_q, &mut rng)),
-            format!("{:.6e}", noisy(pb, p_noise, p_q, &mut rng)),
-            format!("{:.6e}", noisy(ps, p_noise, p_q, &mut rng)),
-        ];
+        let (d, f) = drive(t);
+        let mut values = vec![(noisy(clean[k][0], &pos, &mut rng), pos_noise)];
+        if !spec.position_only {
+            for &v in &clean[k][1..4] {
+                values.push((noisy(v, &pres, &mut rng), p_noise));
+            }
+        }
+        let mut row = vec![format!("{t:.6}")];
+        for (i, (v, sigma)) in values.into_iter().enumerate() {
+            let sign = if rng.gen::<bool>() { 1.0 } else { -1.0 };
+            let spiked = if spikes.contains(&k) {
+                v + sign * rng.gen_range(30.0..100.0) * sigma
+            } else {
+                v
+            };
+            // Each channel drops its own cells: the position and the pressures at other rows.
+            let dropped = empty.contains(&((k + 7 * i) % times.len().max(1)));
+            row.push(if dropped {
+                String::new()
+            } else if i == 0 {
+                format!("{spiked:.9e}")
+            } else {
+                format!("{spiked:.6e}")
+            });
+            if i == 0 {
+                row.push(format!("{d:.9e}"));
+                row.push(format!("{f:.6e}"));
+            }
+        }
         w.write_record(&row).map_err(|e| e.to_string())?;
     }
     w.flush().map_err(|e| e.to_string())?;
+    write_sidecar(spec, dir, closed, [pos_noise, pos_q, p_noise, p_q])
+}
 
-    // The sidecar states what a rig's file knows: every nominal parameter but the effects'.
+/// The sidecar states what a rig's file knows: every nominal parameter but the effects', one of
+/// them possibly wrong.
+fn write_sidecar(
+    spec: &Spec,
+    dir: &Path,
+    closed: bool,
+    noise: [f64; 4],
+) -> Result<PathBuf, String> {
+    let [pos_noise, pos_q, p_noise, p_q] = noise;
     let hidden = [
         param::FRICTION_COULOMB,
         param::FRICTION_STATIC,
@@ -406,6 +643,12 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     if !spec.uncertain_viscous {
         params.insert("load.viscous_friction".into(), json!(1500.0));
     }
+    if let Some((index, value)) = spec.wrong_stated {
+        params.insert(
+            crate::model::params::parameter_info(index).name.into(),
+            json!(value),
+        );
+    }
     let mut sidecar = json!({
         "format": "hydrowave-recording/1",
         "description": format!("synthetic {} test, {} Hz", spec.excitation.name(), spec.sample_rate_hz),
@@ -422,13 +665,16 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     if spec.uncertain_viscous {
         sidecar["uncertain"] = json!({ "load.viscous_friction": [1000.0, 2500.0] });
     }
+    if spec.position_only {
+        sidecar["sensors"] = json!({ "position": { "noise_std": pos_noise, "resolution": pos_q } });
+    }
     let json_path = dir.join(format!("{}.json", spec.name));
     std::fs::write(
         &json_path,
         serde_json::to_string_pretty(&sidecar).map_err(|e| e.to_string())?,
     )
     .map_err(|e| e.to_string())?;
-    Ok(csv_path)
+    Ok(dir.join(format!("{}.csv", spec.name)))
 }
 
 /// The hidden-effect suite: every effect at two magnitudes and two noise levels, on excitations
@@ -459,6 +705,7 @@ pub fn suite(duration_s: f64) -> Vec<Spec> {
                     sample_rate_hz: if seed % 2 == 0 { 1000.0 } else { 500.0 },
                     seed,
                     uncertain_viscous: seed % 3 == 0,
+                    ..Spec::plain()
                 });
             }
         }
@@ -477,7 +724,138 @@ pub fn suite(duration_s: f64) -> Vec<Spec> {
             sample_rate_hz: if i % 2 == 0 { 1000.0 } else { 500.0 },
             seed: 900 + i as u64,
             uncertain_viscous: i == 1,
+            ..Spec::plain()
         });
     }
     specs
+}
+
+/// The trust suite beyond one effect at a time: two effects at once, data-acquisition faults,
+/// wrong stated values (load, PTO, supply, valve) and look-alikes in position-only closed loop.
+pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let base = |name: &str, seed: u64, excitation| Spec {
+        name: name.into(),
+        excitation,
+        duration_s,
+        seed,
+        ..Spec::plain()
+    };
+    let effect = |name: &str, seed, ex, e: Effect, m: usize| Spec {
+        effect: Some(e),
+        magnitude: m,
+        ..base(name, seed, ex)
+    };
+    let wrong = |name: &str, seed, ex, index: usize, stated: f64| Spec {
+        wrong_stated: Some((index, stated)),
+        ..base(name, seed, ex)
+    };
+    let faults = Faults {
+        spikes: 20,
+        dropouts: 40,
+        jitter_s: 0.0,
+    };
+    vec![
+        Spec {
+            second: Some(Effect::InternalLeakage),
+            ..effect(
+                "pair_dead_time_leakage",
+                1201,
+                OpenSteps,
+                Effect::ValveDeadTime,
+                1,
+            )
+        },
+        Spec {
+            second: Some(Effect::ValveDeadTime),
+            ..effect(
+                "pair_droop_dead_time",
+                1202,
+                OpenSteps,
+                Effect::SupplyPressureDroop,
+                1,
+            )
+        },
+        Spec {
+            faults: faults.clone(),
+            ..base("faults_none_open_steps", 1301, OpenSteps)
+        },
+        Spec {
+            faults: faults.clone(),
+            noise: 1,
+            ..base("faults_none_closed_multisine", 1302, ClosedMultisine)
+        },
+        Spec {
+            faults: Faults {
+                jitter_s: 0.3e-3,
+                ..Faults::default()
+            },
+            sample_rate_hz: 1000.0,
+            ..base("jitter_none_closed_steps", 1303, ClosedSteps)
+        },
+        Spec {
+            faults,
+            ..effect(
+                "faults_dead_time",
+                1304,
+                OpenSteps,
+                Effect::ValveDeadTime,
+                0,
+            )
+        },
+        wrong(
+            "wrong_pto_damping",
+            1401,
+            ClosedSteps,
+            param::PTO_DAMPING,
+            10000.0,
+        ),
+        wrong("wrong_load_mass", 1402, OpenSteps, param::LOAD_MASS, 60.0),
+        wrong(
+            "wrong_supply_pressure",
+            1403,
+            OpenTriangle,
+            param::SUPPLY_PRESSURE,
+            1.3e7,
+        ),
+        wrong(
+            "wrong_valve_gain",
+            1404,
+            OpenSteps,
+            param::VALVE_GAIN,
+            0.8 * Parameters::default().get(param::VALVE_GAIN),
+        ),
+        Spec {
+            wrong_stated: Some((param::PTO_DAMPING, 10000.0)),
+            ..effect(
+                "dead_time_and_wrong_pto_damping",
+                1405,
+                ClosedSteps,
+                Effect::ValveDeadTime,
+                1,
+            )
+        },
+        Spec {
+            position_only: true,
+            noise: 1,
+            ..effect(
+                "position_only_friction",
+                1501,
+                ClosedMultisine,
+                Effect::CoulombFriction,
+                1,
+            )
+        },
+        Spec {
+            position_only: true,
+            noise: 1,
+            ..effect(
+                "position_only_leakage",
+                1502,
+                ClosedMultisine,
+                Effect::InternalLeakage,
+                0,
+            )
+        },
+    ]
 }

@@ -65,7 +65,12 @@ def test_diagnose_names_the_effect_and_the_fmu_reproduces_final(recordings, tmp_
     print(run.stdout)
     assert run.returncode == 0, run.stderr
     report = json.loads((out / "report.json").read_text())
-    assert report["format"] == "hydrowave-diagnosis/1"
+    assert report["format"] == "hydrowave-diagnosis/2"
+    assert report["verdict"] in ("named", "none"), report["reason"]
+    for key in ("probabilities", "alternatives", "parameter_uncertainty", "suspect_parameters", "data_quality"):
+        assert key in report, key
+    assert abs(sum(report["probabilities"].values()) - 1.0) < 1e-9
+    assert (out / "report.html").exists()
     for key in ("recording", "named_effects", "fitted_parameters", "baseline", "final", "windows", "criterion",
                 "heldout", "candidates", "unexplained", "thresholds", "calibrated_fmu"):
         assert key in report, key

@@ -1,0 +1,135 @@
+//! A hypothesis is one explanation of a recording: the nominal model, one or two effects of the
+//! vocabulary added to it, or one stated (sidecar) parameter that is simply wrong. Each says which
+//! parameters a fit may move and how it changes the rig's parameters.
+
+use super::effects::{Effect, FitParameter, Scale};
+use crate::model::params::{param, parameter_info};
+use crate::model::Parameters;
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Hypothesis {
+    /// The nominal model (the sidecar's uncertain parameters are calibrated in every hypothesis).
+    Nominal,
+    /// Effects added, most important first.
+    Effects(Vec<Effect>),
+    /// A stated parameter (by index) whose value in the sidecar is wrong.
+    Suspect(usize),
+}
+
+/// Stated parameters a test log can get wrong, fitted one at a time as suspects. Left out: the
+/// effects' own parameters (they are hypotheses), modes and switches, the generated references
+/// and the initial state.
+pub const SUSPECTS: [usize; 22] = [
+    param::FLUID_DENSITY,
+    param::FLUID_BULK_MODULUS,
+    param::SUPPLY_PRESSURE,
+    param::VALVE_GAIN,
+    param::VALVE_OMEGA_N,
+    param::VALVE_ZETA,
+    param::VALVE_DISCHARGE_COEFFICIENT,
+    param::VALVE_NOTCH_WIDTH,
+    param::VALVE_RADIAL_CLEARANCE,
+    param::CYLINDER_BORE,
+    param::CYLINDER_ROD,
+    param::CYLINDER_DEAD_VOLUME,
+    param::CYLINDER_EXTERNAL_LEAKAGE,
+    param::LOAD_MASS,
+    param::LOAD_VISCOUS_FRICTION,
+    param::PTO_DAMPING,
+    param::PTO_STIFFNESS,
+    param::CONTROLLER_KP,
+    param::CONTROLLER_KI,
+    param::CONTROLLER_KD,
+    param::CONTROLLER_FEEDFORWARD,
+    param::CONTROLLER_DERIVATIVE_FILTER,
+];
+
+/// How far from its stated value a suspect is searched: a factor each way.
+pub const SUSPECT_FACTOR: f64 = 4.0;
+
+impl Hypothesis {
+    /// The name used in reports and probabilities: effect names joined by '+', "none", or
+    /// "stated:<parameter>".
+    pub fn label(&self) -> String {
+        match self {
+            Hypothesis::Nominal => "none".into(),
+            Hypothesis::Effects(e) => e.iter().map(|e| e.name()).collect::<Vec<_>>().join("+"),
+            Hypothesis::Suspect(i) => format!("stated:{}", parameter_info(*i).name),
+        }
+    }
+
+    pub fn effects(&self) -> &[Effect] {
+        match self {
+            Hypothesis::Effects(e) => e,
+            _ => &[],
+        }
+    }
+
+    /// The parameters its fit moves (before the sidecar's uncertain ones), given the stated values.
+    pub fn free(&self, stated: &Parameters) -> Vec<FitParameter> {
+        match self {
+            Hypothesis::Nominal => vec![],
+            Hypothesis::Effects(e) => e.iter().flat_map(|e| e.parameters()).collect(),
+            Hypothesis::Suspect(i) => {
+                let v = parameter_info(*i);
+                let s = stated.get(*i);
+                vec![FitParameter::new(
+                    *i,
+                    (s / SUSPECT_FACTOR).max(v.min),
+                    (s * SUSPECT_FACTOR).min(v.max),
+                    Scale::Log,
+                    &[],
+                )]
+            }
+        }
+    }
+
+    /// Switches the structure on (the pump model for droop) before values are set.
+    pub fn enable(&self, p: &mut Parameters) -> Option<()> {
+        for e in self.effects() {
+            e.enable(p).ok()?;
+        }
+        Some(())
+    }
+
+    /// Whether `self` holds every effect of `other` (a pair contains its members).
+    pub fn contains(&self, other: &Hypothesis) -> bool {
+        !other.effects().is_empty() && other.effects().iter().all(|e| self.effects().contains(e))
+    }
+
+    /// What would tell this hypothesis from `other` (every pair of the vocabulary has a rule).
+    pub fn separated_from(&self, other: &Hypothesis) -> String {
+        match (self, other) {
+            (Hypothesis::Suspect(i), _) | (_, Hypothesis::Suspect(i)) => format!(
+                "measure {} on the rig (a wrong value in the test log is not an effect); the next test shows which",
+                parameter_info(*i).name
+            ),
+            (Hypothesis::Nominal, h) | (h, Hypothesis::Nominal) => match h.effects().first() {
+                Some(e) => format!("a longer or stronger test of {}: {}", e.name(), e.signature()),
+                None => "nothing: the same hypothesis".into(),
+            },
+            (a, b) => {
+                let (ea, eb) = (a.effects(), b.effects());
+                let only_a: Vec<Effect> = ea.iter().copied().filter(|e| !eb.contains(e)).collect();
+                let only_b: Vec<Effect> = eb.iter().copied().filter(|e| !ea.contains(e)).collect();
+                match (only_a.first(), only_b.first()) {
+                    (Some(x), Some(y)) => x.separated_from(*y).to_string(),
+                    (Some(x), None) | (None, Some(x)) => x.signature().to_string(),
+                    (None, None) => "nothing: the same hypothesis".into(),
+                }
+            }
+        }
+    }
+}
+
+/// The stated parameters worth suspecting in `stated`: non-zero, not declared uncertain, and
+/// (in open loop) not the controller's.
+pub fn suspects(stated: &Parameters, uncertain: &[usize], closed_loop: bool) -> Vec<Hypothesis> {
+    SUSPECTS
+        .iter()
+        .copied()
+        .filter(|&i| stated.get(i) > 0.0 && !uncertain.contains(&i))
+        .filter(|&i| closed_loop || !parameter_info(i).name.starts_with("controller."))
+        .map(Hypothesis::Suspect)
+        .collect()
+}
