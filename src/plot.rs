@@ -51,7 +51,12 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
         if !lo.is_finite() {
             (lo, hi) = (-1.0, 1.0);
         }
-        let pad = ((hi - lo) * 0.08).max(1e-9);
+        // A constant series gets a unit band around it, so its ticks stay readable.
+        let pad = if hi - lo <= 1e-9 * (1.0 + hi.abs()) {
+            1.0
+        } else {
+            (hi - lo) * 0.08
+        };
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .x_label_area_size(35)

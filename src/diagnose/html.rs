@@ -5,8 +5,12 @@ use super::select::Verdict;
 use super::Diagnosis;
 use base64::Engine as _;
 use serde_json::Value;
-use std::fmt::Write as _;
 use std::path::Path;
+
+fn line(s: &mut String, text: &str) {
+    s.push_str(text);
+    s.push('\n');
+}
 
 /// The verdict in one sentence, with what to do next.
 pub fn headline(d: &Diagnosis) -> String {
@@ -69,13 +73,13 @@ fn parameter_rows(report: &Value) -> Vec<[String; 4]> {
 fn table(head: &[&str], rows: &[Vec<String>]) -> String {
     let mut s = String::from("<table><tr>");
     for h in head {
-        let _ = write!(s, "<th>{}</th>", esc(h));
+        s.push_str(&format!("<th>{}</th>", esc(h)));
     }
     s.push_str("</tr>");
     for r in rows {
         s.push_str("<tr>");
         for c in r {
-            let _ = write!(s, "<td>{}</td>", esc(c));
+            s.push_str(&format!("<td>{}</td>", esc(c)));
         }
         s.push_str("</tr>");
     }
@@ -165,16 +169,15 @@ pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result
     } else {
         " warn"
     };
-    let _ = write!(s, "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.recording));
-    let _ = write!(
-        s,
+    s.push_str(&format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.recording)));
+    s.push_str(&format!(
         "<h1>Diagnosis of {}</h1><p class=\"verdict{warn}\">{}</p>",
         esc(&d.recording),
         esc(&headline(d))
-    );
-    let _ = write!(s, "<p>Position RMS {:.4} mm (nominal) &rarr; {:.4} mm (final); position noise {:.4} mm; nominal residual {:.2} x noise (worst channel). {} rows, {} simulations, {:.1} s.</p>",
+    ));
+    s.push_str(&format!("<p>Position RMS {:.4} mm (nominal) &rarr; {:.4} mm (final); position noise {:.4} mm; nominal residual {:.2} x noise (worst channel). {} rows, {} simulations, {:.1} s.</p>",
         d.baseline.position_rms * 1e3, d.final_metrics.position_rms * 1e3, d.position_noise * 1e3, d.noise_ratio,
-        d.recordings[0].rows, d.simulations, elapsed_s);
+        d.recordings[0].rows, d.simulations, elapsed_s));
     s.push_str("<h2>How sure</h2>");
     s.push_str(&table(
         &["hypothesis", "probability"],
@@ -207,11 +210,10 @@ pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result
             &["parameter", "value", "95 % interval", "unit"],
             &params,
         ));
-        let _ = write!(
-            s,
+        s.push_str(&format!(
             "<p>Intervals: {}.</p>",
             esc(super::report::INTERVAL_METHOD)
-        );
+        ));
     }
     let suspects = suspect_rows(report);
     if !suspects.is_empty() {
@@ -237,9 +239,9 @@ pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result
         "the window where the nominal model stands out most",
     )?);
     if let Some(t) = &d.next_test {
-        let _ = write!(s, "<h2>What to do next</h2><p>Play <code>next_test.csv</code> ({}, {} s) on the rig, record {}, then run <code>hydrowave diagnose {} NEXT.csv --out OUT</code>. Predicted difference between {} and {}: {:.1} x noise.</p>",
+        s.push_str(&format!("<h2>What to do next</h2><p>Play <code>next_test.csv</code> ({}, {} s) on the rig, record {}, then run <code>hydrowave diagnose {} NEXT.csv --out OUT</code>. Predicted difference between {} and {}: {:.1} x noise.</p>",
             esc(&t.excitation.name), super::next_test::TEST_S, esc(&t.channels.join(", ")), esc(&d.recording),
-            esc(&t.separates[0]), esc(&t.separates[1]), t.predicted_difference_noise_ratio);
+            esc(&t.separates[0]), esc(&t.separates[1]), t.predicted_difference_noise_ratio));
         s.push_str(&image(
             dir,
             "next_test.png",
@@ -247,9 +249,9 @@ pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result
         )?);
     }
     let q = &report["data_quality"];
-    let _ = write!(s, "<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {:.2e} s), {} empty cells, {} outliers set aside, {} gaps.</p>",
+    s.push_str(&format!("<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {:.2e} s), {} empty cells, {} outliers set aside, {} gaps.</p>",
         q["rows"], q["rate_hz"].as_f64().unwrap_or(0.0), q["time_jitter_s"].as_f64().unwrap_or(0.0), q["missing"], q["outliers"],
-        q["gaps"].as_array().map(|g| g.len()).unwrap_or(0));
+        q["gaps"].as_array().map(|g| g.len()).unwrap_or(0)));
     s.push_str("</body></html>\n");
     Ok(s)
 }
@@ -257,51 +259,63 @@ pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result
 /// The same content as Markdown, with the plots beside it.
 pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Diagnosis of {}\n\n**{}**\n", d.recording, headline(d));
-    let _ = writeln!(
-        s,
-        "Position RMS {:.4} mm -> {:.4} mm; noise {:.4} mm; {} simulations, {:.1} s.\n",
-        d.baseline.position_rms * 1e3,
-        d.final_metrics.position_rms * 1e3,
-        d.position_noise * 1e3,
-        d.simulations,
-        elapsed_s
+    line(
+        &mut s,
+        &format!("# Diagnosis of {}\n\n**{}**\n", d.recording, headline(d)),
     );
-    let _ = writeln!(s, "| hypothesis | probability |\n|---|---|");
+    line(
+        &mut s,
+        &format!(
+            "Position RMS {:.4} mm -> {:.4} mm; noise {:.4} mm; {} simulations, {:.1} s.\n",
+            d.baseline.position_rms * 1e3,
+            d.final_metrics.position_rms * 1e3,
+            d.position_noise * 1e3,
+            d.simulations,
+            elapsed_s
+        ),
+    );
+    line(&mut s, "| hypothesis | probability |\n|---|---|");
     for r in probability_rows(report) {
-        let _ = writeln!(s, "| {} | {} |", r[0], r[1]);
+        line(&mut s, &format!("| {} | {} |", r[0], r[1]));
     }
     let params = parameter_rows(report);
     if !params.is_empty() {
-        let _ = writeln!(
-            s,
-            "\n| parameter | value | 95 % interval | unit |\n|---|---|---|---|"
+        line(
+            &mut s,
+            "\n| parameter | value | 95 % interval | unit |\n|---|---|---|---|",
         );
         for r in params {
-            let _ = writeln!(s, "| {} | {} | {} | {} |", r[0], r[1], r[2], r[3]);
+            line(
+                &mut s,
+                &format!("| {} | {} | {} | {} |", r[0], r[1], r[2], r[3]),
+            );
         }
     }
     for a in report["alternatives"].as_array().into_iter().flatten() {
-        let _ = writeln!(
-            s,
-            "\n- alternative `{}`: {}",
-            a["effect"].as_str().unwrap_or(""),
-            a["separated_by"].as_str().unwrap_or("")
+        line(
+            &mut s,
+            &format!(
+                "\n- alternative `{}`: {}",
+                a["effect"].as_str().unwrap_or(""),
+                a["separated_by"].as_str().unwrap_or("")
+            ),
         );
     }
     for r in suspect_rows(report) {
-        let _ = writeln!(
-            s,
-            "\n- check stated `{}` = {} (would be {} {}, explains {} %)",
-            r[0], r[1], r[2], r[3], r[4]
+        line(
+            &mut s,
+            &format!(
+                "\n- check stated `{}` = {} (would be {} {}, explains {} %)",
+                r[0], r[1], r[2], r[3], r[4]
+            ),
         );
     }
-    let _ = writeln!(
-        s,
-        "\n![overview](overview.png)\n\n![worst window](worst_window.png)"
+    line(
+        &mut s,
+        "\n![overview](overview.png)\n\n![worst window](worst_window.png)",
     );
     if d.next_test.is_some() {
-        let _ = writeln!(s, "\n![next test](next_test.png)");
+        line(&mut s, "\n![next test](next_test.png)");
     }
     s
 }

@@ -165,7 +165,7 @@ fn decimate(len: usize) -> Vec<usize> {
 fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
     let t: Vec<f64> = rec.time.iter().map(|x| x - rec.time[0]).collect();
     let meas = rec.channel("position").unwrap_or(&[]);
-    let overview = position_panels(&t, meas, d, &decimate(t.len()));
+    let overview = position_panels(meas, d, &decimate(t.len()));
     plot_panels(
         &dir.join("overview.png"),
         &format!("{}: measured, nominal and final model", d.recording),
@@ -185,7 +185,7 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
         &dir.join("worst_window.png"),
         &format!("{}: the worst window, {:.2}-{:.2} s", d.recording, a, b),
         &idx.iter().map(|&k| t[k]).collect::<Vec<_>>(),
-        &position_panels(&t, meas, d, &idx),
+        &position_panels(meas, d, &idx),
     )?;
     if let Some(nt) = &d.next_test {
         let mm = |v: &[f64]| v.iter().map(|x| x * 1e3).collect::<Vec<_>>();
@@ -197,28 +197,27 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
             super::recording::Mode::OpenLoop => nt.excitation.drive.clone(),
             super::recording::Mode::ClosedLoop => mm(&nt.excitation.drive),
         };
-        let mut panels = vec![
-            Panel {
+        // Only the inputs the test moves (a hold under load keeps the valve command at zero).
+        let mut panels = vec![];
+        if drive.iter().any(|v| *v != 0.0) {
+            panels.push(Panel {
                 y_label: drive_label,
                 series: vec![("input", drive, BLACK)],
-            },
-            Panel {
-                y_label: "position [mm]",
-                series: vec![
-                    (nt.separates[0].as_str(), mm(&nt.predicted[0]), BLUE),
-                    (nt.separates[1].as_str(), mm(&nt.predicted[1]), RED),
-                ],
-            },
-        ];
-        if nt.excitation.pto_force.iter().any(|f| *f != 0.0) {
-            panels.insert(
-                1,
-                Panel {
-                    y_label: "PTO load [N]",
-                    series: vec![("pto_force", nt.excitation.pto_force.clone(), BLACK)],
-                },
-            );
+            });
         }
+        if nt.excitation.pto_force.iter().any(|f| *f != 0.0) {
+            panels.push(Panel {
+                y_label: "PTO load [N]",
+                series: vec![("pto_force", nt.excitation.pto_force.clone(), BLACK)],
+            });
+        }
+        panels.push(Panel {
+            y_label: "position [mm]",
+            series: vec![
+                (nt.separates[0].as_str(), mm(&nt.predicted[0]), BLUE),
+                (nt.separates[1].as_str(), mm(&nt.predicted[1]), RED),
+            ],
+        });
         plot_panels(
             &dir.join("next_test.png"),
             &format!("next test: {}", nt.excitation.name),
@@ -229,8 +228,7 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn position_panels<'a>(t: &[f64], meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<'a>> {
-    let _ = t;
+fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<'a>> {
     let pick = |v: &[f64], scale: f64| idx.iter().map(|&k| v[k] * scale).collect::<Vec<_>>();
     let res = |model: &[f64]| {
         idx.iter()

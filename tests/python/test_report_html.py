@@ -43,7 +43,7 @@ def test_report_html_renders_in_headless_chromium(tmp_path):
     img = Image.open(shot).convert("L")
     lo, hi = img.getextrema()
     assert hi - lo > 100, "blank screenshot"
-    dark = sum(1 for p in img.getdata() if p < 128) / (img.width * img.height)
+    dark = sum(img.histogram()[:128]) / (img.width * img.height)
     assert dark > 0.01, f"almost nothing drawn ({dark:.4f} dark)"
     html = page.read_text()
     assert report["verdict"] in html and "data:image/png;base64," in html
