@@ -19,16 +19,17 @@
 //!   `other` (outside the vocabulary, including a wrong stated value) reaches the best
 //!   hypothesis's residual down to `OTHER_FLOOR` x noise per channel with `OTHER_EXTRA_K` more
 //!   parameters.
-//! - **close**: an alternative whose weight is within `CLOSE_ODDS` of the best, or whose
-//!   prediction differs from the best's by less than `SEPARATION`: then the verdict is
-//!   `ambiguous`.
+//! - **close**: an alternative whose weight is within `CLOSE_ODDS` of the best, or that fits the
+//!   held-out rows better than the best, or whose prediction differs from the best's by less
+//!   than `SEPARATION`: then the verdict is `ambiguous`.
 //! - **visible**: the nominal residual exceeds `NONE_RATIO` x noise in some channel;
 //!   **unexplained** flag: the final model still leaves more than `UNEXPLAINED_RATIO` x noise.
-//! - **a wrong stated value**: when a single stated parameter, refitted alone, reaches the best
-//!   effect's residual or is indistinguishable from it, the verdict is `unexplained` with that
-//!   suspect first.
+//! - **a wrong stated value**: when a single stated parameter, refitted alone and moved by at
+//!   least `WRONG_VALUE_CHANGE`, reaches the best effect's residual or is indistinguishable from
+//!   it, the verdict is `unexplained` with that suspect first.
 
 use super::fit::{Dataset, Fitted};
+use super::select::Suspect;
 
 pub const NONE_RATIO: f64 = 1.5;
 pub const UNEXPLAINED_RATIO: f64 = 1.5;
@@ -38,6 +39,8 @@ pub const SEPARATION: f64 = 0.5;
 pub const CLOSE_ODDS: f64 = 20.0;
 pub const OTHER_FLOOR: f64 = 1.2;
 pub const OTHER_EXTRA_K: usize = 4;
+/// The smallest relative change of a stated value that makes it a suspected mistake.
+pub const WRONG_VALUE_CHANGE: f64 = 0.1;
 /// Suspects listed in the report: those explaining at least this share of the nominal excess.
 pub const SUSPECT_LISTED_PERCENT: f64 = 10.0;
 
@@ -139,11 +142,17 @@ pub fn close(data: &Dataset, w: &[Weight], alt: &Fitted, best: &Fitted) -> bool 
     let la = find(w, &alt.label()).map(|x| x.log_weight);
     let lb = find(w, &best.label()).map(|x| x.log_weight);
     let by_weight = matches!((la, lb), (Some(a), Some(b)) if a + CLOSE_ODDS.ln() >= b);
-    by_weight || data.difference(&alt.prediction, &best.prediction) < SEPARATION
+    // The held-out rows ranking the alternative first contradict the training rows' verdict.
+    let by_heldout = alt.held.rss < best.held.rss;
+    by_weight || by_heldout || data.difference(&alt.prediction, &best.prediction) < SEPARATION
 }
 
-/// Whether a suspect (a stated value refitted alone) explains the data as well as `best`.
-pub fn suspect_rivals(data: &Dataset, suspect: &Fitted, best: &Fitted) -> bool {
-    suspect.train.rss <= best.train.rss
-        || data.difference(&suspect.prediction, &best.prediction) < SEPARATION
+/// Whether a suspect (a stated value refitted alone) explains the data as well as `best`. Only
+/// a value at least `WRONG_VALUE_CHANGE` away from the stated one counts as a mistake in the test
+/// log: a few percent on a dimension is a tolerance, and it can mimic almost anything small.
+pub fn suspect_rivals(data: &Dataset, suspect: &Suspect, best: &Fitted) -> bool {
+    let moved = (suspect.would_be / suspect.stated).ln().abs() >= WRONG_VALUE_CHANGE.ln_1p();
+    moved
+        && (suspect.fit.train.rss <= best.train.rss
+            || data.difference(&suspect.fit.prediction, &best.prediction) < SEPARATION)
 }

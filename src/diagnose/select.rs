@@ -283,7 +283,7 @@ pub fn decide(ev: &Evidence) -> Selection {
     if let Some(s) = ev
         .suspects
         .first()
-        .filter(|s| rules::suspect_rivals(data, &s.fit, &winner))
+        .filter(|s| rules::suspect_rivals(data, s, &winner))
     {
         // The effects stay on the table, with what tells them apart; the next test separates the
         // two best effects when there are two (a stated value is checked on the rig itself).
