@@ -182,11 +182,23 @@ impl<'a> Dataset<'a> {
         free: &[FitParameter],
         values: &[f64],
     ) -> Option<Prediction> {
+        self.predict_rows(h, free, values, Rows::Window)
+    }
+
+    /// As `predict`, simulating only as far as `which` rows reach (a fit needs the training
+    /// rows only: a third less integration per iteration).
+    pub fn predict_rows(
+        &self,
+        h: &Hypothesis,
+        free: &[FitParameter],
+        values: &[f64],
+        which: Rows,
+    ) -> Option<Prediction> {
         self.parts
             .iter()
             .map(|p| {
                 let params = apply(h, free, values, &p.rec.params)?;
-                replay(p.rec, &params, p.window).ok()
+                replay(p.rec, &params, part_rows(p, which).end).ok()
             })
             .collect()
     }
@@ -413,9 +425,12 @@ impl<'a> Problem<'a> {
             }
         }
         *self.simulations.borrow_mut() += 1;
-        let pred = self
-            .data
-            .predict(self.hypothesis, self.free, &self.values_at(theta));
+        let pred = self.data.predict_rows(
+            self.hypothesis,
+            self.free,
+            &self.values_at(theta),
+            Rows::Train,
+        );
         let r = self.data.residuals(pred.as_ref(), Rows::Train);
         *self.cache.borrow_mut() = Some((theta.clone(), r.clone()));
         r
@@ -596,8 +611,8 @@ fn intervals(prob: &Problem, rss: f64, tau: f64) -> Vec<(f64, f64)> {
 fn minimize(prob: Problem) -> Problem {
     LevenbergMarquardt::new()
         .with_patience(12)
-        .with_xtol(1e-6)
-        .with_ftol(1e-8)
+        .with_xtol(1e-5)
+        .with_ftol(1e-6)
         .minimize(prob)
         .0
 }

@@ -378,8 +378,8 @@ pub fn diagnose(
         .filter(|f| rules::Comparison::of(&data, f, &nominal).convincing())
         .min_by(|a, b| a.bic.total_cmp(&b.bic));
     let pairs = match first {
-        Some(f) if rules::leaves_residual(f) => select::fit_pairs(&data, f, &|name| {
-            progress.advance("pairs", 1.0 / (n_effects - 1.0), name)
+        Some(f) if rules::leaves_residual(f) => select::fit_pairs(&data, f, &singles, &|name| {
+            progress.advance("pairs", 1.0 / select::PAIR_PARTNERS as f64, name)
         }),
         _ => {
             progress.advance("pairs", 1.0, "no second effect needed");

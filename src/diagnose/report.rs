@@ -56,7 +56,7 @@ fn candidates(d: &Diagnosis, rec: &Recording, uncertain: &[usize]) -> Vec<Value>
         let (rms, held_fit) = position_rms_of(c, d, rec);
         json!({ "effect": c.label(), "parameters": parameters_map(c, false, uncertain),
                 "position_rms": rms, "score": c.bic, "heldout_fit_percent": held_fit,
-                "probability": rules::probability_of(&d.selection.probabilities, &c.label()) })
+                "probability": rules::probability_of(&d.selection.probabilities, &c.label()), "simulations": c.simulations })
     })
     .collect()
 }

@@ -8,6 +8,8 @@ use super::recording::Mode;
 use super::rules::{self, Comparison};
 use rayon::prelude::*;
 
+/// How many second effects are tried on top of the first: the best of the single fits.
+pub const PAIR_PARTNERS: usize = 3;
 /// How many suspects, after a two-point screen, get a full fit.
 const SUSPECTS_FITTED: usize = 5;
 /// The screen's relative probe step.
@@ -96,7 +98,8 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             let mut v = vec![stated * (1.0 + SUSPECT_PROBE)];
             v.extend(&calibrated);
             let free = data.free(h);
-            let r = data.residuals(data.predict(h, &free, &v).as_ref(), Rows::Train);
+            let pred = data.predict_rows(h, &free, &v, Rows::Train);
+            let r = data.residuals(pred.as_ref(), Rows::Train);
             let j = (r - &r0) / SUSPECT_PROBE;
             let (jr, jj) = (j.dot(&r0), j.norm_squared());
             if jj.is_nan() || jj <= 0.0 {
@@ -130,13 +133,25 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
     out
 }
 
-/// Pairs of the first effect with each other one, started from the first's fitted values.
-pub fn fit_pairs(data: &Dataset, first: &Fitted, progress: &(dyn Fn(&str) + Sync)) -> Vec<Fitted> {
+/// Pairs of the first effect with the `PAIR_PARTNERS` next-best single effects (by BIC), started
+/// from the first's fitted values.
+pub fn fit_pairs(
+    data: &Dataset,
+    first: &Fitted,
+    singles: &[Fitted],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Vec<Fitted> {
     let Some(&lead) = first.hypothesis.effects().first() else {
         return vec![];
     };
-    ALL.par_iter()
-        .filter(|&&e| e != lead)
+    let partners: Vec<Effect> = singles
+        .iter()
+        .filter_map(|f| f.hypothesis.effects().first().copied())
+        .filter(|&e| e != lead)
+        .take(PAIR_PARTNERS)
+        .collect();
+    partners
+        .par_iter()
         .filter_map(|&e| {
             let h = Hypothesis::Effects(vec![lead, e]);
             let free = data.free(&h);
