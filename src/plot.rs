@@ -24,6 +24,47 @@ pub struct Panel<'a> {
     pub series: Vec<(&'a str, Vec<f64>, RGBColor)>,
 }
 
+/// Width of the legend column at the right of each panel, px.
+const LEGEND_W: u32 = 190;
+
+/// The y range of a panel's finite values, padded; a constant series gets a unit band around
+/// it, so its ticks stay readable.
+fn y_range(panel: &Panel) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in panel
+        .series
+        .iter()
+        .flat_map(|s| s.1.iter())
+        .filter(|v| v.is_finite())
+    {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = if hi - lo <= 1e-9 * (1.0 + hi.abs()) {
+        1.0
+    } else {
+        (hi - lo) * 0.08
+    };
+    (lo - pad, hi + pad)
+}
+
+/// The stretches of (t, y) without a missing value.
+fn finite_runs(t: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = vec![vec![]];
+    for (&a, &b) in t.iter().zip(y) {
+        if a.is_finite() && b.is_finite() {
+            runs.last_mut().expect("never empty").push((a, b));
+        } else if !runs.last().expect("never empty").is_empty() {
+            runs.push(vec![]);
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
 /// Draws stacked panels sharing the time axis `t`.
 pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(), String> {
     register_font();
@@ -39,29 +80,15 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
         t.last().copied().unwrap_or(1.0),
     );
     for (area, panel) in areas.iter().zip(panels) {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (_, s, _) in &panel.series {
-            for &v in s {
-                if v.is_finite() {
-                    lo = lo.min(v);
-                    hi = hi.max(v);
-                }
-            }
-        }
-        if !lo.is_finite() {
-            (lo, hi) = (-1.0, 1.0);
-        }
-        // A constant series gets a unit band around it, so its ticks stay readable.
-        let pad = if hi - lo <= 1e-9 * (1.0 + hi.abs()) {
-            1.0
-        } else {
-            (hi - lo) * 0.08
-        };
-        let mut chart = ChartBuilder::on(area)
+        // The legend has a column of its own at the right, so it never covers data.
+        let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
+        let (lo, hi) = y_range(panel);
+        let mut chart = ChartBuilder::on(&plot_area)
             .margin(10)
+            .margin_right(25)
             .x_label_area_size(35)
             .y_label_area_size(70)
-            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), (lo - pad)..(hi + pad))
+            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
@@ -70,26 +97,30 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(|e| e.to_string())?;
-        for (name, s, color) in &panel.series {
-            let c = *color;
-            chart
-                .draw_series(LineSeries::new(
-                    t.iter().copied().zip(s.iter().copied()),
-                    c.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(*name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+        for (_, s, color) in &panel.series {
+            // A missing sample breaks the line instead of sending it off the axes.
+            for run in finite_runs(t, s) {
+                chart
+                    .draw_series(LineSeries::new(run, color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(|e| e.to_string())?;
+        for (i, (name, _, color)) in panel.series.iter().enumerate() {
+            let y = 30 + 22 * i as i32;
+            legend_area
+                .draw(&PathElement::new(
+                    vec![(5, y), (30, y)],
+                    color.stroke_width(3),
+                ))
+                .map_err(|e| e.to_string())?;
+            legend_area
+                .draw(&Text::new(
+                    name.to_string(),
+                    (36, y - 8),
+                    ("sans-serif", 14),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
     }
     root.present().map_err(|e| e.to_string())
 }
