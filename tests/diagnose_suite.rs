@@ -3,7 +3,8 @@
 //! effects at once, DAQ faults, wrong stated values and look-alikes in position-only closed
 //! loop. Prints the confusion matrix by verdict and the interval coverage; asserts what issue 8
 //! asks: no confidently wrong name, no spurious extra effect, every ambiguous (or rivalled)
-//! verdict holds the truth and its next test, diagnosed jointly, resolves it; wrong stated values
+//! verdict holds the truth and its next tests (at most two, each designed from the joint diagnosis
+//! so far), diagnosed jointly, resolve it; wrong stated values
 //! come first among the suspects; faults are never named.
 use hydrowave::diagnose::effects::Effect;
 use hydrowave::diagnose::next_test::write_csv;
@@ -50,24 +51,42 @@ struct Case {
     joint: Option<Diagnosis>,
 }
 
+/// Diagnoses the recording, then, while the verdict is contested, plays the proposed next test
+/// on the same rig and truth and diagnoses everything so far together (at most `ROUNDS` tests).
 fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
     let csv = synthesize(spec, dir).unwrap();
     let first = run(std::slice::from_ref(&csv));
-    let joint = first.next_test.as_ref().map(|t| {
-        let input = dir.join(format!("{}_input.csv", spec.name));
+    let mut csvs = vec![csv];
+    let mut joint: Option<Diagnosis> = None;
+    for round in 1..=ROUNDS {
+        let last = joint.as_ref().unwrap_or(&first);
+        let Some(t) = last
+            .next_test
+            .as_ref()
+            .filter(|_| round == 1 || contested(last))
+        else {
+            break;
+        };
+        let input = dir.join(format!("{}_input{round}.csv", spec.name));
         write_csv(t, &input).unwrap();
-        let next = spec.playing(
-            &format!("{}_next", spec.name),
-            InputSignal::read(&input).unwrap(),
-        );
-        let next_csv = synthesize(&next, dir).unwrap();
-        run(&[csv.clone(), next_csv])
-    });
+        let name = format!("{}_next{round}", spec.name);
+        let next = spec.playing(&name, InputSignal::read(&input).unwrap(), round);
+        csvs.push(synthesize(&next, dir).unwrap());
+        joint = Some(run(&csvs));
+    }
     Case {
         spec: spec.clone(),
         first,
         joint,
     }
+}
+
+/// Next tests played at most, one after the other.
+const ROUNDS: u64 = 2;
+
+fn contested(d: &Diagnosis) -> bool {
+    matches!(d.verdict(), Verdict::Ambiguous | Verdict::Inconclusive)
+        || (d.verdict() == Verdict::Unexplained && !d.selection.alternatives.is_empty())
 }
 
 /// What the suite demands of one case; an empty list is a pass.
@@ -100,9 +119,7 @@ fn failures(c: &Case) -> Vec<String> {
             ));
         }
     }
-    let contested = matches!(d.verdict(), Verdict::Ambiguous | Verdict::Inconclusive)
-        || (d.verdict() == Verdict::Unexplained && !d.selection.alternatives.is_empty());
-    if contested && !truth.is_empty() && wrong_value.is_none() {
+    if contested(d) && !truth.is_empty() && wrong_value.is_none() {
         let offered = offered(d);
         if !truth
             .iter()
@@ -118,15 +135,9 @@ fn failures(c: &Case) -> Vec<String> {
         match &c.joint {
             None => f.push("no next test for a contested verdict".into()),
             Some(j) => {
-                let resolved = j.verdict() == Verdict::Named && j.named.first() == truth.first();
-                let wrong =
-                    j.verdict() == Verdict::Named && j.named.iter().any(|e| !truth.contains(e));
-                // LuGre friction is a law outside the fitted Stribeck form: its joint fit may stay
-                // unexplained (an honest answer), but never turn into a wrong name.
-                let lugre = truth.contains(&Effect::CoulombFriction);
-                if wrong || (!resolved && !lugre) {
+                if j.verdict() != Verdict::Named || j.named.first() != truth.first() {
                     f.push(format!(
-                        "the next test did not resolve it: joint verdict {} {:?}, truth {:?}",
+                        "the next tests did not resolve it: joint verdict {} {:?}, truth {:?}",
                         j.verdict().name(),
                         j.named,
                         truth

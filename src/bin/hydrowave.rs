@@ -109,9 +109,12 @@ enum Command {
         #[arg(long = "wrong", value_parser = parse_start)]
         wrong: Option<(String, f64)>,
         /// Play this input CSV (e.g. a diagnosis's next_test.csv) on each selected recording's
-        /// rig and truth; writes NAME_next.csv.
+        /// rig and truth; writes NAME_next.csv (NAME_next2.csv ... with --round 2 ...).
         #[arg(long)]
         input: Option<PathBuf>,
+        /// Which next test this is (1 = the first proposed; each round draws its own noise).
+        #[arg(long, default_value_t = 1)]
+        round: u64,
     },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
@@ -213,7 +216,13 @@ fn run(cli: Cli) -> Result<(), String> {
             jitter,
             wrong,
             input,
+            round,
         } => {
+            let next_name = if round <= 1 {
+                "next".to_string()
+            } else {
+                format!("next{round}")
+            };
             let input = input
                 .map(|p| hydrowave::diagnose::synth::InputSignal::read(&p))
                 .transpose()?;
@@ -240,7 +249,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     spec.wrong_stated = Some((info.index, *v));
                 }
                 if let Some(i) = &input {
-                    spec = spec.playing(&format!("{}_next", spec.name), i.clone());
+                    spec = spec.playing(&format!("{}_{next_name}", spec.name), i.clone(), round);
                 }
                 let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
                 println!("wrote {}", p.display());

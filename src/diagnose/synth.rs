@@ -187,11 +187,12 @@ impl Spec {
     }
 
     /// The same rig and hidden truth playing `input` instead (the next test of a diagnosis).
-    pub fn playing(&self, name: &str, input: InputSignal) -> Spec {
+    /// `round` counts the tests played after the first recording (its noise is drawn anew).
+    pub fn playing(&self, name: &str, input: InputSignal, round: u64) -> Spec {
         Spec {
             name: name.to_string(),
             duration_s: input.duration(),
-            seed: self.seed + 5000,
+            seed: self.seed + 5000 * round,
             faults: Faults::default(),
             input: Some(input),
             ..self.clone()
