@@ -110,6 +110,19 @@ fn failures(c: &Case) -> Vec<String> {
             f.push(format!("named {:?} on a recording without effect", names));
         }
     }
+    if let (Some(w), Some(e)) = (wrong_value, spec.effect) {
+        let after = d
+            .selection
+            .after_correction
+            .as_ref()
+            .map(|f| f.hypothesis.effects().to_vec());
+        if d.suspects.first().map(|s| s.index) != Some(w) || after != Some(vec![e]) {
+            f.push(format!(
+                "an effect behind a wrong stated value: suspects {:?}, after correction {after:?}",
+                d.suspects.first().map(|s| s.fit.label())
+            ));
+        }
+    }
     if let Some(w) = wrong_value {
         if spec.effect.is_none() && d.suspects.first().map(|s| s.index) != Some(w) {
             f.push(format!(

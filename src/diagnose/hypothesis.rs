@@ -14,6 +14,8 @@ pub enum Hypothesis {
     Effects(Vec<Effect>),
     /// A stated parameter (by index) whose value in the sidecar is wrong.
     Suspect(usize),
+    /// A wrong stated parameter and, once it is corrected, effects on top.
+    Corrected(usize, Vec<Effect>),
 }
 
 /// Stated parameters a test log can get wrong, fitted one at a time as suspects. Left out: the
@@ -55,12 +57,17 @@ impl Hypothesis {
             Hypothesis::Nominal => "none".into(),
             Hypothesis::Effects(e) => e.iter().map(|e| e.name()).collect::<Vec<_>>().join("+"),
             Hypothesis::Suspect(i) => format!("stated:{}", parameter_info(*i).name),
+            Hypothesis::Corrected(i, e) => format!(
+                "stated:{}+{}",
+                parameter_info(*i).name,
+                Hypothesis::Effects(e.clone()).label()
+            ),
         }
     }
 
     pub fn effects(&self) -> &[Effect] {
         match self {
-            Hypothesis::Effects(e) => e,
+            Hypothesis::Effects(e) | Hypothesis::Corrected(_, e) => e,
             _ => &[],
         }
     }
@@ -70,16 +77,11 @@ impl Hypothesis {
         match self {
             Hypothesis::Nominal => vec![],
             Hypothesis::Effects(e) => e.iter().flat_map(|e| e.parameters()).collect(),
-            Hypothesis::Suspect(i) => {
-                let v = parameter_info(*i);
-                let s = stated.get(*i);
-                vec![FitParameter::new(
-                    *i,
-                    (s / SUSPECT_FACTOR).max(v.min),
-                    (s * SUSPECT_FACTOR).min(v.max),
-                    Scale::Log,
-                    &[],
-                )]
+            Hypothesis::Suspect(i) => vec![suspect_parameter(*i, stated)],
+            Hypothesis::Corrected(i, e) => {
+                let mut free = vec![suspect_parameter(*i, stated)];
+                free.extend(e.iter().flat_map(|e| e.parameters()));
+                free
             }
         }
     }
@@ -100,7 +102,10 @@ impl Hypothesis {
     /// What would tell this hypothesis from `other` (every pair of the vocabulary has a rule).
     pub fn separated_from(&self, other: &Hypothesis) -> String {
         match (self, other) {
-            (Hypothesis::Suspect(i), _) | (_, Hypothesis::Suspect(i)) => format!(
+            (Hypothesis::Suspect(i), _)
+            | (_, Hypothesis::Suspect(i))
+            | (Hypothesis::Corrected(i, _), _)
+            | (_, Hypothesis::Corrected(i, _)) => format!(
                 "measure {} on the rig (a wrong value in the test log is not an effect); the next test shows which",
                 parameter_info(*i).name
             ),
@@ -120,6 +125,19 @@ impl Hypothesis {
             }
         }
     }
+}
+
+/// The search range of a stated value suspected wrong: a factor `SUSPECT_FACTOR` each way.
+fn suspect_parameter(index: usize, stated: &Parameters) -> FitParameter {
+    let v = parameter_info(index);
+    let s = stated.get(index);
+    FitParameter::new(
+        index,
+        (s / SUSPECT_FACTOR).max(v.min),
+        (s * SUSPECT_FACTOR).min(v.max),
+        Scale::Log,
+        &[],
+    )
 }
 
 /// The stated parameters worth suspecting in `stated`: non-zero, not declared uncertain, and

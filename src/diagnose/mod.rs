@@ -386,13 +386,20 @@ pub fn diagnose(
             vec![]
         }
     };
-    let selection = select::decide(&Evidence {
+    let mut selection = select::decide(&Evidence {
         data: &data,
         nominal: &nominal,
         singles: &singles,
         pairs: &pairs,
         suspects: &suspects,
     });
+    selection.after_correction = select::after_correction(&data, &selection, &suspects);
+    if let Some(f) = &selection.after_correction {
+        selection.reason.push_str(&format!(
+            "; with it corrected, {} explains the rest",
+            Hypothesis::Effects(f.hypothesis.effects().to_vec()).label()
+        ));
+    }
     let next_test = selection
         .contest
         .as_ref()

@@ -139,6 +139,9 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "probabilities": sel.probabilities.iter().map(|w| (w.label.clone(), json!(w.probability))).collect::<Map<_, _>>(),
         "suspect_parameters": suspects,
         "next_test": next_test_json(d),
+        "after_correction": d.selection.after_correction.as_ref().map(|f| json!({
+            "named_effects": f.hypothesis.effects().iter().map(|e| e.name()).collect::<Vec<_>>(),
+            "parameters": parameters_map(f, false, &uncertain) })),
         "data_quality": data_quality(d),
         "baseline": { "position_rms": d.baseline.position_rms, "fit_percent": d.baseline.fit_percent },
         "final": { "position_rms": d.final_metrics.position_rms, "fit_percent": d.final_metrics.fit_percent },

@@ -64,6 +64,8 @@ pub struct Selection {
     pub contest: Option<(Fitted, Fitted)>,
     /// One sentence: why this verdict.
     pub reason: String,
+    /// When a wrong stated value is the answer: what explains the rest once it is corrected.
+    pub after_correction: Option<Fitted>,
 }
 
 /// Fits every effect of the vocabulary alone, in parallel; `progress` hears of each.
@@ -259,6 +261,7 @@ pub fn decide(ev: &Evidence) -> Selection {
         probabilities: probabilities.clone(),
         contest,
         reason,
+        after_correction: None,
     };
     let Some(first) = best_single else {
         let top_suspect = ev.suspects.first().filter(|s| s.explains_percent >= 50.0);
@@ -338,4 +341,39 @@ pub fn decide(ev: &Evidence) -> Selection {
         winner.label()
     );
     sel(Verdict::Named, Some(winner), vec![], None, reason)
+}
+
+/// With the first suspect corrected, the effect that explains what is left (convincing over the
+/// suspect alone), if any: fitted only when the verdict blames a stated value.
+pub fn after_correction(data: &Dataset, sel: &Selection, suspects: &[Suspect]) -> Option<Fitted> {
+    let s = suspects.first()?;
+    if sel.verdict != Verdict::Unexplained || !rules::leaves_residual(&s.fit) {
+        return None;
+    }
+    ALL.par_iter()
+        .filter_map(|&e| {
+            let h = Hypothesis::Corrected(s.index, vec![e]);
+            let free = data.free(&h);
+            // The scan of the effect, with the suspect where its own fit left it.
+            let extra: Vec<Vec<f64>> = e.parameters()[0]
+                .scan
+                .iter()
+                .map(|&main| {
+                    free.iter()
+                        .enumerate()
+                        .map(|(i, p)| match i {
+                            0 => s.fit.values[0],
+                            1 => main,
+                            _ => match data.uncertain.iter().position(|u| u.index == p.index) {
+                                Some(u) => data.uncertain_start[u],
+                                None => p.scan.first().copied().unwrap_or(p.lo),
+                            },
+                        })
+                        .collect()
+                })
+                .collect();
+            fit(data, &h, &extra)
+        })
+        .filter(|f| Comparison::of(data, f, &s.fit).convincing())
+        .min_by(|a, b| a.bic.total_cmp(&b.bic))
 }
