@@ -59,6 +59,36 @@ impl From<ModelError> for SimError {
     }
 }
 
+/// How one smooth interval (between controller samples and breakpoints) is integrated.
+pub trait IntervalIntegrator {
+    fn integrate(
+        &mut self,
+        rig: &Rig,
+        drive: Drive,
+        solver: &Rosenbrock23<N_STATES>,
+        x: &mut State,
+        span: (f64, f64),
+        h: &mut f64,
+    ) -> Result<SolverStats, SolverError>;
+}
+
+/// The rig's own equations: what the FMU, scenarios and replays integrate.
+pub struct RigOnly;
+
+impl IntervalIntegrator for RigOnly {
+    fn integrate(
+        &mut self,
+        rig: &Rig,
+        drive: Drive,
+        solver: &Rosenbrock23<N_STATES>,
+        x: &mut State,
+        span: (f64, f64),
+        h: &mut f64,
+    ) -> Result<SolverStats, SolverError> {
+        solver.integrate(&DrivenRig { rig, drive }, x, span.0, span.1, h)
+    }
+}
+
 /// Events worth telling the user about, counted since the start.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EventCounts {
@@ -336,6 +366,16 @@ impl Simulator {
     /// Advances to `t_end`, taking every controller sample on the way. On error the simulator
     /// is left at the last instant it reached, which `time()` reports.
     pub fn step_to(&mut self, t_end: f64) -> Result<(), SimError> {
+        self.step_to_with(t_end, &mut RigOnly)
+    }
+
+    /// `step_to` with the smooth intervals integrated by `interval` (the same controller
+    /// samples, dead-time breakpoints and work bound: one timing for every caller).
+    pub fn step_to_with<I: IntervalIntegrator>(
+        &mut self,
+        t_end: f64,
+        interval: &mut I,
+    ) -> Result<(), SimError> {
         if !(t_end.is_finite() && t_end >= self.s.time) {
             return Err(SimError::Time(format!(
                 "cannot step from t = {} s to t = {t_end} s",
@@ -377,17 +417,21 @@ impl Simulator {
                 command_v: self.s.delay.delayed(self.s.time, dead_time),
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
             };
-            let sys = DrivenRig {
-                rig: &self.rig,
-                drive,
-            };
             let was_at_floor = self.at_floor();
             let solver = Rosenbrock23 {
                 max_steps: budget.min(self.solver.max_steps),
                 ..self.solver.clone()
             };
-            let stats = solver
-                .integrate(&sys, &mut self.s.x, self.s.time, t_b, &mut self.s.h_next)
+            let span = (self.s.time, t_b);
+            let stats = interval
+                .integrate(
+                    &self.rig,
+                    drive,
+                    &solver,
+                    &mut self.s.x,
+                    span,
+                    &mut self.s.h_next,
+                )
                 .map_err(SimError::Solver)?;
             budget = budget.saturating_sub(stats.steps + stats.rejected);
             self.s.stats.add(&stats);

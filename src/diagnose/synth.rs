@@ -7,9 +7,9 @@
 
 use super::effects::Effect;
 use crate::model::params::{input, param, Causality, N_INPUTS, VARIABLES};
-use crate::model::{state, ControllerMode, Drive, DrivenRig, Parameters, Rig, State, N_STATES};
-use crate::simulator::Simulator;
-use crate::solver::{OdeSystem, Rosenbrock23};
+use crate::model::{state, Drive, DrivenRig, Parameters, Rig, State, N_STATES};
+use crate::simulator::{IntervalIntegrator, Simulator};
+use crate::solver::{OdeSystem, Rosenbrock23, SolverError, SolverStats};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
@@ -331,115 +331,92 @@ impl OdeSystem<8> for WithLuGre<'_> {
     }
 }
 
-/// Clean trajectories (position, p_A, p_B, p_S) at the recording's rows.
+/// The simulator's intervals integrated with the LuGre bristle state beside the rig's: the
+/// controller timing, dead time and inputs stay the simulator's own.
+struct LuGreIntervals {
+    lugre: LuGre,
+    bristle: f64,
+}
+
+impl IntervalIntegrator for LuGreIntervals {
+    fn integrate(
+        &mut self,
+        rig: &Rig,
+        drive: Drive,
+        solver: &Rosenbrock23<N_STATES>,
+        x: &mut State,
+        span: (f64, f64),
+        h: &mut f64,
+    ) -> Result<SolverStats, SolverError> {
+        let mut atol = [1e-10; 8];
+        atol[..N_STATES].copy_from_slice(&solver.atol);
+        let solver8 = Rosenbrock23::<8> {
+            rtol: solver.rtol,
+            atol,
+            max_steps: solver.max_steps,
+        };
+        let mut x8 = [0.0; 8];
+        x8[..N_STATES].copy_from_slice(x);
+        x8[7] = self.bristle;
+        let sys = WithLuGre {
+            inner: DrivenRig { rig, drive },
+            lugre: self.lugre,
+        };
+        let stats = solver8.integrate(&sys, &mut x8, span.0, span.1, h)?;
+        x.copy_from_slice(&x8[..N_STATES]);
+        self.bristle = x8[7];
+        Ok(stats)
+    }
+}
+
+/// Clean trajectories (position, p_A, p_B, p_S) at the recording's rows, the inputs held from
+/// each row, through the simulator (with LuGre friction beside it when the truth has it).
 fn simulate(
     p: &Parameters,
     closed: bool,
     times: &[f64],
     drive: &dyn Fn(f64) -> (f64, f64),
     lugre: Option<LuGre>,
-) -> Vec<[f64; 4]> {
+) -> Result<Vec<[f64; 4]>, String> {
     const TOL: f64 = 1e-7;
     let row_inputs = |t: f64| {
         let mut u = [0.0; N_INPUTS];
         let (d, f) = drive(t);
-        if closed {
-            u[input::POSITION_REFERENCE] = d;
+        u[if closed {
+            input::POSITION_REFERENCE
         } else {
-            u[input::VALVE_COMMAND] = d;
-        }
+            input::VALVE_COMMAND
+        }] = d;
         u[input::PTO_FORCE] = f;
         u
     };
+    let e = |e: crate::simulator::SimError| format!("the synthetic run fails: {e}");
+    let mut sim = Simulator::new(p.clone(), row_inputs(times[0]), times[0], TOL).map_err(e)?;
+    let mut friction = lugre.map(|lugre| LuGreIntervals {
+        lugre,
+        bristle: 0.0,
+    });
     let mut out = Vec::with_capacity(times.len());
-    match lugre {
-        None => {
-            let mut sim = Simulator::new(p.clone(), row_inputs(0.0), 0.0, TOL)
-                .expect("synth parameters are valid");
-            for (k, &t) in times.iter().enumerate() {
-                if k > 0 {
-                    sim.step_to(t).expect("the synthetic run integrates");
-                }
-                for (i, &v) in row_inputs(t).iter().enumerate() {
-                    sim.set_input(i, v).expect("finite input");
-                }
-                let x = sim.state();
-                out.push([
-                    x[state::POSITION],
-                    x[state::PRESSURE_A],
-                    x[state::PRESSURE_B],
-                    sim.rig.supply_pressure(x),
-                ]);
+    for (k, &t) in times.iter().enumerate() {
+        if k > 0 {
+            match friction.as_mut() {
+                Some(f) => sim.step_to_with(t, f),
+                None => sim.step_to(t),
             }
+            .map_err(e)?;
         }
-        Some(l) => {
-            // The LuGre state is outside the FMU's model: a plain loop over the 1 ms controller
-            // samples, the inputs held from each recording row.
-            let rig = Rig::new(p.clone()).expect("synth parameters are valid");
-            let ts = rig.pid.sample_time_s;
-            let solver = Rosenbrock23::<8> {
-                rtol: TOL,
-                atol: [1e-10, 1e-7, 1.0, 1.0, 1e-8, 1e-8, 1.0, 1e-10],
-                max_steps: 1_000_000,
-            };
-            let mut x = [0.0; 8];
-            x[..N_STATES].copy_from_slice(&rig.initial_state());
-            let mut pid = crate::model::controller::PidState::default();
-            let mut h = 1e-5;
-            let dt_row = times[1] - times[0];
-            let n_samples = (times[times.len() - 1] / ts).round() as usize;
-            let mut row = 0;
-            for k in 0..=n_samples {
-                let t = k as f64 * ts;
-                let t_row = (t / dt_row + 1e-9).floor() * dt_row;
-                let u = row_inputs(t_row);
-                while row < times.len() && (times[row] - t).abs() < 1e-9 {
-                    out.push([
-                        x[state::POSITION],
-                        x[state::PRESSURE_A],
-                        x[state::PRESSURE_B],
-                        rig.supply_pressure(&{
-                            let mut s = [0.0; N_STATES];
-                            s.copy_from_slice(&x[..N_STATES]);
-                            s
-                        }),
-                    ]);
-                    row += 1;
-                }
-                if k == n_samples {
-                    break;
-                }
-                let command = match rig.mode {
-                    ControllerMode::OpenLoop => rig.valve.clamp_command(u[input::VALVE_COMMAND]),
-                    ControllerMode::ClosedLoop => {
-                        let r = u[input::POSITION_REFERENCE];
-                        let rdot = if pid.samples == 0 {
-                            0.0
-                        } else {
-                            (r - pid.previous_reference) / ts
-                        };
-                        let (c, next) = rig.pid.sample(&pid, r, rdot, x[state::POSITION]);
-                        pid = next;
-                        c
-                    }
-                };
-                let sys = WithLuGre {
-                    inner: DrivenRig {
-                        rig: &rig,
-                        drive: Drive {
-                            command_v: command,
-                            pto_force_n: u[input::PTO_FORCE],
-                        },
-                    },
-                    lugre: l,
-                };
-                solver
-                    .integrate(&sys, &mut x, t, t + ts, &mut h)
-                    .expect("the synthetic run integrates");
-            }
+        for (i, &v) in row_inputs(t).iter().enumerate() {
+            sim.set_input(i, v).map_err(e)?;
         }
+        let x = sim.state();
+        out.push([
+            x[state::POSITION],
+            x[state::PRESSURE_A],
+            x[state::PRESSURE_B],
+            sim.rig.supply_pressure(x),
+        ]);
     }
-    out
+    Ok(out)
 }
 
 fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
@@ -517,9 +494,6 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let closed = spec.closed();
     let (p, lugre) = truth(spec)?;
-    if lugre.is_some() && spec.faults.jitter_s > 0.0 {
-        return Err("jittered sample times are not supported with (LuGre) friction".into());
-    }
     let levels: Vec<f64> = (0..16)
         .map(|_| {
             if closed {
@@ -535,7 +509,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
         None => (drive_signal(spec.excitation, t, &levels, &phases), 0.0),
     };
     let times = sample_times(spec, &mut rng);
-    let clean = simulate(&p, closed, &times, &drive, lugre);
+    let clean = simulate(&p, closed, &times, &drive, lugre)?;
     let (pos_noise, p_noise) = if spec.noise == 0 {
         (1e-5, 2e3)
     } else {
