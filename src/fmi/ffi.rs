@@ -2,11 +2,13 @@
 //! [`Instance`] method inside one panic boundary ([`boundary`]) and forwards the messages to
 //! the importer's logger. Nothing here knows any physics.
 
-use super::instance::{Category, FmiError, FmiResult, Instance, Phase, GET_PHASES, SET_PHASES};
+use super::instance::{Category, FmiError, FmiResult, Instance, Phase};
 use super::types::*;
 use crate::model::params::{VarKind, GUID};
+use std::collections::BTreeSet;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
 
 const COMPONENT_MAGIC: u64 = 0x4859_4452_4f57_4156; // "HYDROWAV"
 const STATE_MAGIC: u64 = 0x4859_4457_5354_4154;
@@ -15,6 +17,9 @@ const MAX_ARRAY: usize = 1 << 20;
 
 struct Component {
     magic: u64,
+    /// Set when a call panicked: the instance may be half-updated, so only fmi2FreeInstance
+    /// is allowed from then on.
+    poisoned: bool,
     instance: Instance,
     logger: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
@@ -23,6 +28,25 @@ struct Component {
 struct StateBox {
     magic: u64,
     bytes: Vec<u8>,
+}
+
+/// Every FMU state this library handed out and has not freed. A pointer is looked up here
+/// before it is ever dereferenced, so a host's stray or freed pointer is refused, not followed.
+static LIVE_STATES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn live_states() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
+    // A panic while holding the lock cannot leave the set inconsistent (single insert/remove).
+    LIVE_STATES.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A new FMU state, registered.
+fn new_state(bytes: Vec<u8>) -> fmi2FMUstate {
+    let p = Box::into_raw(Box::new(StateBox {
+        magic: STATE_MAGIC,
+        bytes,
+    }));
+    live_states().insert(p as usize);
+    p as fmi2FMUstate
 }
 
 fn status_of(cat: Category) -> fmi2Status {
@@ -96,10 +120,21 @@ fn boundary(
     if comp.magic != COMPONENT_MAGIC {
         return FMI2_ERROR;
     }
+    if comp.poisoned {
+        comp.instance.pending_log.push((
+            Category::Error,
+            format!("{function}: refused: an earlier call failed inside the FMU (internal error); only fmi2FreeInstance is allowed now"),
+        ));
+        flush_log(comp);
+        return FMI2_ERROR;
+    }
     if comp.instance.enabled.contains(&Category::Calls) {
         comp.instance.log(Category::Calls, function.to_string());
     }
-    let result = catch_unwind(AssertUnwindSafe(|| f(&mut comp.instance)));
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        comp.instance.require(function)?;
+        f(&mut comp.instance)
+    }));
     let status = match result {
         Ok(Ok(())) => FMI2_OK,
         Ok(Err(FmiError { discard, message })) => {
@@ -121,9 +156,13 @@ fn boundary(
             }
         }
         Err(p) => {
+            comp.poisoned = true;
             comp.instance.pending_log.push((
                 Category::Error,
-                format!("{function}: internal error: {}", panic_message(&p)),
+                format!(
+                    "{function}: internal error: {}; the instance is unusable now (only fmi2FreeInstance)",
+                    panic_message(&p)
+                ),
             ));
             FMI2_ERROR
         }
@@ -234,6 +273,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let comp = Box::new(Component {
             magic: COMPONENT_MAGIC,
+            poisoned: false,
             instance: Instance::new(&name, &resources, loggingOn != FMI2_FALSE, start),
             logger,
             environment: env,
@@ -418,12 +458,11 @@ pub unsafe extern "C" fn fmi2SetInteger(
 fn no_variables_of_type(
     inst: &mut Instance,
     function: &str,
-    phases: &[Phase],
     vr: *const fmi2ValueReference,
     nvr: usize,
 ) -> FmiResult<()> {
     check_array(vr, nvr, "vr")?;
-    inst.require(function, phases)?;
+    inst.require(function)?;
     if nvr > 0 {
         // SAFETY: checked non-null with nvr > 0.
         let first = unsafe { *vr };
@@ -444,7 +483,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     _value: *mut fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2GetBoolean", |inst| {
-        no_variables_of_type(inst, "fmi2GetBoolean", GET_PHASES, vr, nvr)
+        no_variables_of_type(inst, "fmi2GetBoolean", vr, nvr)
     })
 }
 
@@ -458,7 +497,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     _value: *const fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2SetBoolean", |inst| {
-        no_variables_of_type(inst, "fmi2SetBoolean", SET_PHASES, vr, nvr)
+        no_variables_of_type(inst, "fmi2SetBoolean", vr, nvr)
     })
 }
 
@@ -472,7 +511,7 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     boundary(c, "fmi2GetString", |inst| {
-        no_variables_of_type(inst, "fmi2GetString", GET_PHASES, vr, nvr)
+        no_variables_of_type(inst, "fmi2GetString", vr, nvr)
     })
 }
 
@@ -486,15 +525,20 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const fmi2String,
 ) -> fmi2Status {
     boundary(c, "fmi2SetString", |inst| {
-        no_variables_of_type(inst, "fmi2SetString", SET_PHASES, vr, nvr)
+        no_variables_of_type(inst, "fmi2SetString", vr, nvr)
     })
 }
 
 /// # Safety
-/// `state` is null or a state this library made.
+/// Any pointer: it is dereferenced only if this library handed it out and has not freed it.
 unsafe fn state_box<'a>(state: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
     if state.is_null() {
         return Err(FmiError::error("FMUstate is null"));
+    }
+    if !live_states().contains(&(state as usize)) {
+        return Err(FmiError::error(format!(
+            "FMUstate {state:p} was not made by this FMU or was already freed"
+        )));
     }
     let b = &mut *(state as *mut StateBox);
     if b.magic != STATE_MAGIC {
@@ -518,10 +562,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
         }
         let bytes = inst.serialize();
         if (*FMUstate).is_null() {
-            *FMUstate = Box::into_raw(Box::new(StateBox {
-                magic: STATE_MAGIC,
-                bytes,
-            })) as fmi2FMUstate;
+            *FMUstate = new_state(bytes);
         } else {
             state_box(*FMUstate)?.bytes = bytes;
         }
@@ -555,6 +596,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
         }
         let b = state_box(*FMUstate)?;
         b.magic = 0;
+        live_states().remove(&(*FMUstate as usize));
         drop(Box::from_raw(b as *mut StateBox));
         *FMUstate = std::ptr::null_mut();
         Ok(())
@@ -623,10 +665,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         let bytes = slice(serializedState as *const u8, size).to_vec();
         super::state::decode(&bytes).map_err(FmiError::error)?;
         if (*FMUstate).is_null() {
-            *FMUstate = Box::into_raw(Box::new(StateBox {
-                magic: STATE_MAGIC,
-                bytes,
-            })) as fmi2FMUstate;
+            *FMUstate = new_state(bytes);
         } else {
             state_box(*FMUstate)?.bytes = bytes;
         }
@@ -639,9 +678,6 @@ fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
         Err(FmiError::error(format!("not supported: {why}")))
     })
 }
-
-/// Where the status functions may be called (FMI 2.0 section 4.2.4).
-const STATUS_PHASES: &[Phase] = &[Phase::StepComplete, Phase::StepFailed, Phase::Terminated];
 
 const ME_ONLY: &str = "a Model Exchange function; this FMU is Co-Simulation only";
 
@@ -718,7 +754,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     value: *mut fmi2Status,
 ) -> fmi2Status {
     boundary(c, "fmi2GetStatus", |inst| {
-        inst.require("fmi2GetStatus", STATUS_PHASES)?;
+        inst.require("fmi2GetStatus")?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
@@ -747,7 +783,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     boundary(c, "fmi2GetRealStatus", |inst| {
-        inst.require("fmi2GetRealStatus", STATUS_PHASES)?;
+        inst.require("fmi2GetRealStatus")?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
@@ -787,7 +823,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2GetBooleanStatus", |inst| {
-        inst.require("fmi2GetBooleanStatus", STATUS_PHASES)?;
+        inst.require("fmi2GetBooleanStatus")?;
         if value.is_null() {
             return Err(FmiError::error("value pointer is null"));
         }
@@ -894,4 +930,105 @@ pub extern "C" fn fmi2GetNominalsOfContinuousStates(
     _nx: usize,
 ) -> fmi2Status {
     unsupported(c, "fmi2GetNominalsOfContinuousStates", ME_ONLY)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn instantiate() -> fmi2Component {
+        let name = c"boundary-test";
+        let guid = CString::new(GUID).expect("GUID has no NUL");
+        // SAFETY: valid C strings; a null callback table means no logger.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                c"".as_ptr(),
+                std::ptr::null(),
+                FMI2_FALSE,
+                FMI2_FALSE,
+            )
+        };
+        assert!(!c.is_null());
+        c
+    }
+
+    fn errors(c: fmi2Component) -> Vec<String> {
+        // SAFETY: a live component of this library.
+        let comp = unsafe { &*(c as *const Component) };
+        comp.instance
+            .pending_log
+            .iter()
+            .map(|m| m.1.clone())
+            .collect()
+    }
+
+    #[test]
+    fn a_caught_panic_poisons_the_instance_until_it_is_freed() {
+        let c = instantiate();
+        // The test-only trigger: a call whose body panics inside the boundary.
+        let status = boundary(c, "fmi2EnterInitializationMode", |_| panic!("test trigger"));
+        assert_eq!(status, FMI2_ERROR);
+        assert!(
+            errors(c).is_empty(),
+            "the message went to the (absent) logger"
+        );
+        // SAFETY: a live component.
+        assert!(unsafe { (*(c as *const Component)).poisoned });
+        for status in [
+            fmi2EnterInitializationMode(c),
+            fmi2Reset(c),
+            fmi2DoStep(c, 0.0, 1e-3, FMI2_TRUE),
+        ] {
+            assert_eq!(status, FMI2_ERROR);
+        }
+        // SAFETY: the component is live; freeing it is the one call still allowed.
+        unsafe { fmi2FreeInstance(c) };
+    }
+
+    #[test]
+    fn foreign_and_freed_state_pointers_are_refused_not_followed() {
+        let c = instantiate();
+        // A pointer into memory that is no FMU state (one released validator passes such).
+        let mut junk = [0xA5u8; 64];
+        let mut foreign = junk.as_mut_ptr() as fmi2FMUstate;
+        let mut size = 0usize;
+        let mut buf = [0u8; 16];
+        // SAFETY: every call below must refuse the pointer without dereferencing it.
+        unsafe {
+            assert_eq!(fmi2SetFMUstate(c, foreign), FMI2_ERROR);
+            assert_eq!(
+                fmi2SerializedFMUstateSize(c, foreign, &mut size),
+                FMI2_ERROR
+            );
+            assert_eq!(
+                fmi2SerializeFMUstate(c, foreign, buf.as_mut_ptr() as *mut fmi2Byte, 16),
+                FMI2_ERROR
+            );
+            assert_eq!(fmi2GetFMUstate(c, &mut foreign), FMI2_ERROR);
+            assert_eq!(fmi2FreeFMUstate(c, &mut foreign), FMI2_ERROR);
+            assert_eq!(
+                foreign,
+                junk.as_mut_ptr() as fmi2FMUstate,
+                "a refused free leaves the pointer"
+            );
+            let mut state: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut state), FMI2_OK);
+            let stale = state;
+            assert_eq!(fmi2FreeFMUstate(c, &mut state), FMI2_OK);
+            assert!(state.is_null());
+            assert_eq!(
+                fmi2SetFMUstate(c, stale),
+                FMI2_ERROR,
+                "a freed state is refused"
+            );
+            fmi2FreeInstance(c);
+        }
+        assert!(
+            junk.iter().all(|&b| b == 0xA5),
+            "nothing was written through the foreign pointer"
+        );
+    }
 }

@@ -54,20 +54,6 @@ impl Phase {
     }
 }
 
-/// Where getting values is allowed (FMI 2.0 section 4.2.4).
-pub const GET_PHASES: &[Phase] = &[
-    Phase::InitializationMode,
-    Phase::StepComplete,
-    Phase::StepFailed,
-    Phase::Terminated,
-];
-/// Where setting values is allowed.
-pub const SET_PHASES: &[Phase] = &[
-    Phase::Instantiated,
-    Phase::InitializationMode,
-    Phase::StepComplete,
-];
-
 /// Log categories of modelDescription.xml.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
@@ -196,20 +182,9 @@ impl Instance {
         }
     }
 
-    pub fn require(&self, function: &str, allowed: &[Phase]) -> FmiResult<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            Err(FmiError::error(format!(
-                "{function} is not allowed in state {}; allowed in: {}",
-                self.phase.name(),
-                allowed
-                    .iter()
-                    .map(|p| p.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )))
-        }
+    /// Refuses `function` unless the state table (`calls.rs`) allows it in the current state.
+    pub fn require(&self, function: &str) -> FmiResult<()> {
+        super::calls::check(self.phase, function)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> FmiResult<()> {
@@ -244,7 +219,7 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> FmiResult<()> {
-        self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
+        self.require("fmi2SetupExperiment")?;
         if let Some(t) = tolerance {
             if !(t > 0.0 && t < 1.0) {
                 return Err(FmiError::error(format!(
@@ -273,7 +248,7 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult<()> {
-        self.require("fmi2EnterInitializationMode", &[Phase::Instantiated])?;
+        self.require("fmi2EnterInitializationMode")?;
         self.phase = Phase::InitializationMode;
         Ok(())
     }
@@ -289,7 +264,7 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult<()> {
-        self.require("fmi2ExitInitializationMode", &[Phase::InitializationMode])?;
+        self.require("fmi2ExitInitializationMode")?;
         let sim = self.build_simulator()?;
         self.last_successful_time = sim.time();
         self.sim = Some(sim);
@@ -298,7 +273,7 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> FmiResult<()> {
-        self.require("fmi2Terminate", &[Phase::StepComplete, Phase::StepFailed])?;
+        self.require("fmi2Terminate")?;
         self.phase = Phase::Terminated;
         Ok(())
     }
@@ -356,7 +331,7 @@ impl Instance {
         function: &str,
         mut put: impl FnMut(usize, f64),
     ) -> FmiResult<()> {
-        self.require(function, GET_PHASES)?;
+        self.require(function)?;
         let mut any_output = false;
         for &vr in vrs {
             any_output |= self.lookup(vr, kind, function)?.causality == Causality::Output;
@@ -388,7 +363,7 @@ impl Instance {
         kind: VarKind,
         function: &str,
     ) -> FmiResult<()> {
-        self.require(function, SET_PHASES)?;
+        self.require(function)?;
         let running = self.phase == Phase::StepComplete;
         let mut params = self.params.clone();
         let mut inputs = self.inputs;
@@ -434,7 +409,7 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<()> {
-        self.require("fmi2DoStep", &[Phase::StepComplete])?;
+        self.require("fmi2DoStep")?;
         let sim = self
             .sim
             .as_mut()

@@ -2,6 +2,7 @@
 //! machine and the FMU state format.
 #![allow(non_snake_case)]
 
+pub mod calls;
 pub mod ffi;
 pub mod instance;
 pub mod resources;
