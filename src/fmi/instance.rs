@@ -149,6 +149,8 @@ pub struct Instance {
     pub pending_log: Vec<(Category, String)>,
     /// Scratch copy of the simulator state at the start of a step.
     rollback: Option<crate::simulator::SimState>,
+    /// Inputs already warned about as ignored by the mode (warned once each).
+    warned_ignored: [bool; N_INPUTS],
 }
 
 const COMM_POINT_TOLERANCE: f64 = 1e-9;
@@ -173,6 +175,28 @@ impl Instance {
             logging_on,
             pending_log: vec![],
             rollback: None,
+            warned_ignored: [false; N_INPUTS],
+        }
+    }
+
+    /// Warns once per input when a non-zero value is set that the current mode ignores.
+    fn warn_ignored_inputs(&mut self) {
+        for i in 0..N_INPUTS {
+            if self.inputs[i] == 0.0 || self.warned_ignored[i] {
+                continue;
+            }
+            if let Some(why) = crate::model::ignored_input(&self.params, i) {
+                self.warned_ignored[i] = true;
+                let name = crate::model::params::VARIABLES
+                    .iter()
+                    .find(|v| v.causality == Causality::Input && v.index == i)
+                    .map(|v| v.name)
+                    .unwrap_or("input");
+                let msg = format!("{name} = {} is ignored: {why}", self.inputs[i]);
+                // Said even with debug logging off: the standard's logger is for calls that do
+                // not behave as the caller meant, and this one does nothing.
+                self.pending_log.push((Category::Warning, msg));
+            }
         }
     }
 
@@ -398,6 +422,7 @@ impl Instance {
         }
         self.params = params;
         self.inputs = inputs;
+        self.warn_ignored_inputs();
         if let (Some(sim), Some(r)) = (self.sim.as_mut(), rig) {
             sim.rig = r;
             for (i, &u) in inputs.iter().enumerate() {

@@ -40,6 +40,26 @@ pub enum ControllerMode {
     ClosedLoop,
 }
 
+/// Why input `index` (`params::input::*`) has no effect under `p`, if it has none: the one rule
+/// behind the scenario's error and the FMU's warning.
+pub fn ignored_input(p: &Parameters, index: usize) -> Option<&'static str> {
+    use params::input;
+    let closed = p.get(param::CONTROLLER_MODE) != 0.0;
+    let generated = p.get(param::REFERENCE_KIND) != 0.0;
+    match index {
+        input::VALVE_COMMAND if closed => Some(
+            "the controller is in closed loop (controller.mode = 1) and computes the command itself; set controller.mode = 0 (open loop) to drive the valve",
+        ),
+        input::POSITION_REFERENCE if !closed => Some(
+            "the controller is in open loop (controller.mode = 0): valve_command drives the valve; set controller.mode = 1 to follow a reference",
+        ),
+        input::POSITION_REFERENCE if generated => Some(
+            "reference.kind is not 0: the reference is generated (1 step, 2 regular wave, 3 irregular sea); set reference.kind = 0 to follow this input",
+        ),
+        _ => None,
+    }
+}
+
 /// What drives the continuous dynamics between two breakpoints.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Drive {

@@ -302,3 +302,29 @@ def test_solver_failure_discards_the_step_and_reports_the_last_good_time(lib, md
     assert d.fmi2Terminate(c) == OK
     assert d.fmi2Reset(c) == OK
     inst.free()
+
+
+def test_an_input_the_mode_ignores_is_warned_about_once(lib, md):
+    """The default mode is closed loop: a valve command does nothing there, and the FMU says so
+    once, naming the input, its value and how to switch to open loop."""
+    inst = Inst(lib, md).to("StepComplete")
+    for _ in range(3):
+        assert inst.reals(["valve_command"], [5.0])[0] == OK
+        assert inst.d.fmi2DoStep(inst.c, inst.t, 1e-3, 1) == OK
+        inst.t += 1e-3
+    warned = [m for m in inst.messages if "is ignored" in m[2]]
+    assert len(warned) == 1, inst.messages
+    assert warned[0][0] == WARNING and "valve_command = 5" in warned[0][2] and "controller.mode = 0" in warned[0][2]
+    assert abs(inst.reals(["position"])[1][0]) < 1e-9  # the rod stays put
+    inst.free()
+    # Open loop: the same command moves the rod, and nothing is said.
+    inst = Inst(lib, md)
+    assert inst.reals(["controller.mode"], [0.0])[0] == OK
+    inst.to("StepComplete")
+    assert inst.reals(["valve_command"], [5.0])[0] == OK
+    for _ in range(50):
+        assert inst.d.fmi2DoStep(inst.c, inst.t, 1e-3, 1) == OK
+        inst.t += 1e-3
+    assert inst.reals(["position"])[1][0] > 1e-4
+    assert not [m for m in inst.messages if "is ignored" in m[2]]
+    inst.free()
