@@ -319,7 +319,8 @@ def test_an_input_the_mode_ignores_is_warned_about_once(lib, md):
     inst.free()
     # Open loop: the same command moves the rod, and nothing is said.
     inst = Inst(lib, md)
-    assert inst.reals(["controller.mode"], [0.0])[0] == OK
+    mode = (C.c_uint * 1)(inst.vr["controller.mode"])
+    assert inst.d.fmi2SetInteger(inst.c, mode, 1, (C.c_int * 1)(0)) == OK
     inst.to("StepComplete")
     assert inst.reals(["valve_command"], [5.0])[0] == OK
     for _ in range(50):
