@@ -2,8 +2,9 @@
 
 use crate::model::params::{input, output, param, N_INPUTS};
 use crate::model::{orifice::Orifices, Parameters};
-use crate::scenario::{summarize, Scenario};
+use crate::scenario::{Mode, Scenario};
 use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
+use crate::summary::summarize;
 use std::collections::BTreeMap;
 
 /// Spool step response 0 -> `volts`: (0-90 % rise time in s, overshoot in %).
@@ -52,6 +53,8 @@ pub fn regular_wave_tracking(
         parameters: BTreeMap::new(),
         inputs: BTreeMap::new(),
         input_csv: None,
+        mode: Some(Mode::ClosedLoop),
+        source: None,
     };
     for v in crate::model::params::VARIABLES
         .iter()
@@ -63,7 +66,7 @@ pub fn regular_wave_tracking(
     sc.parameters.insert("reference.kind".into(), 2.0);
     sc.parameters.insert("controller.mode".into(), 1.0);
     let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
-    let s = summarize(&run, params.get(param::WAVE_RAMP_TIME));
+    let s = summarize(&run, &sc.parameters().map_err(|e| e.to_string())?);
     let amp = params.get(param::WAVE_HEIGHT) / params.get(param::WAVE_SCALE) / 2.0;
     Ok((
         100.0 * s.tracking_rms_m / amp,

@@ -14,3 +14,4 @@ pub mod plot;
 pub mod scenario;
 pub mod simulator;
 pub mod solver;
+pub mod summary;

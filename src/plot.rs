@@ -1,5 +1,7 @@
 //! PNG plots of a run: position and reference, valve command, pressures.
 
+use crate::model::params::param;
+use crate::model::Parameters;
 use crate::scenario::Run;
 use plotters::prelude::*;
 use std::path::Path;
@@ -22,6 +24,13 @@ fn register_font() {
 pub struct Panel<'a> {
     pub y_label: &'a str,
     pub series: Vec<(&'a str, Vec<f64>, RGBColor)>,
+}
+
+/// An envelope panel: (name, minima, maxima, colour) per series, drawn as a band of vertical
+/// min-max strokes (thick polylines of millions of steep segments smear in the bitmap backend).
+pub struct Bands<'a> {
+    pub y_label: &'a str,
+    pub bands: Vec<(&'a str, Vec<f64>, Vec<f64>, RGBColor)>,
 }
 
 /// Width of the legend column at the right of each panel, px.
@@ -67,6 +76,17 @@ fn finite_runs(t: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
 
 /// Draws stacked panels sharing the time axis `t`.
 pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(), String> {
+    plot_panels_x(path, title, "time [s]", t, panels)
+}
+
+/// Draws stacked panels sharing the x axis `x` (labelled `x_label`).
+pub fn plot_panels_x(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    panels: &[Panel],
+) -> Result<(), String> {
     register_font();
     let h = 300 * panels.len() as u32 + 60;
     let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
@@ -92,7 +112,7 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
-            .x_desc("time [s]")
+            .x_desc(x_label)
             .y_desc(panel.y_label)
             .label_style(("sans-serif", 14))
             .draw()
@@ -125,33 +145,309 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
     root.present().map_err(|e| e.to_string())
 }
 
-/// The standard plot of a run: position and reference, command, chamber and supply pressures.
-pub fn plot_run(run: &Run, path: &Path, title: &str) -> Result<(), String> {
+/// Runs longer than this get a zoomed window, an envelope and (irregular seas) a spectrum.
+const LONG_RUN_S: f64 = 60.0;
+/// Length of the zoomed window of a long run, s.
+const ZOOM_S: f64 = 30.0;
+
+fn mm(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| x * 1e3).collect()
+}
+
+/// The plots of a run, by what it is: open loop shows the spool and the command; closed loop
+/// the position over its reference and the tracking error; long runs also an envelope of the
+/// whole run and, for an irregular sea, the spectrum of the reference against its target.
+/// Returns the files written.
+pub fn plot_run(
+    run: &Run,
+    params: &Parameters,
+    path: &Path,
+    title: &str,
+) -> Result<Vec<std::path::PathBuf>, String> {
     let t = run.series("time");
-    let mm = |v: Vec<f64>| v.into_iter().map(|x| x * 1e3).collect::<Vec<_>>();
-    let bar = |v: Vec<f64>| v.into_iter().map(|x| x * 1e-5).collect::<Vec<_>>();
-    let mut pos = vec![("position", mm(run.series("position")), BLUE)];
-    let reference = run.series("reference");
-    if reference.iter().any(|&r| r != 0.0) {
-        pos.push(("reference", mm(reference), RED));
-    }
-    let panels = [
-        Panel {
+    let end = t.last().copied().unwrap_or(0.0);
+    let mut written = vec![path.to_path_buf()];
+    let from = crate::summary::figures_from(params, end);
+    let rows: Vec<usize> = if end > LONG_RUN_S {
+        (0..t.len())
+            .filter(|&i| t[i] >= from && t[i] <= from + ZOOM_S)
+            .collect()
+    } else {
+        (0..t.len()).collect()
+    };
+    let pick = |v: &[f64]| rows.iter().map(|&i| v[i]).collect::<Vec<_>>();
+    let closed = params.get(param::CONTROLLER_MODE) != 0.0;
+    let mut panels = vec![];
+    if closed {
+        panels.push(Panel {
             y_label: "position [mm]",
-            series: pos,
-        },
-        Panel {
-            y_label: "command [V]",
-            series: vec![("command", run.series("command"), BLACK)],
-        },
-        Panel {
-            y_label: "pressure [bar]",
             series: vec![
-                ("p_A", bar(run.series("pressure_a")), BLUE),
-                ("p_B", bar(run.series("pressure_b")), RED),
-                ("p_S", bar(run.series("supply_pressure")), GREEN),
+                (
+                    "reference",
+                    pick(&mm(&run.series("reference"))),
+                    RGBColor(255, 140, 140),
+                ),
+                ("position", pick(&mm(&run.series("position"))), BLUE),
             ],
-        },
-    ];
-    plot_panels(path, title, &t, &panels)
+        });
+        panels.push(Panel {
+            y_label: "tracking error [mm]",
+            series: vec![(
+                "reference - position",
+                pick(&mm(&run.series("tracking_error"))),
+                RED,
+            )],
+        });
+    } else {
+        panels.push(Panel {
+            y_label: "spool [mm]",
+            series: vec![(
+                "spool position",
+                pick(&mm(&run.series("spool_position"))),
+                BLUE,
+            )],
+        });
+        panels.push(Panel {
+            y_label: "position [mm]",
+            series: vec![("position", pick(&mm(&run.series("position"))), BLUE)],
+        });
+    }
+    panels.push(Panel {
+        y_label: "command [V]",
+        series: vec![("command", pick(&run.series("command")), BLACK)],
+    });
+    let bar = |v: Vec<f64>| v.into_iter().map(|x| x * 1e-5).collect::<Vec<_>>();
+    panels.push(Panel {
+        y_label: "pressure [bar]",
+        series: vec![
+            ("p_A", pick(&bar(run.series("pressure_a"))), BLUE),
+            ("p_B", pick(&bar(run.series("pressure_b"))), RED),
+            ("p_S", pick(&bar(run.series("supply_pressure"))), GREEN),
+        ],
+    });
+    let zoom_title = if end > LONG_RUN_S {
+        format!(
+            "{title}: {:.0}-{:.0} s of {end:.0} s",
+            from,
+            (from + ZOOM_S).min(end)
+        )
+    } else {
+        title.to_string()
+    };
+    plot_panels(path, &zoom_title, &pick(&t), &panels)?;
+    if end > LONG_RUN_S {
+        written.push(envelope(run, closed, path, title)?);
+        if params.get(param::REFERENCE_KIND) as i32 == 3 {
+            written.push(spectrum(run, params, from, path, title)?);
+        }
+    }
+    Ok(written)
+}
+
+fn sibling(path: &Path, suffix: &str) -> std::path::PathBuf {
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+    path.with_file_name(format!("{stem}_{suffix}.png"))
+}
+
+/// (bin centres, minima, maxima) of `v` over `bins` equal stretches of `t`.
+fn min_max(t: &[f64], v: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let per = (t.len() / bins).max(1);
+    let mut out = (vec![], vec![], vec![]);
+    for (ct, cv) in t.chunks(per).zip(v.chunks(per)) {
+        out.0.push(0.5 * (ct[0] + ct[ct.len() - 1]));
+        out.1.push(cv.iter().copied().fold(f64::INFINITY, f64::min));
+        out.2
+            .push(cv.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    }
+    out
+}
+
+/// Draws stacked envelope panels sharing the time axis `t`.
+pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Result<(), String> {
+    register_font();
+    let h = 300 * panels.len() as u32 + 60;
+    let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(|e| e.to_string())?;
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(1.0),
+    );
+    for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
+        let as_series = Panel {
+            y_label: panel.y_label,
+            series: panel
+                .bands
+                .iter()
+                .flat_map(|b| [(b.0, b.1.clone(), b.3), (b.0, b.2.clone(), b.3)])
+                .collect(),
+        };
+        let (lo, hi) = y_range(&as_series);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .margin(10)
+            .margin_right(25)
+            .x_label_area_size(35)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(panel.y_label)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (name, mins, maxs, color)) in panel.bands.iter().enumerate() {
+            let strokes = t
+                .iter()
+                .zip(mins.iter().zip(maxs))
+                .filter(|(_, (a, b))| a.is_finite() && b.is_finite());
+            chart
+                .draw_series(strokes.map(|(&x, (&a, &b))| {
+                    PathElement::new(vec![(x, a), (x, b)], color.stroke_width(1))
+                }))
+                .map_err(|e| e.to_string())?;
+            let y = 30 + 22 * i as i32;
+            legend_area
+                .draw(&PathElement::new(
+                    vec![(5, y), (30, y)],
+                    color.stroke_width(3),
+                ))
+                .map_err(|e| e.to_string())?;
+            legend_area
+                .draw(&Text::new(
+                    name.to_string(),
+                    (36, y - 8),
+                    ("sans-serif", 14),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// The whole run as an envelope (min and max per bin), readable however long it is.
+fn envelope(
+    run: &Run,
+    closed: bool,
+    path: &Path,
+    title: &str,
+) -> Result<std::path::PathBuf, String> {
+    let t = run.series("time");
+    let bins = 1500;
+    let (tc, lo, hi) = min_max(&t, &mm(&run.series("position")), bins);
+    let mut panels = vec![Bands {
+        y_label: "position [mm]",
+        bands: vec![("position, min-max", lo, hi, BLUE)],
+    }];
+    if closed {
+        let (_, elo, ehi) = min_max(&t, &mm(&run.series("tracking_error")), bins);
+        panels.push(Bands {
+            y_label: "tracking error [mm]",
+            bands: vec![("error, min-max", elo, ehi, RED)],
+        });
+    }
+    let (_, clo, chi) = min_max(&t, &run.series("command"), bins);
+    panels.push(Bands {
+        y_label: "command [V]",
+        bands: vec![("command, min-max", clo, chi, BLACK)],
+    });
+    let out = sibling(path, "envelope");
+    let per = t.last().copied().unwrap_or(0.0) / bins as f64;
+    plot_bands(
+        &out,
+        &format!("{title}: the whole run (min and max per {per:.2} s)"),
+        &tc,
+        &panels,
+    )?;
+    Ok(out)
+}
+
+/// Welch estimate (Hann window, half overlap) of the density of `x` sampled every `dt`, at the
+/// frequencies `f`.
+fn welch(x: &[f64], dt: f64, segment: usize, f: &[f64]) -> Vec<f64> {
+    let w: Vec<f64> = (0..segment)
+        .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / segment as f64).cos())
+        .collect();
+    let u: f64 = w.iter().map(|v| v * v).sum();
+    let mut acc = vec![0.0; f.len()];
+    let mut count = 0;
+    let mut start = 0;
+    while start + segment <= x.len() {
+        let seg = &x[start..start + segment];
+        let mean = seg.iter().sum::<f64>() / segment as f64;
+        for (j, &fj) in f.iter().enumerate() {
+            let (mut re, mut im) = (0.0, 0.0);
+            let step = 2.0 * std::f64::consts::PI * fj * dt;
+            for (k, (&s, &wk)) in seg.iter().zip(&w).enumerate() {
+                let (sn, cs) = (step * k as f64).sin_cos();
+                re += (s - mean) * wk * cs;
+                im -= (s - mean) * wk * sn;
+            }
+            acc[j] += 2.0 * dt * (re * re + im * im) / u;
+        }
+        count += 1;
+        start += segment / 2;
+    }
+    acc.iter().map(|a| a / count.max(1) as f64).collect()
+}
+
+/// The spectrum of the reference and of the rod after the ramp against the target JONSWAP at
+/// model scale (Froude: f_m = f sqrt(s), S_m = S(f_m / sqrt(s)) / s^2.5).
+fn spectrum(
+    run: &Run,
+    params: &Parameters,
+    from: f64,
+    path: &Path,
+    title: &str,
+) -> Result<std::path::PathBuf, String> {
+    let t = run.series("time");
+    let dt_out = if t.len() > 1 { t[1] - t[0] } else { 1e-3 };
+    let step = ((0.02 / dt_out).round() as usize).max(1);
+    let pick = |v: Vec<f64>| -> Vec<f64> {
+        v.iter()
+            .zip(&t)
+            .filter(|(_, &ti)| ti >= from)
+            .map(|(x, _)| *x)
+            .step_by(step)
+            .collect()
+    };
+    let (r, x) = (pick(run.series("reference")), pick(run.series("position")));
+    let dt = dt_out * step as f64;
+    let (hs, tp, gamma, scale) = (
+        params.get(param::WAVE_HEIGHT),
+        params.get(param::WAVE_PERIOD),
+        params.get(param::WAVE_GAMMA),
+        params.get(param::WAVE_SCALE),
+    );
+    let fp = scale.sqrt() / tp;
+    let f: Vec<f64> = (1..=160).map(|k| 4.0 * fp * k as f64 / 160.0).collect();
+    let segment = ((8.0 / fp / dt).round() as usize).clamp(64, r.len().max(64));
+    let to_cm2 = |v: Vec<f64>| v.into_iter().map(|s| s * 1e4).collect::<Vec<_>>();
+    let target: Vec<f64> = f
+        .iter()
+        .map(|&fm| {
+            crate::model::waves::jonswap_density(fm / scale.sqrt(), hs, tp, gamma) / scale.powf(2.5)
+        })
+        .collect();
+    let panels = [Panel {
+        y_label: "density [cm2 s]",
+        series: vec![
+            ("target JONSWAP", to_cm2(target), BLACK),
+            ("reference", to_cm2(welch(&r, dt, segment, &f)), RED),
+            ("position", to_cm2(welch(&x, dt, segment, &f)), BLUE),
+        ],
+    }];
+    let out = sibling(path, "spectrum");
+    plot_panels_x(
+        &out,
+        &format!("{title}: spectrum after the ramp, model scale"),
+        "frequency [Hz]",
+        &f,
+        &panels,
+    )?;
+    Ok(out)
 }

@@ -57,11 +57,29 @@ fn default_interval() -> f64 {
     1e-3
 }
 
+/// How the valve is driven: by `valve_command` (open loop) or by the PID controller following a
+/// reference (closed loop). Every scenario says which, so that no input is silently ignored.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    OpenLoop,
+    ClosedLoop,
+}
+
+/// Longest run `simulate` accepts, s of model time (a day; a full-scale three-hour sea at 1:5
+/// is 4830 s).
+pub const MAX_STOP_TIME_S: f64 = 86_400.0;
+/// Above this the CSV a run would write is worth a warning, bytes.
+pub const LARGE_OUTPUT_BYTES: f64 = 100e6;
+/// Bytes of one CSV cell as `write_csv` prints it.
+const CELL_BYTES: f64 = 20.0;
+
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     #[serde(default)]
     pub description: String,
+    pub mode: Option<Mode>,
     pub stop_time: f64,
     #[serde(default = "default_interval")]
     pub output_interval: f64,
@@ -70,8 +88,12 @@ pub struct Scenario {
     pub parameters: BTreeMap<String, f64>,
     #[serde(default)]
     pub inputs: BTreeMap<String, InputSpec>,
-    /// CSV with a `time` column and any of the input columns, held between its rows.
+    /// CSV with a `time` column and any of the input columns: `position_reference` is
+    /// interpolated linearly between its rows, the others are held.
     pub input_csv: Option<PathBuf>,
+    /// Where the scenario was read from, and its text (to point at lines in errors).
+    #[serde(skip)]
+    pub source: Option<(PathBuf, String)>,
 }
 
 #[derive(Debug)]
@@ -81,6 +103,8 @@ pub enum ScenarioError {
     Model(ModelError),
     Sim(SimError),
     Input(String),
+    /// A problem with one entry of the file: file, line (1-based, 0 if unknown), message.
+    At(PathBuf, usize, String),
 }
 
 impl fmt::Display for ScenarioError {
@@ -91,6 +115,8 @@ impl fmt::Display for ScenarioError {
             ScenarioError::Model(e) => write!(f, "{e}"),
             ScenarioError::Sim(e) => write!(f, "{e}"),
             ScenarioError::Input(e) => write!(f, "{e}"),
+            ScenarioError::At(p, 0, e) => write!(f, "{}: {e}", p.display()),
+            ScenarioError::At(p, line, e) => write!(f, "{}: line {line}: {e}", p.display()),
         }
     }
 }
@@ -149,10 +175,15 @@ impl InputTable {
             .iter()
             .map(|s| s.trim().to_string())
             .collect();
-        let tcol = headers
-            .iter()
-            .position(|h| h == "time")
-            .ok_or_else(|| ScenarioError::Parse(path.into(), "no 'time' column".into()))?;
+        let tcol = headers.iter().position(|h| h == "time").ok_or_else(|| {
+            ScenarioError::Parse(
+                path.into(),
+                format!(
+                    "line 1: no 'time' column{}",
+                    crate::model::params::separator_hint(&headers)
+                ),
+            )
+        })?;
         let input_cols: Vec<(usize, usize)> = headers
             .iter()
             .enumerate()
@@ -204,16 +235,32 @@ impl InputTable {
         Ok(t)
     }
 
-    /// Zero-order hold: the value of the last row at or before `t`.
+    /// The inputs at `t`: a position reference interpolated linearly between rows (a
+    /// reference sampled coarser than the controller would otherwise be a staircase that asks
+    /// for infinite speed at every step), the valve command and load held, as a DAQ holds them.
     pub fn at(&self, t: f64, out: &mut [f64; N_INPUTS]) {
         let k = self.time.partition_point(|&ti| ti <= t + 1e-12);
         if k == 0 {
             return;
         }
         for (idx, vals) in &self.columns {
-            out[*idx] = vals[k - 1];
+            out[*idx] =
+                if *idx == crate::model::params::input::POSITION_REFERENCE && k < self.time.len() {
+                    let (t0, t1) = (self.time[k - 1], self.time[k]);
+                    vals[k - 1] + (vals[k] - vals[k - 1]) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+                } else {
+                    vals[k - 1]
+                };
         }
     }
+}
+
+fn input_name(index: usize) -> &'static str {
+    VARIABLES
+        .iter()
+        .find(|v| v.causality == Causality::Input && v.index == index)
+        .map(|v| v.name)
+        .unwrap_or("input")
 }
 
 fn input_index(name: &str) -> Option<usize> {
@@ -229,6 +276,7 @@ impl Scenario {
             .map_err(|e| ScenarioError::Read(path.into(), e.to_string()))?;
         let mut s: Scenario =
             toml::from_str(&text).map_err(|e| ScenarioError::Parse(path.into(), e.to_string()))?;
+        s.source = Some((path.to_path_buf(), text));
         if let Some(p) = &s.input_csv {
             if p.is_relative() {
                 s.input_csv = Some(path.parent().unwrap_or(Path::new(".")).join(p));
@@ -237,13 +285,86 @@ impl Scenario {
         Ok(s)
     }
 
+    /// An error about `key`, at the line of the file that names it.
+    fn at(&self, key: &str, message: String) -> ScenarioError {
+        match &self.source {
+            Some((path, text)) => {
+                let line = text
+                    .lines()
+                    .position(|l| {
+                        l.contains(&format!("\"{key}\"")) || l.trim_start().starts_with(key)
+                    })
+                    .map(|i| i + 1)
+                    .unwrap_or(0);
+                ScenarioError::At(path.clone(), line, message)
+            }
+            None => ScenarioError::Input(message),
+        }
+    }
+
+    /// The mode, which every scenario must state.
+    pub fn mode(&self) -> Result<Mode, ScenarioError> {
+        self.mode.ok_or_else(|| {
+            self.at(
+                "stop_time",
+                "say how the valve is driven: mode = \"open_loop\" (valve_command) or mode = \"closed_loop\" (the PID follows a reference)".into(),
+            )
+        })
+    }
+
     pub fn parameters(&self) -> Result<Parameters, ScenarioError> {
+        let mode = self.mode()?;
         let mut p = Parameters::default();
+        let wanted = if mode == Mode::ClosedLoop { 1.0 } else { 0.0 };
+        p.set(crate::model::param::CONTROLLER_MODE, wanted)
+            .map_err(ScenarioError::Model)?;
         for (k, &v) in &self.parameters {
-            p.set_by_name(k, v).map_err(ScenarioError::Model)?;
+            if k == "controller.mode" && v != wanted {
+                return Err(self.at(k, format!("controller.mode = {v} contradicts mode = {mode:?}; leave controller.mode out (mode sets it)")));
+            }
+            p.set_by_name(k, v).map_err(|e| self.at(k, e.to_string()))?;
         }
         p.check_consistency().map_err(ScenarioError::Model)?;
         Ok(p)
+    }
+
+    /// Refuses inputs the mode ignores (a valve command in closed loop, a reference in open loop
+    /// or beside a generated one): the one rule is `model::ignored_input`.
+    pub fn check_inputs(&self, table: Option<&InputTable>) -> Result<(), ScenarioError> {
+        let p = self.parameters()?;
+        let mut given: Vec<(String, usize)> = vec![];
+        for name in self.inputs.keys() {
+            let i = input_index(name).ok_or_else(|| {
+                let hint = crate::model::params::did_you_mean(name, crate::model::params::Causality::Input)
+                    .map(|s| format!(" (did you mean '{s}'?)"))
+                    .unwrap_or_default();
+                self.at(name, format!("unknown input '{name}'{hint}; inputs are valve_command, position_reference, pto_force"))
+            })?;
+            given.push((name.clone(), i));
+        }
+        if let Some(t) = table {
+            given.extend(
+                t.columns
+                    .iter()
+                    .map(|(i, _)| (input_name(*i).to_string(), *i)),
+            );
+        }
+        for (name, i) in given {
+            if let Some(why) = crate::model::ignored_input(&p, i) {
+                return Err(self.at(&name, format!("input '{name}' would be ignored: {why}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Size of the CSV a run writes, bytes (an estimate).
+    pub fn output_bytes(&self) -> f64 {
+        let rows = self.stop_time / self.output_interval + 1.0;
+        let columns = 1 + VARIABLES
+            .iter()
+            .filter(|v| v.causality != Causality::Parameter)
+            .count();
+        rows * columns as f64 * CELL_BYTES
     }
 
     fn inputs_at(
@@ -292,9 +413,9 @@ impl Scenario {
 
     /// Runs the scenario; `progress` is told the simulated time now and then.
     pub fn run(&self, mut progress: impl FnMut(f64)) -> Result<Run, ScenarioError> {
-        if !(self.stop_time > 0.0 && self.stop_time.is_finite()) {
-            return Err(ScenarioError::Input(format!(
-                "stop_time = {} must be positive",
+        if !(self.stop_time > 0.0 && self.stop_time <= MAX_STOP_TIME_S) {
+            return Err(self.at("stop_time", format!(
+                "stop_time = {} s must be positive and at most {MAX_STOP_TIME_S} s (a day of model time); split longer campaigns into runs",
                 self.stop_time
             )));
         }
@@ -309,6 +430,7 @@ impl Scenario {
             Some(p) => Some(InputTable::read(p)?),
             None => None,
         };
+        self.check_inputs(table.as_ref())?;
         let mut sim = Simulator::new(
             params,
             self.inputs_at(0.0, table.as_ref())?,
@@ -357,60 +479,5 @@ impl Scenario {
             velocity_capacity_m_s: sim.rig.velocity_capacity_m_s(),
             half_stroke_m: sim.rig.chambers.half_stroke_m,
         })
-    }
-}
-
-/// Figures of merit of a run.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Summary {
-    pub duration_s: f64,
-    /// Statistics after the wave ramp (closed loop).
-    pub tracking_rms_m: f64,
-    pub tracking_max_m: f64,
-    pub reference_amplitude_m: f64,
-    pub pto_mean_power_w: f64,
-    pub hydraulic_mean_power_w: f64,
-    pub peak_command_v: f64,
-    pub min_pressure_pa: f64,
-    pub max_pressure_pa: f64,
-    /// Controller samples at which the reference was beyond the stroke or too fast.
-    pub unfollowable_samples: u64,
-}
-
-/// Summarises `run` from time `t_from` on (e.g. after the wave ramp).
-pub fn summarize(run: &Run, t_from: f64) -> Summary {
-    let t = run.series("time");
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t_from - 1e-12).collect();
-    let get = |name: &str| run.series(name);
-    let (e, r, pto, hyd, cmd, pa, pb) = (
-        get("tracking_error"),
-        get("reference"),
-        get("pto_power"),
-        get("hydraulic_power"),
-        get("command"),
-        get("pressure_a"),
-        get("pressure_b"),
-    );
-    let n = idx.len().max(1) as f64;
-    let mean = |v: &Vec<f64>| idx.iter().map(|&i| v[i]).sum::<f64>() / n;
-    Summary {
-        duration_s: t.last().copied().unwrap_or(0.0),
-        tracking_rms_m: (idx.iter().map(|&i| e[i] * e[i]).sum::<f64>() / n).sqrt(),
-        tracking_max_m: idx.iter().map(|&i| e[i].abs()).fold(0.0, f64::max),
-        reference_amplitude_m: idx.iter().map(|&i| r[i].abs()).fold(0.0, f64::max),
-        pto_mean_power_w: mean(&pto),
-        hydraulic_mean_power_w: mean(&hyd),
-        peak_command_v: cmd.iter().map(|v| v.abs()).fold(0.0, f64::max),
-        min_pressure_pa: pa
-            .iter()
-            .chain(pb.iter())
-            .copied()
-            .fold(f64::INFINITY, f64::min),
-        max_pressure_pa: pa
-            .iter()
-            .chain(pb.iter())
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max),
-        unfollowable_samples: run.events.unfollowable(),
     }
 }

@@ -36,6 +36,9 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// One CSV row per this many seconds (overrides the scenario's output_interval).
+        #[arg(long)]
+        output_interval: Option<f64>,
     },
     /// Run the checks of the paper's figures and print a table.
     Check,
@@ -149,7 +152,8 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Simulate {
             scenario: path,
             out,
-        } => simulate(&path, &out)?,
+            output_interval,
+        } => simulate(&path, &out, output_interval)?,
         Command::Sea {
             hs,
             tp,
@@ -287,24 +291,41 @@ fn run(cli: Cli) -> Result<(), String> {
     Ok(())
 }
 
-fn simulate(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
-    use hydrowave::model::param;
-    let sc = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+fn simulate(
+    path: &std::path::Path,
+    out: &std::path::Path,
+    output_interval: Option<f64>,
+) -> Result<(), String> {
+    let mut sc = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+    if let Some(dt) = output_interval {
+        sc.output_interval = dt;
+    }
+    let params = sc.parameters().map_err(|e| e.to_string())?;
     let stem = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("run")
         .to_string();
+    if sc.output_bytes() > scenario::LARGE_OUTPUT_BYTES {
+        eprintln!(
+            "hydrowave: warning: the CSV will be about {:.0} MB ({} s at one row per {} s); pass --output-interval {} for a tenth of it",
+            sc.output_bytes() / 1e6,
+            sc.stop_time,
+            sc.output_interval,
+            10.0 * sc.output_interval
+        );
+    }
     if let Some((d, v_cap, half)) = sc.demand().map_err(|e| e.to_string())? {
+        let advice = hydrowave::summary::shrink_advice(&params);
         if d.max_speed_m_s > v_cap {
             eprintln!(
-                "hydrowave: warning: the reference asks for up to {:.3} m/s; valve and pump deliver {v_cap:.3} m/s: the rig will lag where it is faster",
+                "hydrowave: warning: the reference asks for up to {:.3} m/s; valve and pump deliver {v_cap:.3} m/s: the rig will lag where it is faster ({advice})",
                 d.max_speed_m_s
             );
         }
         if d.max_excursion_m > half {
             eprintln!(
-                "hydrowave: warning: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m: the rod will sit on the end stops",
+                "hydrowave: warning: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m: the rod will sit on the end stops ({advice})",
                 d.max_excursion_m
             );
         }
@@ -328,51 +349,28 @@ fn simulate(path: &std::path::Path, out: &std::path::Path) -> Result<(), String>
     let csv = out.join(format!("{stem}.csv"));
     let png = out.join(format!("{stem}.png"));
     run.write_csv(&csv)?;
-    plot::plot_run(&run, &png, &format!("HydroWave: {stem}"))?;
-    let params = sc.parameters().map_err(|e| e.to_string())?;
-    let ramp = params.get(param::WAVE_RAMP_TIME);
-    let s = scenario::summarize(&run, ramp);
+    let plots = plot::plot_run(&run, &params, &png, &format!("HydroWave: {stem}"))?;
+    let s = hydrowave::summary::summarize(&run, &params);
     println!(
         "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",
         s.duration_s,
         s.duration_s / secs
     );
-    if s.reference_amplitude_m > 0.0 {
-        let (label, size) = if params.get(param::REFERENCE_KIND) == 3.0 {
-            (
-                "Hs",
-                params.get(param::WAVE_HEIGHT) / params.get(param::WAVE_SCALE),
-            )
-        } else {
-            ("amplitude", s.reference_amplitude_m)
-        };
-        println!(
-            "tracking error after {ramp} s: RMS {:.3} mm ({:.2} % of {label}), max {:.3} mm ({:.2} %)",
-            s.tracking_rms_m * 1e3,
-            100.0 * s.tracking_rms_m / size,
-            s.tracking_max_m * 1e3,
-            100.0 * s.tracking_max_m / size
-        );
+    for line in hydrowave::summary::lines(&s, &run, &params) {
+        println!("{line}");
+    }
+    for w in hydrowave::summary::warnings(&s, &run, &params) {
+        eprintln!("hydrowave: warning: {w}");
     }
     println!(
-        "PTO mean power {:.1} W, hydraulic power drawn {:.1} W",
-        s.pto_mean_power_w, s.hydraulic_mean_power_w
+        "wrote {} and {}",
+        csv.display(),
+        plots
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    println!(
-        "peak command {:.2} V, chamber pressures {:.2} .. {:.2} bar",
-        s.peak_command_v,
-        s.min_pressure_pa * 1e-5,
-        s.max_pressure_pa * 1e-5
-    );
-    println!(
-        "samples the rig could not follow: {} ({} too fast for its {:.3} m/s, {} beyond the stroke); fastest demand {:.3} m/s",
-        s.unfollowable_samples,
-        run.events.too_fast,
-        run.velocity_capacity_m_s,
-        run.events.beyond_stroke,
-        run.demand.max_speed_m_s
-    );
-    println!("wrote {} and {}", csv.display(), png.display());
     Ok(())
 }
 

@@ -147,9 +147,17 @@ impl Recording {
             }
         };
         let side_err = |e: ModelError| RecordingError(format!("{}: {e}", sidecar_path.display()));
+        let line_of = |key: &str| {
+            text.lines()
+                .position(|l| l.contains(&format!("\"{key}\"")))
+                .map(|i| format!("line {}: ", i + 1))
+                .unwrap_or_default()
+        };
         let mut params = Parameters::default();
         for (k, &v) in &side.parameters {
-            params.set_by_name(k, v).map_err(side_err)?;
+            params.set_by_name(k, v).map_err(|e| {
+                RecordingError(format!("{}: {}{e}", sidecar_path.display(), line_of(k)))
+            })?;
         }
         for (k, &v) in &side.initial {
             let name = format!("initial.{k}");
@@ -187,8 +195,12 @@ impl Recording {
                 }
                 _ => {
                     return err(format!(
-                        "{}: unknown parameter '{k}' in 'uncertain'",
-                        sidecar_path.display()
+                        "{}: {}unknown parameter '{k}' in 'uncertain'{}",
+                        sidecar_path.display(),
+                        line_of(k),
+                        crate::model::params::did_you_mean(k, Causality::Parameter)
+                            .map(|s| format!(" (did you mean '{s}'?)"))
+                            .unwrap_or_default()
                     ))
                 }
             }
@@ -223,9 +235,10 @@ impl Recording {
         for r in &required {
             if col(r).is_none() {
                 return err(format!(
-                    "{file}: line 1: required column '{r}' is missing ({} recording); columns: {}",
+                    "{file}: line 1: required column '{r}' is missing ({} recording); columns: {}{}",
                     side.mode,
-                    headers.join(", ")
+                    headers.join(", "),
+                    crate::model::params::separator_hint(&headers)
                 ));
             }
         }

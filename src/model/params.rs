@@ -63,7 +63,10 @@ pub enum ModelError {
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ModelError::UnknownParameter(n) => write!(f, "unknown parameter '{n}'"),
+            ModelError::UnknownParameter(n) => match did_you_mean(n, Causality::Parameter) {
+                Some(s) => write!(f, "unknown parameter '{n}' (did you mean '{s}'?)"),
+                None => write!(f, "unknown parameter '{n}'"),
+            },
             ModelError::NotFinite { name, value } => {
                 write!(f, "parameter '{name}' = {value} is not a finite number")
             }
@@ -87,6 +90,34 @@ pub fn parameter_info(index: usize) -> &'static Variable {
         .iter()
         .find(|v| v.causality == Causality::Parameter && v.index == index)
         .expect("generated table holds every parameter index")
+}
+
+/// The known name of `causality` closest to `name`, when it is close enough to be a typo.
+pub fn did_you_mean(name: &str, causality: Causality) -> Option<&'static str> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == causality)
+        .map(|v| (strsim::jaro_winkler(name, v.name), v.name))
+        .filter(|(score, _)| *score > 0.85)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, n)| n)
+}
+
+/// A hint for a CSV whose header did not split on commas (e.g. written with ';' or tabs).
+pub fn separator_hint(header: &[String]) -> String {
+    match header {
+        [only] => [';', '\t', ' ']
+            .iter()
+            .find(|c| only.contains(**c))
+            .map(|c| {
+                format!(
+                    " (the header is one column with {:?} in it: the file seems to be separated by {:?}; HydroWave reads comma-separated files)",
+                    only, c
+                )
+            })
+            .unwrap_or_default(),
+        _ => String::new(),
+    }
 }
 
 /// Looks a variable up by its canonical name.

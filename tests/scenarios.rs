@@ -1,0 +1,101 @@
+//! Scenarios as a user writes them: the mode is stated and an input it would ignore is an error
+//! at its line; unknown names get a "did you mean"; absurd stop times are refused; the summary of
+//! a run shorter than the wave ramp is the mean of what was run, never "-0.0".
+use hydrowave::scenario::Scenario;
+use hydrowave::summary::{fixed, lines, summarize};
+use std::path::PathBuf;
+
+fn scenario(name: &str, text: &str) -> (PathBuf, Result<Scenario, String>) {
+    let dir = std::env::temp_dir().join(format!("hydrowave-scenarios-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let s = Scenario::from_file(&path).map_err(|e| e.to_string());
+    (path, s)
+}
+
+fn run_error(name: &str, text: &str) -> String {
+    let (_, s) = scenario(name, text);
+    match s.and_then(|s| s.run(|_| {}).map(|_| ()).map_err(|e| e.to_string())) {
+        Ok(()) => panic!("{name}: expected an error"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn inputs_the_mode_ignores_are_errors_at_their_line() {
+    let e = run_error(
+        "closed_with_command",
+        "mode = \"closed_loop\"\nstop_time = 0.1\n\n[inputs]\nvalve_command = { kind = \"step\", time = 0.01, before = 0, after = 5 }\n",
+    );
+    assert!(
+        e.contains("line 5") && e.contains("valve_command") && e.contains("controller.mode = 0"),
+        "{e}"
+    );
+    let e = run_error(
+        "open_with_reference",
+        "mode = \"open_loop\"\nstop_time = 0.1\n[inputs]\nposition_reference = { kind = \"constant\", value = 0.01 }\n",
+    );
+    assert!(
+        e.contains("line 4") && e.contains("position_reference") && e.contains("open loop"),
+        "{e}"
+    );
+    let e = run_error(
+        "generated_and_input",
+        "mode = \"closed_loop\"\nstop_time = 0.1\n[parameters]\n\"reference.kind\" = 2\n[inputs]\nposition_reference = { kind = \"constant\", value = 0.01 }\n",
+    );
+    assert!(e.contains("reference.kind"), "{e}");
+    let e = run_error("no_mode", "stop_time = 0.1\n");
+    assert!(e.contains("mode = \"open_loop\""), "{e}");
+    let e = run_error(
+        "contradiction",
+        "mode = \"open_loop\"\nstop_time = 0.1\n[parameters]\n\"controller.mode\" = 1\n",
+    );
+    assert!(e.contains("line 4") && e.contains("contradicts"), "{e}");
+}
+
+#[test]
+fn unknown_names_get_a_suggestion_and_absurd_stop_times_a_refusal() {
+    let e = run_error(
+        "typo",
+        "mode = \"open_loop\"\nstop_time = 0.1\n\n[parameters]\n\"valve.omega\" = 535\n",
+    );
+    assert!(
+        e.contains("typo.toml: line 5") && e.contains("did you mean 'valve.omega_n'"),
+        "{e}"
+    );
+    let e = run_error("long", "mode = \"open_loop\"\nstop_time = 1e7\n");
+    assert!(e.contains("line 2") && e.contains("at most 86400"), "{e}");
+}
+
+#[test]
+fn a_run_shorter_than_the_ramp_is_summarised_over_what_was_run() {
+    let (_, s) = scenario(
+        "short_sea",
+        "mode = \"closed_loop\"\nstop_time = 2.0\noutput_interval = 0.001\n[parameters]\n\"reference.kind\" = 2\n",
+    );
+    let s = s.unwrap();
+    let run = s.run(|_| {}).unwrap();
+    let p = s.parameters().unwrap();
+    let sum = summarize(&run, &p);
+    let mean = |c: &str| {
+        let v = run.series(c);
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    assert_eq!(
+        sum.from_s, 0.0,
+        "2 s is inside the 10 s ramp: the figures cover the whole run"
+    );
+    assert!(
+        (sum.pto_mean_power_w - mean("pto_power")).abs() < 1e-9 * mean("pto_power").abs().max(1.0)
+    );
+    assert!(
+        (sum.hydraulic_mean_power_w - mean("hydraulic_power")).abs()
+            < 1e-9 * mean("hydraulic_power").abs().max(1.0)
+    );
+    let text = lines(&sum, &run, &p).join("\n");
+    assert!(text.contains("tracking error over the whole run"), "{text}");
+    assert!(!text.contains("-0.0"), "{text}");
+    assert_eq!(fixed(-0.00001, 1), "0.0");
+    assert_eq!(fixed(-0.5, 1), "-0.5");
+}
