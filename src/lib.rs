@@ -12,6 +12,7 @@ pub mod model;
 pub mod package;
 pub mod plot;
 pub mod scenario;
+pub mod sea;
 pub mod simulator;
 pub mod solver;
 pub mod summary;

@@ -52,7 +52,12 @@ pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String,
         let v = VARIABLES
             .iter()
             .find(|v| v.name == name && v.causality == Causality::Parameter)
-            .ok_or_else(|| format!("'{name}' is not a parameter of the FMU"))?;
+            .ok_or_else(|| {
+                let hint = crate::model::params::did_you_mean(name, Causality::Parameter)
+                    .map(|s| format!(" (did you mean '{s}'?)"))
+                    .unwrap_or_default();
+                format!("--start {name}=...: '{name}' is not a parameter of the FMU{hint}")
+            })?;
         crate::model::params::check_value(v, *value).map_err(|e| e.to_string())?;
         let key = format!("name=\"{name}\"");
         let at = xml

@@ -464,8 +464,20 @@ impl Scenario {
             row.extend(outputs.iter().map(|v| o[v.index]));
             rows.push(row);
             if k < n {
-                sim.step_to((k + 1) as f64 * self.output_interval)
-                    .map_err(ScenarioError::Sim)?;
+                // Inputs are set at every controller sample, whatever the output interval: a
+                // coarser grid would hold an interpolated reference as a staircase.
+                let (t0, t1) = (t, (k + 1) as f64 * self.output_interval);
+                let sub = ((t1 - t0) / sim.sample_time()).round().max(1.0) as usize;
+                for j in 1..=sub {
+                    let tj = t0 + (t1 - t0) * j as f64 / sub as f64;
+                    sim.step_to(tj).map_err(ScenarioError::Sim)?;
+                    if j < sub {
+                        let u = self.inputs_at(tj, table.as_ref())?;
+                        for (i, &v) in u.iter().enumerate() {
+                            sim.set_input(i, v).map_err(ScenarioError::Sim)?;
+                        }
+                    }
+                }
             }
             if k % 1000 == 0 {
                 progress(t);

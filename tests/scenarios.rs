@@ -99,3 +99,35 @@ fn a_run_shorter_than_the_ramp_is_summarised_over_what_was_run() {
     assert_eq!(fixed(-0.00001, 1), "0.0");
     assert_eq!(fixed(-0.5, 1), "-0.5");
 }
+
+#[test]
+fn a_synthesised_sea_is_an_input_csv_as_written_and_is_not_a_staircase() {
+    let dir = std::env::temp_dir().join(format!("hydrowave-sea-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sea = hydrowave::sea::Sea {
+        hs: 0.6,
+        tp: 8.0,
+        gamma: 3.3,
+        components: 200,
+        seed: 3,
+        duration_s: 200.0,
+        dt_s: 0.25,
+        scale: Some(5.0),
+    };
+    sea.write(&dir.join("sea.csv")).unwrap();
+    std::fs::write(
+        dir.join("sea.toml"),
+        "mode = \"closed_loop\"\nstop_time = 60\noutput_interval = 0.01\ninput_csv = \"sea.csv\"\n[parameters]\n\"reference.kind\" = 0\n",
+    )
+    .unwrap();
+    let s = Scenario::from_file(&dir.join("sea.toml")).unwrap();
+    let run = s.run(|_| {}).unwrap();
+    // Hs 0.6 m, Tp 8 s at 1:5: the sea's own speeds stay near 2 pi Hs/2 / Tp at model scale
+    // (0.1 m/s, peaks a few times that); a held 0.11 s staircase would ask for metres per second.
+    assert!(
+        run.demand.max_speed_m_s < 0.5,
+        "{} m/s",
+        run.demand.max_speed_m_s
+    );
+    assert!(run.demand.max_excursion_m > 0.02);
+}

@@ -42,7 +42,8 @@ enum Command {
     },
     /// Run the checks of the paper's figures and print a table.
     Check,
-    /// Write a synthesised irregular sea (full-scale elevation) as CSV: time, elevation.
+    /// Write a synthesised irregular sea as CSV: model-scale time, position_reference (what a
+    /// scenario's input_csv reads), or with --full-scale time, elevation.
     Sea {
         /// Significant height Hs, m (full scale).
         #[arg(long, default_value_t = 1.5)]
@@ -63,6 +64,12 @@ enum Command {
         /// Sample interval, s (full scale).
         #[arg(long, default_value_t = 0.25)]
         dt: f64,
+        /// Model scale 1:SCALE of the written position_reference (Froude scaling).
+        #[arg(long, default_value_t = 5.0)]
+        scale: f64,
+        /// Write the full-scale elevation (time, elevation) instead.
+        #[arg(long)]
+        full_scale: bool,
         #[arg(long, default_value = "out/sea.csv")]
         out: PathBuf,
         /// Also write the JONSWAP formula S(f) on the synthesised band: frequency, density.
@@ -162,47 +169,30 @@ fn run(cli: Cli) -> Result<(), String> {
             seed,
             duration,
             dt,
+            scale,
+            full_scale,
             out,
             spectrum_out,
         } => {
+            let sea = hydrowave::sea::Sea {
+                hs,
+                tp,
+                gamma,
+                components,
+                seed,
+                duration_s: duration,
+                dt_s: dt,
+                scale: (!full_scale).then_some(scale),
+            };
             if let Some(p) = spectrum_out {
-                let mut w =
-                    csv::Writer::from_path(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-                w.write_record(["frequency", "density"])
-                    .map_err(|e| e.to_string())?;
-                let (lo, hi) = (0.2 / tp, 5.0 / tp);
-                for k in 0..=2000 {
-                    let f = lo + (hi - lo) * k as f64 / 2000.0;
-                    let s = hydrowave::model::waves::jonswap_density(f, hs, tp, gamma);
-                    w.write_record([format!("{f:.17e}"), format!("{s:.17e}")])
-                        .map_err(|e| e.to_string())?;
-                }
-                w.flush().map_err(|e| e.to_string())?;
+                sea.write_spectrum(&p)?;
             }
-            if !(dt > 0.0 && duration > dt) {
-                return Err(format!(
-                    "--dt {dt} and --duration {duration} must be positive, duration > dt"
-                ));
-            }
-            let comps =
-                hydrowave::model::waves::jonswap_components(hs, tp, gamma, components, seed);
-            if let Some(d) = out.parent() {
-                std::fs::create_dir_all(d)
-                    .map_err(|e| format!("cannot create {}: {e}", d.display()))?;
-            }
-            let mut w =
-                csv::Writer::from_path(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-            w.write_record(["time", "elevation"])
-                .map_err(|e| e.to_string())?;
-            let n = (duration / dt).round() as usize;
-            for k in 0..n {
-                let t = k as f64 * dt;
-                let e = hydrowave::model::waves::elevation(&comps, t).0;
-                w.write_record([format!("{t}"), format!("{e:.9e}")])
-                    .map_err(|e| e.to_string())?;
-            }
-            w.flush().map_err(|e| e.to_string())?;
-            println!("wrote {} ({n} samples, Hs {hs} m, Tp {tp} s, gamma {gamma}, {components} components, seed {seed})", out.display());
+            let n = sea.write(&out)?;
+            let form = match sea.scale {
+                Some(s) => format!("model scale 1:{s}, column position_reference: the input_csv of a closed_loop scenario with reference.kind = 0"),
+                None => "full scale, column elevation".into(),
+            };
+            println!("wrote {} ({n} samples, Hs {hs} m, Tp {tp} s, gamma {gamma}, {components} components, seed {seed}; {form})", out.display());
         }
         Command::Diagnose {
             recordings,

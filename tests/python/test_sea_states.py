@@ -18,7 +18,7 @@ def hydrowave():
 def synthesize(tmp_path, gamma, seed, duration=10800.0, dt=0.25):
     sea, spec = tmp_path / f"sea_{gamma}_{seed}.csv", tmp_path / f"spec_{gamma}.csv"
     subprocess.run([hydrowave(), "sea", "--hs", str(HS), "--tp", str(TP), "--gamma", str(gamma), "--seed", str(seed),
-                    "--duration", str(duration), "--dt", str(dt), "--out", str(sea), "--spectrum-out", str(spec)],
+                    "--duration", str(duration), "--dt", str(dt), "--full-scale", "--out", str(sea), "--spectrum-out", str(spec)],
                    check=True, stdout=subprocess.DEVNULL)
     return (np.genfromtxt(sea, delimiter=",", names=True), np.genfromtxt(spec, delimiter=",", names=True))
 
