@@ -35,7 +35,7 @@ impl Sea {
                 self.dt_s, self.duration_s
             ));
         }
-        if let Some(s) = self.scale.filter(|s| !(*s >= 1.0)) {
+        if let Some(s) = self.scale.filter(|s| s.is_nan() || *s < 1.0) {
             return Err(format!("--scale {s} must be at least 1 (1:scale model)"));
         }
         let comps = jonswap_components(self.hs, self.tp, self.gamma, self.components, self.seed);
