@@ -5,14 +5,17 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 export CARGO_TERM_COLOR=never
 
+# ensure_venv [REQUIREMENTS]: the pinned environment of REQUIREMENTS (default requirements.txt,
+# the whole test stack; scripts/demo passes requirements-demo.txt, what the demo needs).
 ensure_venv() {
-  local stamp=.venv/.requirements.sha
+  local req=${1:-requirements.txt}
+  local stamp=".venv/.$(basename "$req").sha"
   local want
-  want=$(sha256sum requirements.txt | cut -d' ' -f1)
+  want=$(sha256sum "$req" | cut -d' ' -f1)
   if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
-    echo "== setting up .venv (pinned requirements.txt)"
+    echo "== setting up .venv (pinned $req)"
     python3 -m venv .venv
-    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r "$req"
     echo "$want" > "$stamp"
   fi
   export PATH="$ROOT/.venv/bin:$PATH"

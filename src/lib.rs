@@ -7,6 +7,7 @@
 
 pub mod checks;
 pub mod diagnose;
+pub mod docs;
 pub mod fmi;
 pub mod model;
 pub mod package;

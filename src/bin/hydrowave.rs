@@ -126,6 +126,11 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         round: u64,
     },
+    /// Write the parameter table (docs/parameters.md) from the model description.
+    Parameters {
+        #[arg(long, default_value = "docs/parameters.md")]
+        out: PathBuf,
+    },
     /// Write the C header of the exported functions (cbindgen; includes fmi2Functions.h).
     Header {
         #[arg(long, default_value = "target/include/HydroWave_fmi2.h")]
@@ -248,6 +253,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
                 println!("wrote {}", p.display());
             }
+        }
+        Command::Parameters { out } => {
+            std::fs::write(&out, hydrowave::docs::parameters())
+                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            println!("wrote {}", out.display());
         }
         Command::Header { out } => {
             if let Some(d) = out.parent() {
