@@ -2,7 +2,7 @@
 
 use crate::model::params::{input, output, param, N_INPUTS};
 use crate::model::{orifice::Orifices, Parameters};
-use crate::scenario::{Mode, Scenario};
+use crate::scenario::{Mode, Scenario, ScenarioError};
 use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
 use crate::summary::summarize;
 use std::collections::BTreeMap;
@@ -44,7 +44,7 @@ pub fn rated_flow(params: &Parameters, dp: f64) -> f64 {
 pub fn regular_wave_tracking(
     params: &Parameters,
     stop_time: f64,
-) -> Result<(f64, f64, f64), String> {
+) -> Result<(f64, f64, f64), ScenarioError> {
     let mut sc = Scenario {
         description: String::new(),
         stop_time,
@@ -65,8 +65,8 @@ pub fn regular_wave_tracking(
     }
     sc.parameters.insert("reference.kind".into(), 2.0);
     sc.parameters.insert("controller.mode".into(), 1.0);
-    let run = sc.run(|_| {}).map_err(|e| e.to_string())?;
-    let s = summarize(&run, &sc.parameters().map_err(|e| e.to_string())?);
+    let run = sc.run(|_| {})?;
+    let s = summarize(&run, &sc.parameters()?);
     let amp = params.get(param::WAVE_HEIGHT) / params.get(param::WAVE_SCALE) / 2.0;
     Ok((
         100.0 * s.tracking_rms_m / amp,
@@ -110,9 +110,9 @@ pub struct Check {
     pub pass: bool,
 }
 
-pub fn paper_checks() -> Result<Vec<Check>, String> {
+pub fn paper_checks() -> Result<Vec<Check>, ScenarioError> {
     let p = Parameters::default();
-    let (rise, overshoot) = spool_step(&p, 5.0).map_err(|e| e.to_string())?;
+    let (rise, overshoot) = spool_step(&p, 5.0).map_err(ScenarioError::Sim)?;
     let q = rated_flow(&p, 35e5) * 60_000.0;
     let o = Orifices::new(&p);
     let areas: Vec<String> = [0.0, 0.2e-3, 0.4e-3, 0.7e-3, 1.0e-3]
@@ -120,7 +120,7 @@ pub fn paper_checks() -> Result<Vec<Check>, String> {
         .map(|&s| format!("{:.2} mm: {:.3} mm2", s * 1e3, o.area(s) * 1e6))
         .collect();
     let (rms, max, peak) = regular_wave_tracking(&p, 30.0)?;
-    let (final_err, settle) = closed_loop_step(&p).map_err(|e| e.to_string())?;
+    let (final_err, settle) = closed_loop_step(&p).map_err(ScenarioError::Sim)?;
     Ok(vec![
         Check {
             name: "valve step 0->5 V, 0-90 % rise",

@@ -8,6 +8,7 @@
 pub mod checks;
 pub mod diagnose;
 pub mod docs;
+pub mod files;
 pub mod fmi;
 pub mod model;
 pub mod package;

@@ -1,6 +1,7 @@
 //! Packages `HydroWave.fmu`: modelDescription.xml (optionally with other start values), the
 //! shared library under binaries/linux64 and documentation/index.html.
 
+use crate::files::FileError;
 use crate::model::params::{Causality, VARIABLES};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -46,7 +47,7 @@ pub fn default_library() -> Option<PathBuf> {
 }
 
 /// modelDescription.xml with the start values of some parameters replaced.
-pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String, String> {
+pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String, FileError> {
     let mut xml = MODEL_DESCRIPTION.to_string();
     for (name, value) in starts {
         let v = VARIABLES
@@ -56,18 +57,25 @@ pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String,
                 let hint = crate::model::params::did_you_mean(name, Causality::Parameter)
                     .map(|s| format!(" (did you mean '{s}'?)"))
                     .unwrap_or_default();
-                format!("--start {name}=...: '{name}' is not a parameter of the FMU{hint}")
+                FileError::Content(format!(
+                    "--start {name}=...: '{name}' is not a parameter of the FMU{hint}"
+                ))
             })?;
-        crate::model::params::check_value(v, *value).map_err(|e| e.to_string())?;
+        crate::model::params::check_value(v, *value)
+            .map_err(|e| FileError::Content(format!("--start {name}={value}: {e}")))?;
+        let broken =
+            |what: &str| FileError::Content(format!("modelDescription.xml: {what} of '{name}'"));
         let key = format!("name=\"{name}\"");
-        let at = xml
-            .find(&key)
-            .ok_or_else(|| format!("'{name}' not in modelDescription.xml"))?;
-        let start_at = at + xml[at..].find("start=\"").ok_or("no start attribute")? + 7;
+        let at = xml.find(&key).ok_or_else(|| broken("no variable"))?;
+        let start_at = at
+            + xml[at..]
+                .find("start=\"")
+                .ok_or_else(|| broken("no start attribute"))?
+            + 7;
         let end = start_at
             + xml[start_at..]
                 .find('"')
-                .ok_or("unterminated start attribute")?;
+                .ok_or_else(|| broken("an unterminated start attribute"))?;
         let text = match v.kind {
             crate::model::params::VarKind::Integer => format!("{}", *value as i64),
             crate::model::params::VarKind::Real => format!("{value:e}"),
@@ -148,23 +156,26 @@ fmi2SetupExperiment, default 1e-4) restarts at every controller sample.</p>
 }
 
 /// Writes the FMU archive to `out`.
-pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), String> {
-    let lib = std::fs::read(library)
-        .map_err(|e| format!("cannot read the FMU library {}: {e}", library.display()))?;
+pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), FileError> {
+    let lib = std::fs::read(library).map_err(FileError::io(library))?;
     let xml = model_description_with_starts(starts)?;
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        crate::files::create_dir(dir)?;
     }
     let tmp = out.with_extension("fmu.partial");
-    let result = (|| -> Result<(), String> {
-        let file = std::fs::File::create(&tmp)
-            .map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let result = (|| -> Result<(), FileError> {
+        let file = std::fs::File::create(&tmp).map_err(FileError::io(&tmp))?;
         let mut zip = zip::ZipWriter::new(file);
         let opts = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated);
-        let e = |e: zip::result::ZipError| e.to_string();
-        let io = |e: std::io::Error| e.to_string();
+        let e = |source: zip::result::ZipError| FileError::Zip {
+            path: tmp.clone(),
+            source,
+        };
+        let io = |source: std::io::Error| FileError::Io {
+            path: tmp.clone(),
+            source,
+        };
         zip.start_file("modelDescription.xml", opts).map_err(e)?;
         zip.write_all(xml.as_bytes()).map_err(io)?;
         zip.start_file(
@@ -176,7 +187,8 @@ pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result
         if !starts.is_empty() {
             let map: std::collections::BTreeMap<&str, f64> =
                 starts.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-            let json = serde_json::to_string_pretty(&map).map_err(|e| e.to_string())?;
+            let json = serde_json::to_string_pretty(&map)
+                .map_err(|err| FileError::Content(format!("start values: {err}")))?;
             let name = format!("resources/{}", crate::fmi::resources::START_VALUES);
             zip.start_file(name, opts).map_err(e)?;
             zip.write_all(json.as_bytes()).map_err(io)?;
@@ -188,10 +200,10 @@ pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result
         Ok(())
     })();
     match result {
-        Ok(()) => std::fs::rename(&tmp, out)
-            .map_err(|e| format!("cannot move the FMU to {}: {e}", out.display())),
+        Ok(()) => std::fs::rename(&tmp, out).map_err(FileError::io(out)),
         Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
+            // The partial archive is ours; failing to remove it must not hide the first error.
+            std::fs::remove_file(&tmp).ok();
             Err(e)
         }
     }

@@ -1,5 +1,6 @@
 //! PNG plots of a run: position and reference, valve command, pressures.
 
+use crate::files::FileError;
 use crate::model::params::param;
 use crate::model::Parameters;
 use crate::scenario::Run;
@@ -75,7 +76,7 @@ fn finite_runs(t: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
 }
 
 /// Draws stacked panels sharing the time axis `t`.
-pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(), String> {
+pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(), FileError> {
     plot_panels_x(path, title, "time [s]", t, panels)
 }
 
@@ -86,14 +87,14 @@ pub fn plot_panels_x(
     x_label: &str,
     t: &[f64],
     panels: &[Panel],
-) -> Result<(), String> {
+) -> Result<(), FileError> {
     register_font();
     let h = 300 * panels.len() as u32 + 60;
     let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(FileError::plot(path))?;
     let root = root
         .titled(title, ("sans-serif", 22))
-        .map_err(|e| e.to_string())?;
+        .map_err(FileError::plot(path))?;
     let areas = root.split_evenly((panels.len(), 1));
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
@@ -109,20 +110,20 @@ pub fn plot_panels_x(
             .x_label_area_size(35)
             .y_label_area_size(70)
             .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
-            .map_err(|e| e.to_string())?;
+            .map_err(FileError::plot(path))?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(panel.y_label)
             .label_style(("sans-serif", 14))
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(FileError::plot(path))?;
         for (_, s, color) in &panel.series {
             // A missing sample breaks the line instead of sending it off the axes.
             for run in finite_runs(t, s) {
                 chart
                     .draw_series(LineSeries::new(run, color.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(FileError::plot(path))?;
             }
         }
         for (i, (name, _, color)) in panel.series.iter().enumerate() {
@@ -132,17 +133,17 @@ pub fn plot_panels_x(
                     vec![(5, y), (30, y)],
                     color.stroke_width(3),
                 ))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::plot(path))?;
             legend_area
                 .draw(&Text::new(
                     name.to_string(),
                     (36, y - 8),
                     ("sans-serif", 14),
                 ))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::plot(path))?;
         }
     }
-    root.present().map_err(|e| e.to_string())
+    root.present().map_err(FileError::plot(path))
 }
 
 /// Runs longer than this get a zoomed window, an envelope and (irregular seas) a spectrum.
@@ -163,7 +164,7 @@ pub fn plot_run(
     params: &Parameters,
     path: &Path,
     title: &str,
-) -> Result<Vec<std::path::PathBuf>, String> {
+) -> Result<Vec<std::path::PathBuf>, FileError> {
     let t = run.series("time");
     let end = t.last().copied().unwrap_or(0.0);
     let mut written = vec![path.to_path_buf()];
@@ -263,14 +264,14 @@ fn min_max(t: &[f64], v: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
 }
 
 /// Draws stacked envelope panels sharing the time axis `t`.
-pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Result<(), String> {
+pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Result<(), FileError> {
     register_font();
     let h = 300 * panels.len() as u32 + 60;
     let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(FileError::plot(path))?;
     let root = root
         .titled(title, ("sans-serif", 22))
-        .map_err(|e| e.to_string())?;
+        .map_err(FileError::plot(path))?;
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(1.0),
@@ -292,14 +293,14 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
             .x_label_area_size(35)
             .y_label_area_size(70)
             .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
-            .map_err(|e| e.to_string())?;
+            .map_err(FileError::plot(path))?;
         chart
             .configure_mesh()
             .x_desc("time [s]")
             .y_desc(panel.y_label)
             .label_style(("sans-serif", 14))
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(FileError::plot(path))?;
         for (i, (name, mins, maxs, color)) in panel.bands.iter().enumerate() {
             let strokes = t
                 .iter()
@@ -309,24 +310,24 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
                 .draw_series(strokes.map(|(&x, (&a, &b))| {
                     PathElement::new(vec![(x, a), (x, b)], color.stroke_width(1))
                 }))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::plot(path))?;
             let y = 30 + 22 * i as i32;
             legend_area
                 .draw(&PathElement::new(
                     vec![(5, y), (30, y)],
                     color.stroke_width(3),
                 ))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::plot(path))?;
             legend_area
                 .draw(&Text::new(
                     name.to_string(),
                     (36, y - 8),
                     ("sans-serif", 14),
                 ))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::plot(path))?;
         }
     }
-    root.present().map_err(|e| e.to_string())
+    root.present().map_err(FileError::plot(path))
 }
 
 /// The whole run as an envelope (min and max per bin), readable however long it is.
@@ -335,7 +336,7 @@ fn envelope(
     closed: bool,
     path: &Path,
     title: &str,
-) -> Result<std::path::PathBuf, String> {
+) -> Result<std::path::PathBuf, FileError> {
     let t = run.series("time");
     let bins = 1500;
     let (tc, lo, hi) = min_max(&t, &mm(&run.series("position")), bins);
@@ -403,7 +404,7 @@ fn spectrum(
     from: f64,
     path: &Path,
     title: &str,
-) -> Result<std::path::PathBuf, String> {
+) -> Result<std::path::PathBuf, FileError> {
     let t = run.series("time");
     let dt_out = if t.len() > 1 { t[1] - t[0] } else { 1e-3 };
     let step = ((0.02 / dt_out).round() as usize).max(1);

@@ -6,7 +6,6 @@ use crate::model::{ModelError, Parameters};
 use crate::simulator::{Demand, EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// A time-varying input given in the scenario.
@@ -96,32 +95,30 @@ pub struct Scenario {
     pub source: Option<(PathBuf, String)>,
 }
 
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
+    #[error("cannot read {path}: {1}", path = .0.display())]
     Read(PathBuf, String),
+    #[error("{path}: {1}", path = .0.display())]
     Parse(PathBuf, String),
+    #[error(transparent)]
     Model(ModelError),
-    Sim(SimError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{0}")]
     Input(String),
     /// A problem with one entry of the file: file, line (1-based, 0 if unknown), message.
+    #[error("{path}: {line}{2}", path = .0.display(), line = line_prefix(*.1))]
     At(PathBuf, usize, String),
 }
 
-impl fmt::Display for ScenarioError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ScenarioError::Read(p, e) => write!(f, "cannot read {}: {e}", p.display()),
-            ScenarioError::Parse(p, e) => write!(f, "{}: {e}", p.display()),
-            ScenarioError::Model(e) => write!(f, "{e}"),
-            ScenarioError::Sim(e) => write!(f, "{e}"),
-            ScenarioError::Input(e) => write!(f, "{e}"),
-            ScenarioError::At(p, 0, e) => write!(f, "{}: {e}", p.display()),
-            ScenarioError::At(p, line, e) => write!(f, "{}: line {line}: {e}", p.display()),
-        }
+fn line_prefix(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!("line {line}: ")
     }
 }
-
-impl std::error::Error for ScenarioError {}
 
 /// A sampled run: `time`, the inputs, then the outputs of model.md section 9.
 #[derive(Clone, Debug, Default)]
@@ -147,14 +144,16 @@ impl Run {
         }
     }
 
-    pub fn write_csv(&self, path: &Path) -> Result<(), String> {
-        let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        w.write_record(&self.columns).map_err(|e| e.to_string())?;
+    pub fn write_csv(&self, path: &Path) -> Result<(), crate::files::FileError> {
+        use crate::files::FileError;
+        let mut w = csv::Writer::from_path(path).map_err(FileError::csv(path))?;
+        w.write_record(&self.columns)
+            .map_err(FileError::csv(path))?;
         for r in &self.rows {
             w.write_record(r.iter().map(|v| format!("{v:.12e}")))
-                .map_err(|e| e.to_string())?;
+                .map_err(FileError::csv(path))?;
         }
-        w.flush().map_err(|e| e.to_string())
+        w.flush().map_err(FileError::io(path))
     }
 }
 

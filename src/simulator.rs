@@ -10,7 +10,6 @@ use crate::model::{
 };
 use crate::solver::{Rosenbrock23, SolverError, SolverStats};
 use std::cell::RefCell;
-use std::fmt;
 
 /// Default relative tolerance of the integrator when the importer gives none.
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
@@ -30,33 +29,16 @@ pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
 /// Typical magnitude of each state; absolute tolerance = rtol * scale.
 pub const STATE_SCALE: State = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
-    Model(ModelError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
     Solver(SolverError),
+    #[error("input '{name}' = {value} is not a finite number")]
     Input { name: &'static str, value: f64 },
+    #[error("{0}")]
     Time(String),
-}
-
-impl fmt::Display for SimError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SimError::Model(e) => write!(f, "{e}"),
-            SimError::Solver(e) => write!(f, "{e}"),
-            SimError::Input { name, value } => {
-                write!(f, "input '{name}' = {value} is not a finite number")
-            }
-            SimError::Time(m) => write!(f, "{m}"),
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl From<ModelError> for SimError {
-    fn from(e: ModelError) -> Self {
-        SimError::Model(e)
-    }
 }
 
 /// How one smooth interval (between controller samples and breakpoints) is integrated.

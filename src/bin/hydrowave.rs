@@ -1,6 +1,7 @@
 //! The `hydrowave` command line: package the FMU, simulate scenarios, check the paper's figures.
 
 use clap::{Parser, Subcommand};
+use hydrowave::files::FileError;
 use hydrowave::{checks, package, plot, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -141,23 +142,45 @@ enum Command {
 /// The header cbindgen generated for this build (see build.rs).
 const HEADER: &str = include_str!(env!("HYDROWAVE_FMI2_HEADER"));
 
-fn parse_start(s: &str) -> Result<(String, f64), String> {
+/// A `name=value` argument that is not one.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct NameValueError(String);
+
+/// Every error the CLI reports: the library's, and a usage mistake.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    Scenario(#[from] hydrowave::scenario::ScenarioError),
+    #[error(transparent)]
+    Diagnose(#[from] hydrowave::diagnose::DiagnoseError),
+    #[error(transparent)]
+    Sim(#[from] hydrowave::simulator::SimError),
+    #[error(transparent)]
+    Model(#[from] hydrowave::model::ModelError),
+    #[error("{0}")]
+    Usage(String),
+}
+
+fn parse_start(s: &str) -> Result<(String, f64), NameValueError> {
     let (k, v) = s
         .split_once('=')
-        .ok_or_else(|| format!("'{s}' is not name=value"))?;
+        .ok_or_else(|| NameValueError(format!("'{s}' is not name=value")))?;
     let v: f64 = v
         .trim()
         .parse()
-        .map_err(|_| format!("'{v}' is not a number"))?;
+        .map_err(|_| NameValueError(format!("'{v}' is not a number")))?;
     Ok((k.trim().to_string(), v))
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Fmu { out, lib, starts } => {
-            let lib = lib.or_else(package::default_library).ok_or(
-                "no shared library found beside this executable; build with `cargo build --release` or pass --lib",
-            )?;
+            let lib = lib.or_else(package::default_library).ok_or_else(|| CliError::Usage(
+                "no shared library found beside this executable; build with `cargo build --release` or pass --lib".into(),
+            ))?;
             package::write_fmu(&out, &lib, &starts)?;
             println!("wrote {}", out.display());
         }
@@ -243,8 +266,10 @@ fn run(cli: Cli) -> Result<(), String> {
                 spec.faults.dropouts += dropouts;
                 spec.faults.jitter_s = spec.faults.jitter_s.max(jitter);
                 if let Some((name, v)) = &wrong {
-                    let info = hydrowave::model::params::variable_by_name(name)
-                        .ok_or(format!("--wrong: unknown parameter '{name}'"))?;
+                    let info =
+                        hydrowave::model::params::variable_by_name(name).ok_or_else(|| {
+                            CliError::Usage(format!("--wrong: unknown parameter '{name}'"))
+                        })?;
                     spec.wrong_stated = Some((info.index, *v));
                 }
                 if let Some(i) = &input {
@@ -255,17 +280,14 @@ fn run(cli: Cli) -> Result<(), String> {
             }
         }
         Command::Parameters { out } => {
-            std::fs::write(&out, hydrowave::docs::parameters())
-                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
         }
         Command::Header { out } => {
             if let Some(d) = out.parent() {
-                std::fs::create_dir_all(d)
-                    .map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+                std::fs::create_dir_all(d).map_err(FileError::io(d))?;
             }
-            std::fs::write(&out, HEADER)
-                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            std::fs::write(&out, HEADER).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
         }
         Command::Check => {
@@ -284,7 +306,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             }
             if !all {
-                return Err("some paper checks failed".into());
+                return Err(CliError::Usage("some paper checks failed".into()));
             }
         }
     }
@@ -295,12 +317,12 @@ fn simulate(
     path: &std::path::Path,
     out: &std::path::Path,
     output_interval: Option<f64>,
-) -> Result<(), String> {
-    let mut sc = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+) -> Result<(), CliError> {
+    let mut sc = scenario::Scenario::from_file(path)?;
     if let Some(dt) = output_interval {
         sc.output_interval = dt;
     }
-    let params = sc.parameters().map_err(|e| e.to_string())?;
+    let params = sc.parameters()?;
     let stem = path
         .file_stem()
         .and_then(|s| s.to_str())
@@ -315,7 +337,7 @@ fn simulate(
             10.0 * sc.output_interval
         );
     }
-    if let Some((d, v_cap, half)) = sc.demand().map_err(|e| e.to_string())? {
+    if let Some((d, v_cap, half)) = sc.demand()? {
         let advice = hydrowave::summary::shrink_advice(&params);
         if d.max_speed_m_s > v_cap {
             eprintln!(
@@ -335,17 +357,15 @@ fn simulate(
         indicatif::ProgressStyle::with_template(
             "{msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
         )
-        .map_err(|e| e.to_string())?
+        .expect("the template is a constant")
         .progress_chars("=> "),
     );
     bar.set_message(stem.clone());
     let wall = std::time::Instant::now();
-    let run = sc
-        .run(|t| bar.set_position((t * 1000.0).round() as u64))
-        .map_err(|e| e.to_string())?;
+    let run = sc.run(|t| bar.set_position((t * 1000.0).round() as u64))?;
     bar.finish();
     let secs = wall.elapsed().as_secs_f64();
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    hydrowave::files::create_dir(out)?;
     let csv = out.join(format!("{stem}.csv"));
     let png = out.join(format!("{stem}.png"));
     run.write_csv(&csv)?;
@@ -388,22 +408,21 @@ fn run_diagnose(
     recordings: &[PathBuf],
     out: &std::path::Path,
     lib: Option<PathBuf>,
-) -> Result<(), String> {
-    let lib = lib.or_else(package::default_library).ok_or(
-        "no shared library found beside this executable to package the corrected FMU; pass --lib",
-    )?;
+) -> Result<(), CliError> {
+    let lib = lib.or_else(package::default_library).ok_or_else(|| CliError::Usage(
+        "no shared library found beside this executable to package the corrected FMU; pass --lib".into(),
+    ))?;
     let wall = std::time::Instant::now();
     let recs = recordings
         .iter()
-        .map(|r| hydrowave::diagnose::recording::Recording::read(r).map_err(|e| e.to_string()))
+        .map(|r| hydrowave::diagnose::recording::Recording::read(r))
         .collect::<Result<Vec<_>, _>>()?;
     eprintln!(
         "diagnose: {} recording(s), {} rows",
         recs.len(),
         recs.iter().map(|r| r.len()).sum::<usize>()
     );
-    let d = hydrowave::diagnose::diagnose(&recs, &|line: &str| eprintln!("{line}"))
-        .map_err(|e| e.to_string())?;
+    let d = hydrowave::diagnose::diagnose(&recs, &|line: &str| eprintln!("{line}"))?;
     let secs = wall.elapsed().as_secs_f64();
     hydrowave::diagnose::report::write(&recs[0], &d, out, &lib, secs)?;
     println!(

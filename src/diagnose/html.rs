@@ -3,6 +3,7 @@
 
 use super::select::Verdict;
 use super::Diagnosis;
+use crate::files::FileError;
 use base64::Engine as _;
 use serde_json::Value;
 use std::path::Path;
@@ -87,12 +88,12 @@ fn table(head: &[&str], rows: &[Vec<String>]) -> String {
     s
 }
 
-fn image(dir: &Path, file: &str, alt: &str) -> Result<String, String> {
+fn image(dir: &Path, file: &str, alt: &str) -> Result<String, FileError> {
     let path = dir.join(file);
     if !path.exists() {
         return Ok(String::new());
     }
-    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(FileError::io(&path))?;
     let b64 = base64::engine::general_purpose::STANDARD.encode(bytes);
     Ok(format!(
         "<figure><img alt=\"{}\" src=\"data:image/png;base64,{b64}\"><figcaption>{}</figcaption></figure>",
@@ -162,7 +163,12 @@ td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}th{background:#eee
 figure{margin:1em 0}figcaption{color:#555;font-size:.9em}";
 
 /// The self-contained page.
-pub fn html(d: &Diagnosis, report: &Value, dir: &Path, elapsed_s: f64) -> Result<String, String> {
+pub fn html(
+    d: &Diagnosis,
+    report: &Value,
+    dir: &Path,
+    elapsed_s: f64,
+) -> Result<String, FileError> {
     let mut s = String::new();
     let warn = if d.verdict() == Verdict::Named || d.verdict() == Verdict::None {
         ""

@@ -64,16 +64,18 @@ pub fn metrics(measured: &[f64], model: &[f64], rows: std::ops::Range<usize>) ->
     }
 }
 
-#[derive(Debug)]
-pub struct DiagnoseError(pub String);
-
-impl std::fmt::Display for DiagnoseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
-    }
+/// The error of the diagnosis layer.
+#[derive(Debug, thiserror::Error)]
+pub enum DiagnoseError {
+    /// A recording or sidecar that cannot be read as one: the message names file, line, column.
+    #[error("{0}")]
+    Recording(String),
+    /// The model refuses the recording's parameters or cannot replay it.
+    #[error("{0}")]
+    Model(String),
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
 }
-
-impl std::error::Error for DiagnoseError {}
 
 /// A window where the nominal model stands out.
 #[derive(Clone, Debug, PartialEq)]
@@ -239,7 +241,7 @@ fn calibrate(data: &Dataset) -> Result<Fitted, DiagnoseError> {
         vec![mids, lows, highs]
     };
     fit(data, &Hypothesis::Nominal, &starts).ok_or_else(|| {
-        DiagnoseError(
+        DiagnoseError::Model(
             "the nominal model cannot replay the recording (the sidecar's parameters are refused or the model fails)".into(),
         )
     })
@@ -257,9 +259,9 @@ fn correct(
     for (rec, q) in recs.iter().zip(quality) {
         let run = |f: &Fitted| {
             let p = fit::apply(&f.hypothesis, &f.free, &f.values, &rec.params)
-                .ok_or_else(|| DiagnoseError("the fitted parameters are refused".into()))?;
+                .ok_or_else(|| DiagnoseError::Model("the fitted parameters are refused".into()))?;
             replay(rec, &p, rec.len()).map_err(|e| {
-                DiagnoseError(format!(
+                DiagnoseError::Model(format!(
                     "the model cannot replay {}: {e}",
                     rec.csv.display()
                 ))
@@ -283,7 +285,7 @@ fn correct(
             traces = Some((before, after));
         }
     }
-    let (before, after) = traces.ok_or_else(|| DiagnoseError("no recording".into()))?;
+    let (before, after) = traces.ok_or_else(|| DiagnoseError::Model("no recording".into()))?;
     Ok((results, before, after))
 }
 
@@ -347,7 +349,7 @@ pub fn diagnose(
     let progress = Progress::new(sink);
     let mut recs = recs.to_vec();
     if recs.is_empty() {
-        return Err(DiagnoseError("no recording to diagnose".into()));
+        return Err(DiagnoseError::Model("no recording to diagnose".into()));
     }
     let quality = screen(&mut recs);
     progress.advance(

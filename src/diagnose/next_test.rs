@@ -5,6 +5,7 @@
 use super::fit::{Fitted, FIT_CHANNELS};
 use super::recording::{Mode, Recording};
 use super::replay::{replay, Trace};
+use crate::files::FileError;
 use crate::model::params::param;
 use crate::model::{Parameters, Rig};
 use std::collections::BTreeMap;
@@ -311,18 +312,18 @@ pub fn design(rec: &Recording, a: &Fitted, b: &Fitted) -> Option<NextTest> {
 }
 
 /// Writes the test's inputs as a CSV a rig can play (time, drive, pto_force; zero-order hold).
-pub fn write_csv(t: &NextTest, path: &std::path::Path) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn write_csv(t: &NextTest, path: &std::path::Path) -> Result<(), FileError> {
+    let mut w = csv::Writer::from_path(path).map_err(FileError::csv(path))?;
     let ex = &t.excitation;
     w.write_record(["time", ex.drive_name(), "pto_force"])
-        .map_err(|e| e.to_string())?;
+        .map_err(FileError::csv(path))?;
     for k in 0..ex.time.len() {
         w.write_record([
             format!("{:.6}", ex.time[k]),
             format!("{:.9e}", ex.drive[k]),
             format!("{:.6e}", ex.pto_force[k]),
         ])
-        .map_err(|e| e.to_string())?;
+        .map_err(FileError::csv(path))?;
     }
-    w.flush().map_err(|e| e.to_string())
+    w.flush().map_err(FileError::io(path))
 }

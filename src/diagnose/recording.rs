@@ -70,7 +70,7 @@ pub struct Recording {
 pub use super::DiagnoseError as RecordingError;
 
 fn err<T>(msg: String) -> Result<T, RecordingError> {
-    Err(RecordingError(msg))
+    Err(RecordingError::Recording(msg))
 }
 
 impl Recording {
@@ -116,13 +116,13 @@ impl Recording {
     pub fn read(csv: &Path) -> Result<Recording, RecordingError> {
         let sidecar_path = csv.with_extension("json");
         let text = std::fs::read_to_string(&sidecar_path).map_err(|e| {
-            RecordingError(format!(
+            RecordingError::Recording(format!(
                 "{}: cannot read the sidecar: {e}",
                 sidecar_path.display()
             ))
         })?;
         let side: SidecarFile = serde_json::from_str(&text).map_err(|e| {
-            RecordingError(format!(
+            RecordingError::Recording(format!(
                 "{}: line {}, column {}: {e}",
                 sidecar_path.display(),
                 e.line(),
@@ -146,7 +146,8 @@ impl Recording {
                 ))
             }
         };
-        let side_err = |e: ModelError| RecordingError(format!("{}: {e}", sidecar_path.display()));
+        let side_err =
+            |e: ModelError| RecordingError::Recording(format!("{}: {e}", sidecar_path.display()));
         let line_of = |key: &str| {
             text.lines()
                 .position(|l| l.contains(&format!("\"{key}\"")))
@@ -156,7 +157,7 @@ impl Recording {
         let mut params = Parameters::default();
         for (k, &v) in &side.parameters {
             params.set_by_name(k, v).map_err(|e| {
-                RecordingError(format!("{}: {}{e}", sidecar_path.display(), line_of(k)))
+                RecordingError::Recording(format!("{}: {}{e}", sidecar_path.display(), line_of(k)))
             })?;
         }
         for (k, &v) in &side.initial {
@@ -215,10 +216,10 @@ impl Recording {
         let mut rdr = csv::ReaderBuilder::new()
             .flexible(false)
             .from_path(csv)
-            .map_err(|e| RecordingError(format!("{file}: cannot read: {e}")))?;
+            .map_err(|e| RecordingError::Recording(format!("{file}: cannot read: {e}")))?;
         let headers: Vec<String> = rdr
             .headers()
-            .map_err(|e| RecordingError(format!("{file}: line 1: {e}")))?
+            .map_err(|e| RecordingError::Recording(format!("{file}: line 1: {e}")))?
             .iter()
             .map(|h| h.trim().to_string())
             .collect();
@@ -253,7 +254,8 @@ impl Recording {
         let half = params.get(param::CYLINDER_STROKE) / 2.0;
         for (row, rec) in rdr.records().enumerate() {
             let line = row + 2;
-            let rec = rec.map_err(|e| RecordingError(format!("{file}: line {line}: {e}")))?;
+            let rec =
+                rec.map_err(|e| RecordingError::Recording(format!("{file}: line {line}: {e}")))?;
             for &(i, name) in &present {
                 let cell = rec.get(i).unwrap_or("").trim();
                 let value = if cell.is_empty() {

@@ -7,6 +7,7 @@ use super::fit::Fitted;
 use super::recording::Recording;
 use super::rules;
 use super::Diagnosis;
+use crate::files::FileError;
 use crate::model::params::parameter_info;
 use crate::plot::{plot_panels, Panel};
 use plotters::style::{BLACK, BLUE, RED};
@@ -165,7 +166,7 @@ fn decimate(len: usize) -> Vec<usize> {
     (0..len).step_by(step).collect()
 }
 
-fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), String> {
+fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), FileError> {
     let t: Vec<f64> = rec.time.iter().map(|x| x - rec.time[0]).collect();
     let meas = rec.channel("position").unwrap_or(&[]);
     let overview = position_panels(meas, d, &decimate(t.len()));
@@ -264,21 +265,19 @@ pub fn write(
     out: &Path,
     library: &Path,
     elapsed_s: f64,
-) -> Result<(), String> {
+) -> Result<(), FileError> {
     let parent = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent)
-        .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    crate::files::create_dir(parent)?;
     let name = out
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
     let scratch = parent.join(format!(".{name}.partial-{}", std::process::id()));
     if scratch.exists() {
-        std::fs::remove_dir_all(&scratch)
-            .map_err(|e| format!("cannot clear {}: {e}", scratch.display()))?;
+        std::fs::remove_dir_all(&scratch).map_err(FileError::io(&scratch))?;
     }
     let result = write_all(rec, d, &scratch, library, elapsed_s);
     if let Err(e) = result {
@@ -287,11 +286,9 @@ pub fn write(
         return Err(e);
     }
     if out.exists() {
-        std::fs::remove_dir_all(out)
-            .map_err(|e| format!("cannot replace {}: {e}", out.display()))?;
+        std::fs::remove_dir_all(out).map_err(FileError::io(out))?;
     }
-    std::fs::rename(&scratch, out)
-        .map_err(|e| format!("cannot move the report to {}: {e}", out.display()))
+    std::fs::rename(&scratch, out).map_err(FileError::io(out))
 }
 
 fn write_all(
@@ -300,25 +297,25 @@ fn write_all(
     dir: &Path,
     library: &Path,
     elapsed_s: f64,
-) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+) -> Result<(), FileError> {
+    crate::files::create_dir(dir)?;
     let report = report_json(d, rec);
-    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("report.json"), json).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| FileError::Content(format!("report.json: {e}")))?;
+    let write = |file: &str, text: &str| {
+        let path = dir.join(file);
+        std::fs::write(&path, text).map_err(FileError::io(&path))
+    };
+    write("report.json", &json)?;
     plots(rec, d, dir)?;
     if let Some(t) = &d.next_test {
         super::next_test::write_csv(t, &dir.join("next_test.csv"))?;
     }
-    std::fs::write(
-        dir.join("report.md"),
-        super::html::markdown(d, &report, elapsed_s),
-    )
-    .map_err(|e| e.to_string())?;
-    std::fs::write(
-        dir.join("report.html"),
-        super::html::html(d, &report, dir, elapsed_s)?,
-    )
-    .map_err(|e| e.to_string())?;
+    write("report.md", &super::html::markdown(d, &report, elapsed_s))?;
+    write(
+        "report.html",
+        &super::html::html(d, &report, dir, elapsed_s)?,
+    )?;
     let starts: Vec<(String, f64)> = crate::model::params::VARIABLES
         .iter()
         .filter(|v| v.causality == crate::model::params::Causality::Parameter)

@@ -6,6 +6,7 @@
 //! quantisation are added; the sidecar names the nominal parameters and never the effect's.
 
 use super::effects::Effect;
+use crate::files::FileError;
 use crate::model::params::{input, param, Causality, N_INPUTS, VARIABLES};
 use crate::model::{state, Drive, DrivenRig, Parameters, Rig, State, N_STATES};
 use crate::simulator::{IntervalIntegrator, Simulator};
@@ -94,12 +95,11 @@ pub struct InputSignal {
 }
 
 impl InputSignal {
-    pub fn read(path: &Path) -> Result<InputSignal, String> {
-        let mut rdr =
-            csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn read(path: &Path) -> Result<InputSignal, FileError> {
+        let mut rdr = csv::Reader::from_path(path).map_err(FileError::csv(path))?;
         let headers: Vec<String> = rdr
             .headers()
-            .map_err(|e| format!("{}: {e}", path.display()))?
+            .map_err(FileError::csv(path))?
             .iter()
             .map(|h| h.trim().to_string())
             .collect();
@@ -108,14 +108,16 @@ impl InputSignal {
             (Some(c), _) => (false, c),
             (None, Some(c)) => (true, c),
             _ => {
-                return Err(format!(
-                    "{}: needs a valve_command or position_reference column",
+                return Err(FileError::Content(format!(
+                    "{}: line 1: needs a valve_command or position_reference column",
                     path.display()
-                ))
+                )))
             }
         };
         let (t_col, f_col) = (
-            col("time").ok_or(format!("{}: no time column", path.display()))?,
+            col("time").ok_or_else(|| {
+                FileError::Content(format!("{}: line 1: no time column", path.display()))
+            })?,
             col("pto_force"),
         );
         let mut sig = InputSignal {
@@ -125,13 +127,16 @@ impl InputSignal {
             pto_force: vec![],
         };
         for (line, r) in rdr.records().enumerate() {
-            let r = r.map_err(|e| format!("{}: line {}: {e}", path.display(), line + 2))?;
-            let num = |c: usize| -> Result<f64, String> {
-                r.get(c)
-                    .unwrap_or("")
-                    .trim()
-                    .parse::<f64>()
-                    .map_err(|_| format!("{}: line {}: not a number", path.display(), line + 2))
+            let r = r.map_err(FileError::csv(path))?;
+            let num = |c: usize| -> Result<f64, FileError> {
+                r.get(c).unwrap_or("").trim().parse::<f64>().map_err(|_| {
+                    FileError::Content(format!(
+                        "{}: line {}, column {}: not a number",
+                        path.display(),
+                        line + 2,
+                        c + 1
+                    ))
+                })
             };
             sig.time.push(num(t_col)?);
             sig.drive.push(num(drive_col)?);
@@ -139,7 +144,10 @@ impl InputSignal {
                 .push(f_col.map(num).transpose()?.unwrap_or(0.0));
         }
         if sig.time.len() < 2 {
-            return Err(format!("{}: fewer than two rows", path.display()));
+            return Err(FileError::Content(format!(
+                "{}: fewer than two rows",
+                path.display()
+            )));
         }
         Ok(sig)
     }
@@ -377,7 +385,7 @@ fn simulate(
     times: &[f64],
     drive: &dyn Fn(f64) -> (f64, f64),
     lugre: Option<LuGre>,
-) -> Result<Vec<[f64; 4]>, String> {
+) -> Result<Vec<[f64; 4]>, FileError> {
     const TOL: f64 = 1e-7;
     let row_inputs = |t: f64| {
         let mut u = [0.0; N_INPUTS];
@@ -390,7 +398,8 @@ fn simulate(
         u[input::PTO_FORCE] = f;
         u
     };
-    let e = |e: crate::simulator::SimError| format!("the synthetic run fails: {e}");
+    let e =
+        |e: crate::simulator::SimError| FileError::Content(format!("the synthetic run fails: {e}"));
     let mut sim = Simulator::new(p.clone(), row_inputs(times[0]), times[0], TOL).map_err(e)?;
     let mut friction = lugre.map(|lugre| LuGreIntervals {
         lugre,
@@ -429,10 +438,10 @@ fn quantize(v: f64, step: f64) -> f64 {
 }
 
 /// The rig's true parameters and the LuGre friction of `spec`'s hidden effects.
-fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), String> {
+fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileError> {
     let mut p = Parameters::default();
     let closed = spec.closed();
-    let e = |e: crate::model::ModelError| e.to_string();
+    let e = |e: crate::model::ModelError| FileError::Content(format!("synthetic rig: {e}"));
     p.set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })
         .map_err(e)?;
     p.set(param::REFERENCE_KIND, 0.0).map_err(e)?;
@@ -490,7 +499,7 @@ fn fault_rows(spec: &Spec, n: usize, rate: f64, rng: &mut ChaCha8Rng) -> (Vec<us
 }
 
 /// Writes `dir/NAME.csv` and `dir/NAME.json`; returns the CSV path.
-pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
+pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let closed = spec.closed();
     let (p, lugre) = truth(spec)?;
@@ -525,9 +534,9 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
         step: p_q,
     };
     let (spikes, empty) = fault_rows(spec, times.len(), spec.sample_rate_hz, &mut rng);
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    crate::files::create_dir(dir)?;
     let csv_path = dir.join(format!("{}.csv", spec.name));
-    let mut w = csv::Writer::from_path(&csv_path).map_err(|e| e.to_string())?;
+    let mut w = csv::Writer::from_path(&csv_path).map_err(FileError::csv(&csv_path))?;
     let drive_name = if closed {
         "position_reference"
     } else {
@@ -537,7 +546,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
     if !spec.position_only {
         header.extend(["pressure_a", "pressure_b", "supply_pressure"]);
     }
-    w.write_record(&header).map_err(|e| e.to_string())?;
+    w.write_record(&header).map_err(FileError::csv(&csv_path))?;
     for (k, &t) in times.iter().enumerate() {
         let (d, f) = drive(t);
         let mut values = vec![(noisy(clean[k][0], &pos, &mut rng), pos_noise)];
@@ -568,9 +577,9 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, String> {
                 row.push(format!("{f:.6e}"));
             }
         }
-        w.write_record(&row).map_err(|e| e.to_string())?;
+        w.write_record(&row).map_err(FileError::csv(&csv_path))?;
     }
-    w.flush().map_err(|e| e.to_string())?;
+    w.flush().map_err(FileError::io(&csv_path))?;
     write_sidecar(spec, dir, closed, [pos_noise, pos_q, p_noise, p_q])
 }
 
@@ -581,7 +590,7 @@ fn write_sidecar(
     dir: &Path,
     closed: bool,
     noise: [f64; 4],
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, FileError> {
     let [pos_noise, pos_q, p_noise, p_q] = noise;
     let hidden = [
         param::FRICTION_COULOMB,
@@ -644,11 +653,9 @@ fn write_sidecar(
         sidecar["sensors"] = json!({ "position": { "noise_std": pos_noise, "resolution": pos_q } });
     }
     let json_path = dir.join(format!("{}.json", spec.name));
-    std::fs::write(
-        &json_path,
-        serde_json::to_string_pretty(&sidecar).map_err(|e| e.to_string())?,
-    )
-    .map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&sidecar)
+        .map_err(|e| FileError::Content(format!("{}: {e}", json_path.display())))?;
+    std::fs::write(&json_path, text).map_err(FileError::io(&json_path))?;
     Ok(dir.join(format!("{}.csv", spec.name)))
 }
 

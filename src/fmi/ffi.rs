@@ -663,7 +663,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         }
         check_array(serializedState, size, "serializedState")?;
         let bytes = slice(serializedState as *const u8, size).to_vec();
-        super::state::decode(&bytes).map_err(FmiError::error)?;
+        super::state::decode(&bytes).map_err(|e| FmiError::error(e.0))?;
         if (*FMUstate).is_null() {
             *FMUstate = new_state(bytes);
         } else {

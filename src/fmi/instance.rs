@@ -581,7 +581,7 @@ impl Instance {
     }
 
     pub fn deserialize(&mut self, bytes: &[u8]) -> FmiResult<()> {
-        let snap = decode(bytes).map_err(FmiError::error)?;
+        let snap = decode(bytes).map_err(|e| FmiError::error(e.0))?;
         self.restore(&snap)
     }
 }

@@ -32,7 +32,8 @@ pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
 }
 
 /// The start values: the defaults, overridden by `start_values.json` when the resources hold one.
-pub fn start_values(resource_location: &str) -> Result<Parameters, String> {
+pub fn start_values(resource_location: &str) -> Result<Parameters, crate::files::FileError> {
+    use crate::files::FileError;
     let mut p = Parameters::default();
     let Some(dir) = uri_to_path(resource_location) else {
         return Ok(p);
@@ -42,11 +43,11 @@ pub fn start_values(resource_location: &str) -> Result<Parameters, String> {
         Ok(t) => t,
         Err(_) => return Ok(p),
     };
-    let values: std::collections::BTreeMap<String, f64> =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    let values: std::collections::BTreeMap<String, f64> = serde_json::from_str(&text)
+        .map_err(|e| FileError::Content(format!("{}: {e}", file.display())))?;
     for (k, v) in values {
         p.set_by_name(&k, v)
-            .map_err(|e| format!("{}: {e}", file.display()))?;
+            .map_err(|e| FileError::Content(format!("{}: {e}", file.display())))?;
     }
     Ok(p)
 }

@@ -32,36 +32,54 @@ impl Writer {
     }
 }
 
+/// A serialized FMU state that this FMU cannot restore, and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct StateError(pub String);
+
+impl From<&str> for StateError {
+    fn from(s: &str) -> Self {
+        StateError(s.to_string())
+    }
+}
+
+impl From<String> for StateError {
+    fn from(s: String) -> Self {
+        StateError(s)
+    }
+}
+
 struct Reader<'a> {
     b: &'a [u8],
     pos: usize,
 }
 
 impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+    fn take(&mut self, n: usize) -> Result<&[u8], StateError> {
         let end = self
             .pos
             .checked_add(n)
             .filter(|&e| e <= self.b.len())
             .ok_or_else(|| {
-                format!(
+                StateError(format!(
                     "serialized FMU state is truncated at byte {} of {}",
                     self.pos,
                     self.b.len()
-                )
+                ))
             })?;
         let s = &self.b[self.pos..end];
         self.pos = end;
         Ok(s)
     }
-    fn u(&mut self) -> Result<u64, String> {
+    fn u(&mut self) -> Result<u64, StateError> {
         let s = self.take(8)?;
-        Ok(u64::from_le_bytes(s.try_into().map_err(|_| "bad length")?))
+        let bytes: [u8; 8] = s.try_into().map_err(|_| StateError("bad length".into()))?;
+        Ok(u64::from_le_bytes(bytes))
     }
-    fn f(&mut self) -> Result<f64, String> {
+    fn f(&mut self) -> Result<f64, StateError> {
         Ok(f64::from_bits(self.u()?))
     }
-    fn opt(&mut self) -> Result<Option<f64>, String> {
+    fn opt(&mut self) -> Result<Option<f64>, StateError> {
         let some = self.u()?;
         let v = self.f()?;
         Ok((some == 1).then_some(v))
@@ -137,7 +155,7 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
     w.0
 }
 
-pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
+pub fn decode(bytes: &[u8]) -> Result<Snapshot, StateError> {
     if bytes.len() < MAGIC.len() + 16 || &bytes[..MAGIC.len()] != MAGIC {
         return Err(
             "buffer is not a serialized HydroWave FMU state (bad magic or too short)".into(),
@@ -195,9 +213,9 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
             let command = r.f()?;
             let n = r.u()? as usize;
             if n == 0 || n > (body.len() / 16) {
-                return Err(format!(
+                return Err(StateError(format!(
                     "serialized FMU state: command history of {n} entries is impossible"
-                ));
+                )));
             }
             let mut entries = Vec::with_capacity(n);
             for _ in 0..n {
@@ -243,10 +261,10 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, String> {
         _ => return Err("serialized FMU state: bad simulator flag".into()),
     };
     if r.pos != body.len() {
-        return Err(format!(
+        return Err(StateError(format!(
             "serialized FMU state has {} unexpected trailing bytes",
             body.len() - r.pos
-        ));
+        )));
     }
     Ok(Snapshot {
         phase,

@@ -2,8 +2,6 @@
 //! from `modelDescription/modelDescription.xml` (generated table), so the FMU, the CLI and the
 //! diagnosis all check the same limits.
 
-use std::fmt;
-
 /// Real or Integer FMI type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarKind {
@@ -39,13 +37,15 @@ pub struct Variable {
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 
 /// A rejected parameter or model configuration, with what the user needs to fix it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
+    #[error("unknown parameter '{0}'{hint}", hint = suggestion(.0))]
     UnknownParameter(String),
-    NotFinite {
-        name: &'static str,
-        value: f64,
-    },
+    #[error("parameter '{name}' = {value} is not a finite number")]
+    NotFinite { name: &'static str, value: f64 },
+    #[error(
+        "parameter '{name}' = {value} {unit} is outside its physical range [{min}, {max}] {unit}"
+    )]
     OutOfRange {
         name: &'static str,
         value: f64,
@@ -53,36 +53,17 @@ pub enum ModelError {
         max: f64,
         unit: &'static str,
     },
-    NotInteger {
-        name: &'static str,
-        value: f64,
-    },
+    #[error("parameter '{name}' = {value} must be an integer")]
+    NotInteger { name: &'static str, value: f64 },
+    #[error("{0}")]
     Inconsistent(String),
 }
 
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ModelError::UnknownParameter(n) => match did_you_mean(n, Causality::Parameter) {
-                Some(s) => write!(f, "unknown parameter '{n}' (did you mean '{s}'?)"),
-                None => write!(f, "unknown parameter '{n}'"),
-            },
-            ModelError::NotFinite { name, value } => {
-                write!(f, "parameter '{name}' = {value} is not a finite number")
-            }
-            ModelError::OutOfRange { name, value, min, max, unit } => write!(
-                f,
-                "parameter '{name}' = {value} {unit} is outside its physical range [{min}, {max}] {unit}"
-            ),
-            ModelError::NotInteger { name, value } => {
-                write!(f, "parameter '{name}' = {value} must be an integer")
-            }
-            ModelError::Inconsistent(m) => write!(f, "{m}"),
-        }
-    }
+fn suggestion(name: &str) -> String {
+    did_you_mean(name, Causality::Parameter)
+        .map(|s| format!(" (did you mean '{s}'?)"))
+        .unwrap_or_default()
 }
-
-impl std::error::Error for ModelError {}
 
 /// The variable-table row of parameter `index`.
 pub fn parameter_info(index: usize) -> &'static Variable {

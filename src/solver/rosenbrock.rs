@@ -8,7 +8,6 @@
 use super::lu::Lu;
 use super::OdeSystem;
 use nalgebra::SMatrix;
-use std::fmt;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolverStats {
@@ -30,36 +29,17 @@ impl SolverStats {
     }
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolverError {
+    #[error("integrator step size fell to {h:e} s at t = {t} s: the model is too stiff or discontinuous there")]
     StepSizeTooSmall { t: f64, h: f64 },
+    #[error("the integrator reached its work bound ({steps} more steps) near t = {t:.6} s: the model is too stiff or oscillates too fast for the tolerance; loosen the tolerance or check the parameters")]
     TooManySteps { t: f64, steps: u64 },
+    #[error("the state became NaN or infinite at t = {t} s")]
     NonFinite { t: f64 },
+    #[error("singular iteration matrix at t = {t} s")]
     SingularMatrix { t: f64 },
 }
-
-impl fmt::Display for SolverError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SolverError::StepSizeTooSmall { t, h } => write!(
-                f,
-                "integrator step size fell to {h:e} s at t = {t} s: the model is too stiff or discontinuous there"
-            ),
-            SolverError::TooManySteps { t, steps } => write!(
-                f,
-                "the integrator reached its work bound ({steps} more steps) near t = {t:.6} s: the model is too stiff or oscillates too fast for the tolerance; loosen the tolerance or check the parameters"
-            ),
-            SolverError::NonFinite { t } => {
-                write!(f, "the state became NaN or infinite at t = {t} s")
-            }
-            SolverError::SingularMatrix { t } => {
-                write!(f, "singular iteration matrix at t = {t} s")
-            }
-        }
-    }
-}
-
-impl std::error::Error for SolverError {}
 
 /// Error-controlled integrator settings.
 #[derive(Clone, Debug, PartialEq)]
