@@ -10,8 +10,22 @@ use std::path::PathBuf;
 struct Fmd {
     #[serde(rename = "@guid")]
     guid: String,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
     #[serde(rename = "ModelVariables")]
     model_variables: ModelVariables,
+}
+
+#[derive(Deserialize)]
+struct LogCategories {
+    #[serde(rename = "Category", default)]
+    categories: Vec<Category>,
+}
+
+#[derive(Deserialize)]
+struct Category {
+    #[serde(rename = "@name")]
+    name: String,
 }
 
 #[derive(Deserialize)]
@@ -138,6 +152,19 @@ fn main() {
         )
         .unwrap();
     }
+    let cats: Vec<String> = fmd
+        .log_categories
+        .categories
+        .iter()
+        .map(|c| format!("{:?}", c.name))
+        .collect();
+    writeln!(
+        out,
+        "/// The log categories of modelDescription.xml, in its order.\npub const LOG_CATEGORIES: [&str; {}] = [{}];",
+        cats.len(),
+        cats.join(", ")
+    )
+    .unwrap();
     writeln!(out, "pub const N_PARAMS: usize = {np};").unwrap();
     writeln!(out, "pub const N_INPUTS: usize = {ni};").unwrap();
     writeln!(out, "pub const N_OUTPUTS: usize = {no};").unwrap();

@@ -65,14 +65,20 @@ pub enum Category {
     Calls,
 }
 
-pub const CATEGORIES: [(&str, Category); 6] = [
-    ("logEvents", Category::Events),
-    ("logStatusWarning", Category::Warning),
-    ("logStatusError", Category::Error),
-    ("logStatusFatal", Category::Fatal),
-    ("logSolver", Category::Solver),
-    ("logCalls", Category::Calls),
-];
+/// The model description's log categories (generated from it by build.rs) with the kind of
+/// message each carries; the array lengths make a category added to one and not the other a
+/// compile error.
+pub const CATEGORIES: [(&str, Category); 6] = {
+    use crate::model::params::LOG_CATEGORIES as N;
+    [
+        (N[0], Category::Events),
+        (N[1], Category::Warning),
+        (N[2], Category::Error),
+        (N[3], Category::Fatal),
+        (N[4], Category::Solver),
+        (N[5], Category::Calls),
+    ]
+};
 
 impl Category {
     pub fn name(self) -> &'static str {
@@ -596,4 +602,22 @@ fn crossed_decade(before: u64, after: u64) -> bool {
         d *= 10;
     }
     false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_generated_log_category_carries_its_kind_of_message() {
+        let expect = [
+            ("logEvents", Category::Events),
+            ("logStatusWarning", Category::Warning),
+            ("logStatusError", Category::Error),
+            ("logStatusFatal", Category::Fatal),
+            ("logSolver", Category::Solver),
+            ("logCalls", Category::Calls),
+        ];
+        assert_eq!(CATEGORIES, expect);
+    }
 }

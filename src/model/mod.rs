@@ -107,17 +107,6 @@ pub struct Rig {
     pub mode: ControllerMode,
 }
 
-/// Parameters that may change between communication steps (model.md section 10).
-pub const TUNABLE: [usize; 7] = [
-    param::CONTROLLER_KP,
-    param::CONTROLLER_KI,
-    param::CONTROLLER_KD,
-    param::CONTROLLER_FEEDFORWARD,
-    param::PTO_DAMPING,
-    param::PTO_STIFFNESS,
-    param::SUPPLY_PRESSURE,
-];
-
 impl Rig {
     pub fn new(params: Parameters) -> Result<Self, ModelError> {
         params.check_consistency()?;
@@ -143,11 +132,17 @@ impl Rig {
     /// Changes a tunable parameter; the rig is unchanged on error.
     pub fn set_tunable(&mut self, index: usize, value: f64) -> Result<(), ModelError> {
         let info = params::parameter_info(index);
-        if !TUNABLE.contains(&index) {
+        // Which parameters are tunable is the model description's `variability="tunable"`.
+        if !info.tunable {
+            let tunable: Vec<&str> = params::VARIABLES
+                .iter()
+                .filter(|v| v.tunable)
+                .map(|v| v.name)
+                .collect();
             return Err(ModelError::Inconsistent(format!(
                 "parameter '{}' is fixed after initialisation; only {} may change during a run",
                 info.name,
-                TUNABLE.map(|i| params::parameter_info(i).name).join(", ")
+                tunable.join(", ")
             )));
         }
         let mut p = self.params.clone();
