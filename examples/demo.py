@@ -35,21 +35,24 @@ def main():
     e = res["tracking_error"][after]
     rms, emax = np.sqrt(np.mean(e**2)), np.max(np.abs(e))
 
-    fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
-    ax[0].plot(t, 1e3 * res["reference"], "r-", lw=2.5, label="reference")
+    fig, ax = plt.subplots(4, 1, figsize=(12, 11), sharex=True)
+    # The reference is drawn wide and light, the position thin on top: both stay visible.
+    ax[0].plot(t, 1e3 * res["reference"], "-", color="#f4a0a0", lw=4, label="reference")
     ax[0].plot(t, 1e3 * res["position"], "b-", lw=1.2, label="position")
     ax[0].set_ylabel("position [mm]")
-    ax0b = ax[0].twinx()
-    ax0b.plot(t, 1e3 * res["tracking_error"], "k-", lw=0.6, alpha=0.6)
-    ax0b.set_ylabel("tracking error [mm]")
-    ax[0].legend(loc="upper left")
-    ax[1].plot(t, res["command"], "k-")
-    ax[1].set_ylabel("valve command [V]")
+    ax[1].plot(t, 1e3 * res["tracking_error"], "r-", lw=1, label="reference - position")
+    ax[1].axvline(ramp, color="0.5", ls=":", lw=1)
+    ax[1].set_ylabel("tracking error [mm]")
+    ax[2].plot(t, res["command"], "k-", label="command")
+    ax[2].set_ylabel("valve command [V]")
     for name, c in [("pressure_a", "b"), ("pressure_b", "r"), ("supply_pressure", "g")]:
-        ax[2].plot(t, 1e-5 * res[name], c + "-", label=name)
-    ax[2].set_ylabel("pressure [bar]")
-    ax[2].set_xlabel("time [s]")
-    ax[2].legend(loc="upper left")
+        ax[3].plot(t, 1e-5 * res[name], c + "-", label=name)
+    ax[3].set_ylabel("pressure [bar]")
+    ax[3].set_xlabel("time [s]")
+    for a in ax:
+        # Legends in the margin, never over the data.
+        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        a.grid(alpha=0.3)
     fig.suptitle("HydroWave FMU in fmpy: regular sea H 0.8 m, T 8 s (full scale), 1:5")
     fig.tight_layout()
     fig.savefig(out / "regular_sea.png", dpi=100)

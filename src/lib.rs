@@ -1,9 +1,13 @@
 //! HydroWave: the electro-hydraulic wave simulator of Gomaa, Aly and Mahmoud (Helwan
 //! University) as a Rust model, a native simulator and an FMI 2.0 co-simulation FMU.
 //!
-//! Data flows one way: [`model`] (parameters, components, right-hand side) -> [`solver`] (stiff
-//! integrator) -> [`simulator`] (controller grid, breakpoints, outputs) -> [`fmi`] (the C
-//! boundary) or the `hydrowave` CLI.
+//! Data flows one way: [`model`] (parameters from the model description, components, right-hand
+//! side; it knows nothing of FMI or files) -> [`solver`] (the stiff integrator, which knows
+//! nothing of hydraulics) -> [`simulator`] (the controller grid, breakpoints, outputs: the one
+//! driver) -> [`fmi`] (the C boundary of the FMU) or the native front ends: [`scenario`] and
+//! [`summary`] (`hydrowave simulate`), [`sea`], [`checks`], [`diagnose`] (recordings, fits,
+//! verdicts, reports), [`package`] (the FMU archive), [`plot`] and [`docs`]. Files are read and
+//! written only by the front ends; their errors are [`files::FileError`].
 
 pub mod checks;
 pub mod diagnose;

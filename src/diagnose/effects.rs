@@ -1,4 +1,4 @@
-//! The hypotheses: each effect of spec/measurement.md's vocabulary with the parameters that
+//! The hypotheses: each effect of docs/diagnosis.md's vocabulary with the parameters that
 //! express it and the ranges a fit may explore.
 
 use crate::model::{param, ModelError, Parameters};

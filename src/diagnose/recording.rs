@@ -1,4 +1,4 @@
-//! A rig recording (spec/measurement.md): `NAME.csv` with its sidecar `NAME.json`, checked on
+//! A rig recording (docs/diagnosis.md): `NAME.csv` with its sidecar `NAME.json`, checked on
 //! the way in so that every error names the file, the line and the column.
 
 use crate::model::params::{variable_by_name, Causality};

@@ -1,4 +1,4 @@
-//! The valve-cylinder model of `spec/model.md`, plain safe Rust: parameters, components, the
+//! The valve-cylinder model of `docs/model.md`, plain safe Rust: parameters, components, the
 //! state layout, the right-hand side and the outputs. It knows nothing of FMI or of the solver.
 
 pub mod chamber;
