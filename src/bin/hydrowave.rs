@@ -127,6 +127,16 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         round: u64,
     },
+    /// Run a campaign of sea states, scales and rig settings (TOML): one row per run in
+    /// OUT/results.csv, written as each run finishes; started again, runs only what is missing.
+    Envelope {
+        campaign: PathBuf,
+        #[arg(long, default_value = "out/envelope")]
+        out: PathBuf,
+        /// Stop after this many new runs (the rest on the next start).
+        #[arg(long)]
+        max_runs: Option<usize>,
+    },
     /// Write the parameter table (docs/parameters.md) from the model description.
     Parameters {
         #[arg(long, default_value = "docs/parameters.md")]
@@ -278,6 +288,32 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
                 println!("wrote {}", p.display());
             }
+        }
+        Command::Envelope {
+            campaign,
+            out,
+            max_runs,
+        } => {
+            let c = hydrowave::envelope::Campaign::from_file(&campaign)?;
+            let total = c.runs().len() as u64;
+            let bar = indicatif::ProgressBar::new(total);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "envelope [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
+                )
+                .expect("the template is a constant")
+                .progress_chars("=> "),
+            );
+            let o = hydrowave::envelope::run_campaign(&c, &out, max_runs, &|_, _| bar.inc(1))?;
+            bar.finish_and_clear();
+            println!(
+                "{} runs: {} done before, {} run now ({} failed, their rows carry the error); wrote {}/results.csv and timing.csv",
+                o.total,
+                o.already_done,
+                o.ran,
+                o.failed,
+                out.display()
+            );
         }
         Command::Parameters { out } => {
             std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
