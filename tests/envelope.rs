@@ -67,5 +67,22 @@ fn a_stopped_campaign_resumes_to_the_same_table() {
         share("0.5"),
         share("2.5")
     );
+    let plots = hydrowave::envelope::plot(&c, &parts).unwrap();
+    assert_eq!(plots.len(), 1, "one scale, one valid setting");
+    assert!(std::fs::metadata(&plots[0]).unwrap().len() > 10_000);
     std::fs::remove_dir_all(&base).ok();
+}
+
+#[test]
+fn the_analytic_limit_is_the_valve_at_long_periods_and_the_stroke_at_longer_ones() {
+    use hydrowave::envelope::{analytic_limit_hs, MAX_WAVE_OVER_HS};
+    // 0.194 m/s at 1:5, Tp 8 s: the largest wave pi H_m / T_m = v_cap.
+    let hs = analytic_limit_hs(8.0, 5.0, 0.194, 0.25);
+    let h_model = MAX_WAVE_OVER_HS * hs / 5.0;
+    let t_model = 8.0 / 5f64.sqrt();
+    assert!((std::f64::consts::PI * h_model / t_model - 0.194).abs() < 1e-12);
+    // Very long periods: the stroke binds (H_m <= 0.5 m).
+    assert!(
+        (analytic_limit_hs(1e4, 5.0, 0.194, 0.25) * MAX_WAVE_OVER_HS / 5.0 - 0.5).abs() < 1e-12
+    );
 }

@@ -306,13 +306,15 @@ fn run(cli: Cli) -> Result<(), CliError> {
             );
             let o = hydrowave::envelope::run_campaign(&c, &out, max_runs, &|_, _| bar.inc(1))?;
             bar.finish_and_clear();
+            let plots = hydrowave::envelope::plot(&c, &out)?;
             println!(
-                "{} runs: {} done before, {} run now ({} failed, their rows carry the error); wrote {}/results.csv and timing.csv",
+                "{} runs: {} done before, {} run now ({} failed, their rows carry the error); wrote {}/results.csv, timing.csv and {} envelope plot(s)",
                 o.total,
                 o.already_done,
                 o.ran,
                 o.failed,
-                out.display()
+                out.display(),
+                plots.len()
             );
         }
         Command::Parameters { out } => {
