@@ -4,6 +4,7 @@ use crate::files::FileError;
 use crate::model::params::param;
 use crate::model::Parameters;
 use crate::scenario::Run;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -75,6 +76,57 @@ fn finite_runs(t: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
     runs
 }
 
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type Area<'b> = DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>;
+
+/// A panel's chart (left) and legend column (right, so that the legend never covers data).
+fn panel_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    path: &Path,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_label: &str,
+    y_label: &str,
+) -> Result<(Chart<'a, 'b>, Area<'b>), FileError> {
+    let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .margin_right(25 + LEGEND_W)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x, y)
+        .map_err(FileError::plot(path))?;
+    drop(plot_area);
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(FileError::plot(path))?;
+    Ok((chart, legend_area))
+}
+
+/// The legend column: a line sample and the name of each entry.
+fn legend(area: &Area, path: &Path, entries: &[(&str, RGBColor)]) -> Result<(), FileError> {
+    for (i, (name, color)) in entries.iter().enumerate() {
+        let y = 30 + 22 * i as i32;
+        area.draw(&PathElement::new(
+            vec![(5, y), (30, y)],
+            color.stroke_width(3),
+        ))
+        .map_err(FileError::plot(path))?;
+        area.draw(&Text::new(
+            name.to_string(),
+            (36, y - 8),
+            ("sans-serif", 14),
+        ))
+        .map_err(FileError::plot(path))?;
+    }
+    Ok(())
+}
+
 /// Draws stacked panels sharing the time axis `t`.
 pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(), FileError> {
     plot_panels_x(path, title, "time [s]", t, panels)
@@ -101,23 +153,15 @@ pub fn plot_panels_x(
         t.last().copied().unwrap_or(1.0),
     );
     for (area, panel) in areas.iter().zip(panels) {
-        // The legend has a column of its own at the right, so it never covers data.
-        let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
         let (lo, hi) = y_range(panel);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .margin(10)
-            .margin_right(25)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
-            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
-            .map_err(FileError::plot(path))?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(panel.y_label)
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(FileError::plot(path))?;
+        let (mut chart, legend_area) = panel_chart(
+            area,
+            path,
+            t0..t1.max(t0 + 1e-9),
+            lo..hi,
+            x_label,
+            panel.y_label,
+        )?;
         for (_, s, color) in &panel.series {
             // A missing sample breaks the line instead of sending it off the axes.
             for run in finite_runs(t, s) {
@@ -126,22 +170,8 @@ pub fn plot_panels_x(
                     .map_err(FileError::plot(path))?;
             }
         }
-        for (i, (name, _, color)) in panel.series.iter().enumerate() {
-            let y = 30 + 22 * i as i32;
-            legend_area
-                .draw(&PathElement::new(
-                    vec![(5, y), (30, y)],
-                    color.stroke_width(3),
-                ))
-                .map_err(FileError::plot(path))?;
-            legend_area
-                .draw(&Text::new(
-                    name.to_string(),
-                    (36, y - 8),
-                    ("sans-serif", 14),
-                ))
-                .map_err(FileError::plot(path))?;
-        }
+        let entries: Vec<(&str, RGBColor)> = panel.series.iter().map(|s| (s.0, s.2)).collect();
+        legend(&legend_area, path, &entries)?;
     }
     root.present().map_err(FileError::plot(path))
 }
@@ -277,7 +307,6 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
         t.last().copied().unwrap_or(1.0),
     );
     for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
         let as_series = Panel {
             y_label: panel.y_label,
             series: panel
@@ -287,21 +316,15 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
                 .collect(),
         };
         let (lo, hi) = y_range(&as_series);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .margin(10)
-            .margin_right(25)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
-            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
-            .map_err(FileError::plot(path))?;
-        chart
-            .configure_mesh()
-            .x_desc("time [s]")
-            .y_desc(panel.y_label)
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(FileError::plot(path))?;
-        for (i, (name, mins, maxs, color)) in panel.bands.iter().enumerate() {
+        let (mut chart, legend_area) = panel_chart(
+            area,
+            path,
+            t0..t1.max(t0 + 1e-9),
+            lo..hi,
+            "time [s]",
+            panel.y_label,
+        )?;
+        for (_, mins, maxs, color) in &panel.bands {
             let strokes = t
                 .iter()
                 .zip(mins.iter().zip(maxs))
@@ -311,21 +334,9 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
                     PathElement::new(vec![(x, a), (x, b)], color.stroke_width(1))
                 }))
                 .map_err(FileError::plot(path))?;
-            let y = 30 + 22 * i as i32;
-            legend_area
-                .draw(&PathElement::new(
-                    vec![(5, y), (30, y)],
-                    color.stroke_width(3),
-                ))
-                .map_err(FileError::plot(path))?;
-            legend_area
-                .draw(&Text::new(
-                    name.to_string(),
-                    (36, y - 8),
-                    ("sans-serif", 14),
-                ))
-                .map_err(FileError::plot(path))?;
         }
+        let entries: Vec<(&str, RGBColor)> = panel.bands.iter().map(|b| (b.0, b.3)).collect();
+        legend(&legend_area, path, &entries)?;
     }
     root.present().map_err(FileError::plot(path))
 }

@@ -254,13 +254,7 @@ impl InputTable {
     }
 }
 
-fn input_name(index: usize) -> &'static str {
-    VARIABLES
-        .iter()
-        .find(|v| v.causality == Causality::Input && v.index == index)
-        .map(|v| v.name)
-        .unwrap_or("input")
-}
+use crate::simulator::input_name;
 
 fn input_index(name: &str) -> Option<usize> {
     VARIABLES

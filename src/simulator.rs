@@ -477,7 +477,8 @@ impl Simulator {
     }
 }
 
-fn input_name(index: usize) -> &'static str {
+/// The canonical name of input `index`.
+pub fn input_name(index: usize) -> &'static str {
     use crate::model::params::{Causality, VARIABLES};
     VARIABLES
         .iter()
