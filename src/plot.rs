@@ -80,6 +80,23 @@ type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 type Area<'b> = DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>;
 
+/// A titled white page of `n` stacked panels, 300 px each.
+fn stacked<'b>(
+    path: &'b Path,
+    title: &str,
+    n: usize,
+) -> Result<(Area<'b>, Vec<Area<'b>>), FileError> {
+    register_font();
+    let h = 300 * n as u32 + 60;
+    let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(FileError::plot(path))?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(FileError::plot(path))?;
+    let areas = root.split_evenly((n, 1));
+    Ok((root, areas))
+}
+
 /// A panel's chart (left) and legend column (right, so that the legend never covers data).
 fn panel_chart<'a, 'b>(
     area: &'a Area<'b>,
@@ -140,14 +157,7 @@ pub fn plot_panels_x(
     t: &[f64],
     panels: &[Panel],
 ) -> Result<(), FileError> {
-    register_font();
-    let h = 300 * panels.len() as u32 + 60;
-    let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(FileError::plot(path))?;
-    let root = root
-        .titled(title, ("sans-serif", 22))
-        .map_err(FileError::plot(path))?;
-    let areas = root.split_evenly((panels.len(), 1));
+    let (root, areas) = stacked(path, title, panels.len())?;
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(1.0),
@@ -162,11 +172,14 @@ pub fn plot_panels_x(
             x_label,
             panel.y_label,
         )?;
-        for (_, s, color) in &panel.series {
+        for (name, s, color) in &panel.series {
+            // A reference is drawn wide (and light, by its colour) under what follows it, so that
+            // both stay visible where they coincide.
+            let width = if *name == "reference" { 6 } else { 2 };
             // A missing sample breaks the line instead of sending it off the axes.
             for run in finite_runs(t, s) {
                 chart
-                    .draw_series(LineSeries::new(run, color.stroke_width(2)))
+                    .draw_series(LineSeries::new(run, color.stroke_width(width)))
                     .map_err(FileError::plot(path))?;
             }
         }
@@ -295,18 +308,12 @@ fn min_max(t: &[f64], v: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
 
 /// Draws stacked envelope panels sharing the time axis `t`.
 pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Result<(), FileError> {
-    register_font();
-    let h = 300 * panels.len() as u32 + 60;
-    let root = BitMapBackend::new(path, (1200, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(FileError::plot(path))?;
-    let root = root
-        .titled(title, ("sans-serif", 22))
-        .map_err(FileError::plot(path))?;
+    let (root, areas) = stacked(path, title, panels.len())?;
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(1.0),
     );
-    for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+    for (area, panel) in areas.iter().zip(panels) {
         let as_series = Panel {
             y_label: panel.y_label,
             series: panel
