@@ -295,6 +295,16 @@ impl Scenario {
         }
     }
 
+    /// The index of input `name`, or an error at its line with the name it probably meant.
+    fn input(&self, name: &str) -> Result<usize, ScenarioError> {
+        input_index(name).ok_or_else(|| {
+            let hint = crate::model::params::did_you_mean(name, Causality::Input)
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default();
+            self.at(name, format!("unknown input '{name}'{hint}; inputs are valve_command, position_reference, pto_force"))
+        })
+    }
+
     /// The mode, which every scenario must state.
     pub fn mode(&self) -> Result<Mode, ScenarioError> {
         self.mode.ok_or_else(|| {
@@ -327,12 +337,7 @@ impl Scenario {
         let p = self.parameters()?;
         let mut given: Vec<(String, usize)> = vec![];
         for name in self.inputs.keys() {
-            let i = input_index(name).ok_or_else(|| {
-                let hint = crate::model::params::did_you_mean(name, crate::model::params::Causality::Input)
-                    .map(|s| format!(" (did you mean '{s}'?)"))
-                    .unwrap_or_default();
-                self.at(name, format!("unknown input '{name}'{hint}; inputs are valve_command, position_reference, pto_force"))
-            })?;
+            let i = self.input(name)?;
             given.push((name.clone(), i));
         }
         if let Some(t) = table {
@@ -370,9 +375,7 @@ impl Scenario {
             tab.at(t, &mut u);
         }
         for (name, spec) in &self.inputs {
-            let i = input_index(name).ok_or_else(|| {
-                ScenarioError::Input(format!("unknown input '{name}'; inputs are valve_command, position_reference, pto_force"))
-            })?;
+            let i = self.input(name)?;
             u[i] = spec.at(t);
         }
         Ok(u)

@@ -375,10 +375,7 @@ pub fn diagnose(
         1.0,
         &format!("{} stated values fitted", suspects.len()),
     );
-    let first = singles
-        .iter()
-        .filter(|f| rules::Comparison::of(&data, f, &nominal).convincing())
-        .min_by(|a, b| a.bic.total_cmp(&b.bic));
+    let first = select::first_effect(&data, &nominal, &singles);
     let pairs = match first {
         Some(f) if rules::leaves_residual(f) => select::fit_pairs(&data, f, &singles, &|name| {
             progress.advance("pairs", 1.0 / select::PAIR_PARTNERS as f64, name)

@@ -267,9 +267,7 @@ fn differences(rec: &Recording, a: &Trace, b: &Trace) -> Vec<(&'static str, f64)
 /// Designs the test that separates `a` from `b` on the rig of `rec`.
 pub fn design(rec: &Recording, a: &Fitted, b: &Fitted) -> Option<NextTest> {
     let lim = limits(&rec.params)?;
-    let rate = super::quality::screen(&mut rec.clone())
-        .rate_hz
-        .clamp(100.0, 2000.0);
+    let rate = super::quality::rate_hz(&rec.time).clamp(100.0, 2000.0);
     let mut best: Option<(f64, NextTest)> = None;
     let mut tried = vec![];
     for ex in library(&lim, rate) {

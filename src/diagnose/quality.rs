@@ -98,6 +98,11 @@ pub fn hampel_outliers(x: &[f64], noise: f64) -> Vec<usize> {
     out
 }
 
+/// 1 / the median sample interval of `time`.
+pub fn rate_hz(time: &[f64]) -> f64 {
+    1.0 / sample_intervals(time).0
+}
+
 fn sample_intervals(time: &[f64]) -> (f64, f64) {
     let mut dt: Vec<f64> = time.windows(2).map(|w| w[1] - w[0]).collect();
     let med = median(&mut dt.clone());

@@ -178,6 +178,18 @@ pub fn fit_pairs(
         .collect()
 }
 
+/// The first effect: the best single effect (by BIC) that convinces over the nominal model.
+pub fn first_effect<'a>(
+    data: &Dataset,
+    nominal: &Fitted,
+    singles: &'a [Fitted],
+) -> Option<&'a Fitted> {
+    singles
+        .iter()
+        .filter(|f| Comparison::of(data, f, nominal).convincing())
+        .min_by(|a, b| a.bic.total_cmp(&b.bic))
+}
+
 /// The single effect fitted for `e`.
 fn single(singles: &[Fitted], e: Effect) -> Option<&Fitted> {
     singles.iter().find(|f| f.hypothesis.effects() == [e])
@@ -244,11 +256,7 @@ pub fn decide(ev: &Evidence) -> Selection {
     pool.extend(ev.pairs.iter());
     let probabilities = rules::probabilities(data, &pool);
     let visible = rules::visible(ev.nominal);
-    let best_single = ev
-        .singles
-        .iter()
-        .filter(|f| Comparison::of(data, f, ev.nominal).convincing())
-        .min_by(|a, b| a.bic.total_cmp(&b.bic));
+    let best_single = first_effect(data, ev.nominal, ev.singles);
     let improving: Vec<&Fitted> = ev
         .singles
         .iter()
