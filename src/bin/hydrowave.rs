@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use hydrowave::files::FileError;
 use hydrowave::{checks, package, plot, scenario};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -133,9 +133,17 @@ enum Command {
         campaign: PathBuf,
         #[arg(long, default_value = "out/envelope")]
         out: PathBuf,
-        /// Stop after this many new runs (the rest on the next start).
+        /// Stop after this many new runs (the rest on the next start; 0 only sorts the table,
+        /// writes results.parquet and draws the plots).
         #[arg(long)]
         max_runs: Option<usize>,
+        /// Only say, as JSON, which runs OUT is missing (for a client that farms them out).
+        #[arg(long, conflicts_with = "run")]
+        plan: bool,
+        /// Only run this one run and print its row as JSON (what a cluster worker does);
+        /// OUT is not touched.
+        #[arg(long)]
+        run: Option<usize>,
     },
     /// Write the parameter table (docs/parameters.md) from the model description.
     Parameters {
@@ -293,30 +301,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             campaign,
             out,
             max_runs,
-        } => {
-            let c = hydrowave::envelope::Campaign::from_file(&campaign)?;
-            let total = c.runs().len() as u64;
-            let bar = indicatif::ProgressBar::new(total);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "envelope [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
-                )
-                .expect("the template is a constant")
-                .progress_chars("=> "),
-            );
-            let o = hydrowave::envelope::run_campaign(&c, &out, max_runs, &|_, _| bar.inc(1))?;
-            bar.finish_and_clear();
-            let plots = hydrowave::envelope::plot(&c, &out)?;
-            println!(
-                "{} runs: {} done before, {} run now ({} failed, their rows carry the error); wrote {}/results.csv, timing.csv and {} envelope plot(s)",
-                o.total,
-                o.already_done,
-                o.ran,
-                o.failed,
-                out.display(),
-                plots.len()
-            );
-        }
+            plan,
+            run,
+        } => envelope(&campaign, &out, max_runs, plan, run)?,
         Command::Parameters { out } => {
             std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
@@ -501,6 +488,57 @@ fn run_diagnose(
         } else {
             " (unchanged: the nominal model)"
         }
+    );
+    Ok(())
+}
+
+fn envelope(
+    campaign: &Path,
+    out: &Path,
+    max_runs: Option<usize>,
+    plan: bool,
+    run: Option<usize>,
+) -> Result<(), CliError> {
+    use hydrowave::envelope as env;
+    let c = env::Campaign::from_file(campaign)?;
+    if let Some(i) = run {
+        let (row, wall_s) = env::run_one(&c, i)?;
+        println!(
+            "{}",
+            serde_json::json!({ "run": i, "row": row, "wall_s": wall_s })
+        );
+        return Ok(());
+    }
+    if plan {
+        let p = env::plan(&c, out)?;
+        println!(
+            "{}",
+            serde_json::json!({ "total": p.total, "done": p.done.len(), "missing": p.missing })
+        );
+        return Ok(());
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "envelope [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
+        )
+        .expect("the template is a constant")
+        .progress_chars("=> "),
+    );
+    let o = env::run_campaign(&c, out, max_runs, &|k, n| {
+        bar.set_length(n as u64);
+        bar.set_position(k as u64);
+    })?;
+    bar.finish_and_clear();
+    let plots = env::plot(&c, out)?;
+    println!(
+        "{} runs: {} done before, {} run now ({} failed, their rows carry the error); wrote {}/results.csv, results.parquet, timing.csv and {} envelope plot(s)",
+        o.total,
+        o.already_done,
+        o.ran,
+        o.failed,
+        out.display(),
+        plots.len()
     );
     Ok(())
 }
