@@ -14,9 +14,10 @@ Nothing is lost or run twice: DIR is asked first which runs it is missing (`--pl
 killed at any moment and started again runs only those; a worker that dies takes its run with it
 and the scheduler gives that run to another worker; a row that arrives twice is written once.
 
-Every worker needs the `hydrowave` binary at the path given by --hydrowave (default: the
-HYDROWAVE_BIN environment variable, else `hydrowave` on PATH): a shared file system or the same
-container image. See docs/envelope.md for dask-jobqueue (Slurm, PBS) and Kubernetes.
+Every worker needs the `hydrowave` binary: at the path given by --hydrowave (default: the
+HYDROWAVE_BIN environment variable, else `hydrowave` on PATH) on a shared file system, or at
+--worker-hydrowave in the workers' container image. From Python, `run(client, campaign, out,
+binary)` does the same on any Client (dask-jobqueue, Kubernetes): see docs/envelope.md.
 """
 
 import argparse
@@ -127,29 +128,41 @@ def resolve_binary(given):
     return str(Path(binary).resolve())
 
 
+def run(client, campaign, out, binary, worker_binary=None):
+    """Runs what `out` is missing of `campaign` on `client`'s cluster and finishes the table;
+    returns the local binary's summary. `worker_binary` is the binary's path on the workers
+    (default: the same path as here)."""
+    campaign, out = Path(campaign), Path(out)
+    total, runs = missing_runs(binary, campaign, out)
+    appender = Appender(out)
+    try:
+        written = farm_out(client, worker_binary or binary, campaign.read_text(), runs, appender)
+    finally:
+        appender.close()
+    summary = hydrowave(binary, "envelope", str(campaign), "--out", str(out), "--max-runs", "0")
+    return (f"dask: {total} runs, {total - len(runs)} done before, {written} run on the cluster\n"
+            + summary.strip())
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("campaign", type=Path)
     ap.add_argument("--out", type=Path, default=Path("out/envelope"))
     ap.add_argument("--scheduler", help="address of a running scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster workers (default 2)")
-    ap.add_argument("--hydrowave", help="the hydrowave binary (the same path on every worker)")
+    ap.add_argument("--hydrowave", help="the hydrowave binary here (default: HYDROWAVE_BIN, PATH)")
+    ap.add_argument("--worker-hydrowave",
+                    help="its path on the workers, when not the same (a container image's)")
     args = ap.parse_args(argv)
     binary = resolve_binary(args.hydrowave)
-    total, runs = missing_runs(binary, args.campaign, args.out)
+    missing_runs(binary, args.campaign, args.out)  # a bad campaign fails before any cluster starts
     client, cluster = connect(args)
-    appender = Appender(args.out)
     try:
-        written = farm_out(client, binary, args.campaign.read_text(), runs, appender)
+        print(run(client, args.campaign, args.out, binary, args.worker_hydrowave))
     finally:
-        appender.close()
         client.close()
         if cluster is not None:
             cluster.close()
-    summary = hydrowave(binary, "envelope", str(args.campaign), "--out", str(args.out),
-                        "--max-runs", "0")
-    print(f"dask: {total} runs, {total - len(runs)} done before, {written} run on the cluster")
-    print(summary.strip())
 
 
 if __name__ == "__main__":

@@ -39,3 +39,13 @@ ensure_chromium() {
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
   fi
 }
+
+# The CVODE peer of scripts/bench links the system SUNDIALS 6 and generates its bindings with
+# libclang: Debian's libsundials-dev and libclang-dev, installed where missing and where we may.
+ensure_sundials() {
+  if [ ! -e /usr/include/cvode/cvode.h ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "== installing Debian's libsundials-dev and libclang-dev (CVODE peer)"
+    apt-get update -qq >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libsundials-dev libclang-dev >/dev/null
+  fi
+}
