@@ -15,7 +15,7 @@ use std::path::Path;
 mod maps;
 mod runner;
 mod table;
-pub use maps::{analytic_limit_hs, maps, plot, Map, MAX_WAVE_OVER_HS};
+pub use maps::{analytic_limit_hs, maps, plot, Map, Overlay, MAX_WAVE_OVER_HS, REPRODUCED_SHARE};
 pub use runner::{finish, plan, run_campaign, run_one, Outcome, Plan};
 
 /// A list of values, or an even grid `{ from, to, n }`.

@@ -137,6 +137,8 @@ struct Table<'a> {
     campaign: &'a Campaign,
     dir: &'a Path,
     csv: csv::Writer<std::fs::File>,
+    /// timing.csv, appended as well, so that a kill loses no wall time either.
+    timing_csv: Option<std::fs::File>,
     rows: BTreeMap<usize, Vec<String>>,
     timing: Vec<(usize, f64)>,
     failed: usize,
@@ -154,10 +156,27 @@ impl<'a> Table<'a> {
             .append(true)
             .open(&path)
             .map_err(FileError::io(&path))?;
+        let timing = dir.join("timing.csv");
+        let before = std::fs::read(&timing).unwrap_or_default();
+        let mut timing_csv = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&timing)
+            .ok();
+        if let Some(f) = timing_csv.as_mut() {
+            // A header for a new file; a newline after a line torn by a kill.
+            let start: &[u8] = match before.last() {
+                None => b"run,wall_s\n",
+                Some(b'\n') => b"",
+                Some(_) => b"\n",
+            };
+            let _ = std::io::Write::write_all(f, start);
+        }
         Ok(Table {
             campaign,
             dir,
             csv: csv::Writer::from_writer(file),
+            timing_csv,
             rows,
             timing: vec![],
             failed: 0,
@@ -178,6 +197,10 @@ impl<'a> Table<'a> {
         self.failed += usize::from(row.get(1).is_some_and(|s| s == "failed"));
         self.rows.insert(index, row);
         self.timing.push((index, wall_s));
+        if let Some(f) = self.timing_csv.as_mut() {
+            // The same form as write_timing's; a lost line only loses a wall time.
+            let _ = std::io::Write::write_all(f, format!("{index},{wall_s:.4}\n").as_bytes());
+        }
         if self.parquet_at.elapsed() >= PARQUET_REFRESH {
             let path = self.dir.join("results.parquet");
             if let Err(e) = write_parquet(&path, &self.campaign.header(), self.rows.values()) {

@@ -11,7 +11,7 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         // The embedded DejaVu Sans keeps plots independent of the machine's fonts.
         let _ = plotters::style::register_font(
@@ -472,118 +472,5 @@ fn spectrum(
 }
 
 /// Cell edges of a sorted grid: midpoints between neighbours, half a spacing beyond the ends.
-fn edges(v: &[f64]) -> Vec<f64> {
-    if v.len() < 2 {
-        let x = v.first().copied().unwrap_or(0.0);
-        return vec![x - 0.5, x + 0.5];
-    }
-    let mut e = vec![v[0] - 0.5 * (v[1] - v[0])];
-    e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-    e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
-    e
-}
-
-/// The envelope of one campaign group: heat maps over (Tp, Hs) of the tracking error, the share
-/// of samples the rig cannot follow and the PTO power, with the analytic limit drawn over them.
-pub fn plot_envelope(
-    path: &Path,
-    map: &crate::envelope::Map,
-    limit: &dyn Fn(f64) -> f64,
-) -> Result<(), FileError> {
-    use plotters::style::colors::colormaps::ViridisRGB;
-    register_font();
-    let root = BitMapBackend::new(path, (1500, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(FileError::plot(path))?;
-    let root = root
-        .titled(
-            &format!(
-                "Capability envelope, {}: JONSWAP Hs x Tp (full scale)",
-                map.title
-            ),
-            ("sans-serif", 22),
-        )
-        .map_err(FileError::plot(path))?;
-    let (te, he) = (edges(&map.tp), edges(&map.hs));
-    let x = te[0]..te[te.len() - 1];
-    let y = he[0]..he[he.len() - 1];
-    let panels: [(&str, usize, bool); 3] = [
-        ("tracking RMS [% of Hs], log", 2, true),
-        ("samples not followable [share]", 3, false),
-        ("PTO mean power [W]", 4, false),
-    ];
-    for (area, (label, k, log)) in root.split_evenly((1, 3)).iter().zip(panels) {
-        let value = |c: &(f64, f64, f64, f64, f64)| {
-            let v = [c.0, c.1, c.2, c.3, c.4][k];
-            if log {
-                v.max(1e-3).log10()
-            } else {
-                v
-            }
-        };
-        let (lo, hi) = map
-            .cells
-            .iter()
-            .map(value)
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-        let span = (hi - lo).max(1e-12);
-        let fmt = |v: f64| {
-            if log {
-                format!("{:.2}", 10f64.powf(v))
-            } else {
-                format!("{v:.3}")
-            }
-        };
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("{label}: dark {} .. bright {}", fmt(lo), fmt(hi)),
-                ("sans-serif", 15),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(x.clone(), y.clone())
-            .map_err(FileError::plot(path))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("Tp [s]")
-            .y_desc("Hs [m]")
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(FileError::plot(path))?;
-        let cell = |v: f64, grid: &[f64], e: &[f64]| {
-            let i = grid.iter().position(|g| *g == v).unwrap_or(0);
-            (e[i], e[i + 1])
-        };
-        chart
-            .draw_series(map.cells.iter().map(|c| {
-                let (x0, x1) = cell(c.0, &map.tp, &te);
-                let (y0, y1) = cell(c.1, &map.hs, &he);
-                let colour = ViridisRGB::get_color(((value(c) - lo) / span) as f32);
-                Rectangle::new([(x0, y0), (x1, y1)], colour.filled())
-            }))
-            .map_err(FileError::plot(path))?;
-        let n = 200;
-        let line: Vec<(f64, f64)> = (0..=n)
-            .map(|i| x.start + (x.end - x.start) * i as f64 / n as f64)
-            .map(|tp| (tp, limit(tp).min(y.end).max(y.start)))
-            .collect();
-        chart
-            .draw_series(LineSeries::new(line, RED.stroke_width(3)))
-            .map_err(FileError::plot(path))?
-            .label("analytic limit")
-            .legend(|(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], RED.stroke_width(3)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(FileError::plot(path))?;
-    }
-    root.present().map_err(FileError::plot(path))
-}
+mod envelope;
+pub use envelope::plot_envelope;
