@@ -52,7 +52,7 @@ struct ScalarVariable {
     integer: Option<TypeAttrs>,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Clone)]
 struct TypeAttrs {
     #[serde(rename = "@unit")]
     unit: Option<String>,
@@ -62,6 +62,11 @@ struct TypeAttrs {
     min: Option<f64>,
     #[serde(rename = "@max")]
     max: Option<f64>,
+    #[serde(rename = "@nominal")]
+    nominal: Option<f64>,
+    /// 1-based index of the variable this one is the time derivative of.
+    #[serde(rename = "@derivative")]
+    derivative: Option<usize>,
 }
 
 fn const_name(name: &str) -> String {
@@ -83,6 +88,7 @@ fn lit(x: f64) -> String {
 fn main() {
     println!("cargo:rerun-if-changed=modelDescription/modelDescription.xml");
     println!("cargo:rerun-if-changed=src/fmi/ffi.rs");
+    println!("cargo:rerun-if-changed=src/fmi/ffi_me.rs");
     println!("cargo:rerun-if-changed=src/fmi/types.rs");
     println!("cargo:rerun-if-changed=cbindgen.toml");
     let xml = std::fs::read_to_string("modelDescription/modelDescription.xml")
@@ -99,14 +105,26 @@ fn main() {
     let mut table = String::new();
     let (mut params, mut inputs, mut outputs) = (String::new(), String::new(), String::new());
     let (mut np, mut ni, mut no) = (0usize, 0usize, 0usize);
-    for v in &fmd.model_variables.vars {
-        let (kind, t) = match (&v.real, &v.integer) {
-            (Some(t), None) => ("VarKind::Real", t),
-            (None, Some(t)) => ("VarKind::Integer", t),
-            _ => panic!("variable {} must be Real or Integer", v.name),
-        };
-        let (causality, index) = match v.causality.as_str() {
-            "parameter" => {
+    let vars = &fmd.model_variables.vars;
+    let attrs = |v: &ScalarVariable| match (&v.real, &v.integer) {
+        (Some(t), None) => ("VarKind::Real", t.clone()),
+        (None, Some(t)) => ("VarKind::Integer", t.clone()),
+        _ => panic!("variable {} must be Real or Integer", v.name),
+    };
+    // The continuous states, in the order of their derivatives (the Model Exchange state vector).
+    let states: Vec<usize> = vars
+        .iter()
+        .filter_map(|v| attrs(v).1.derivative.map(|d| d - 1))
+        .collect();
+    for v in vars {
+        let (kind, t) = attrs(v);
+        let state_index = states.iter().position(|&s| vars[s].name == v.name);
+        let (causality, index) = match (v.causality.as_str(), t.derivative, state_index) {
+            (_, Some(d), _) => {
+                let k = states.iter().position(|&s| s == d - 1).unwrap();
+                ("Causality::Derivative", k)
+            }
+            ("parameter", ..) => {
                 writeln!(
                     params,
                     "    pub const {}: usize = {np};",
@@ -116,7 +134,7 @@ fn main() {
                 np += 1;
                 ("Causality::Parameter", np - 1)
             }
-            "input" => {
+            ("input", ..) => {
                 writeln!(
                     inputs,
                     "    pub const {}: usize = {ni};",
@@ -126,7 +144,7 @@ fn main() {
                 ni += 1;
                 ("Causality::Input", ni - 1)
             }
-            "output" => {
+            ("output", ..) => {
                 writeln!(
                     outputs,
                     "    pub const {}: usize = {no};",
@@ -136,7 +154,8 @@ fn main() {
                 no += 1;
                 ("Causality::Output", no - 1)
             }
-            other => panic!("unsupported causality {other} of {}", v.name),
+            ("local", None, Some(k)) => ("Causality::State", k),
+            (other, ..) => panic!("unsupported causality {other} of {}", v.name),
         };
         writeln!(
             table,
@@ -152,6 +171,18 @@ fn main() {
         )
         .unwrap();
     }
+    let list =
+        |f: &dyn Fn(usize) -> String| states.iter().map(|&s| f(s)).collect::<Vec<_>>().join(", ");
+    writeln!(
+        out,
+        "/// The continuous states (Model Exchange), in the order of their derivatives: value references,\n/// nominal values, and the value references of their derivatives.\npub const STATE_VRS: [u32; {n}] = [{}];\npub const STATE_NOMINALS: [f64; {n}] = [{}];\npub const DERIVATIVE_VRS: [u32; {n}] = [{}];\npub const STATE_NAMES: [&str; {n}] = [{}];",
+        list(&|s| vars[s].vr.to_string()),
+        list(&|s| lit(attrs(&vars[s]).1.nominal.unwrap_or(1.0))),
+        vars.iter().filter(|v| attrs(v).1.derivative.is_some()).map(|v| v.vr.to_string()).collect::<Vec<_>>().join(", "),
+        list(&|s| format!("{:?}", vars[s].name)),
+        n = states.len()
+    )
+    .unwrap();
     let cats: Vec<String> = fmd
         .log_categories
         .categories
@@ -199,6 +230,7 @@ fn main() {
         .with_config(config)
         .with_src("src/fmi/types.rs")
         .with_src("src/fmi/ffi.rs")
+        .with_src("src/fmi/ffi_me.rs")
         .generate()
         .expect("cbindgen could not read the FMI boundary")
         .write_to_file(&header);

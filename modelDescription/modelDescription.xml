@@ -2,6 +2,7 @@
 <fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d80}"
   description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, 50/30 mm double-rod cylinder, PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
   author="HydroWave" version="0.1.0" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="HydroWave" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="HydroWave" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -54,6 +55,8 @@
     <Unit name="V/m"><BaseUnit kg="1" m="1" s="-3" A="-1"/></Unit>
     <Unit name="V/(m.s)"><BaseUnit kg="1" m="1" s="-4" A="-1"/></Unit>
     <Unit name="V.s/m"><BaseUnit kg="1" m="1" s="-2" A="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="Pa/s"><BaseUnit kg="1" m="-1" s="-3"/></Unit>
     <Unit name="1"><BaseUnit/></Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -253,22 +256,22 @@
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- 63 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
-      <Real unit="m" displayUnit="mm"/>
+      <Real nominal="0.1" unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- 64 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
-      <Real unit="m/s"/>
+      <Real nominal="0.1" unit="m/s"/>
     </ScalarVariable>
     <!-- 65 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
-      <Real unit="m" displayUnit="mm"/>
+      <Real nominal="0.001" unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- 66 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
       <Real unit="V"/>
     </ScalarVariable>
     <!-- 67 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
-      <Real unit="Pa" displayUnit="bar"/>
+      <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <!-- 68 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
-      <Real unit="Pa" displayUnit="bar"/>
+      <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <!-- 69 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
       <Real unit="Pa" displayUnit="bar"/>
@@ -297,6 +300,33 @@
     <!-- 77 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
       <Real unit="W"/>
     </ScalarVariable>
+    <!-- 78 --><ScalarVariable name="spool_velocity" valueReference="301" causality="local" variability="continuous" initial="calculated" description="Spool velocity dx_v/dt (a continuous state)">
+      <Real unit="m/s" nominal="1"/>
+    </ScalarVariable>
+    <!-- 79 --><ScalarVariable name="pump_pressure" valueReference="302" causality="local" variability="continuous" initial="calculated" description="Pressure of the pump line volume (a continuous state with supply.model = 1; constant otherwise)">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
+    <!-- 80 --><ScalarVariable name="der(spool_position)" valueReference="401" causality="local" variability="continuous" initial="calculated" description="Spool velocity, as the state derivative">
+      <Real unit="m/s" derivative="65"/>
+    </ScalarVariable>
+    <!-- 81 --><ScalarVariable name="der(spool_velocity)" valueReference="402" causality="local" variability="continuous" initial="calculated" description="Spool acceleration">
+      <Real unit="m/s2" derivative="78"/>
+    </ScalarVariable>
+    <!-- 82 --><ScalarVariable name="der(pressure_a)" valueReference="403" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber A pressure">
+      <Real unit="Pa/s" derivative="67"/>
+    </ScalarVariable>
+    <!-- 83 --><ScalarVariable name="der(pressure_b)" valueReference="404" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber B pressure">
+      <Real unit="Pa/s" derivative="68"/>
+    </ScalarVariable>
+    <!-- 84 --><ScalarVariable name="der(position)" valueReference="405" causality="local" variability="continuous" initial="calculated" description="Piston velocity, as the state derivative">
+      <Real unit="m/s" derivative="63"/>
+    </ScalarVariable>
+    <!-- 85 --><ScalarVariable name="der(velocity)" valueReference="406" causality="local" variability="continuous" initial="calculated" description="Piston acceleration">
+      <Real unit="m/s2" derivative="64"/>
+    </ScalarVariable>
+    <!-- 86 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
+      <Real unit="Pa/s" derivative="79"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -316,6 +346,15 @@
       <Unknown index="76"/>
       <Unknown index="77"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="63"/>
       <Unknown index="64"/>
@@ -332,6 +371,15 @@
       <Unknown index="75"/>
       <Unknown index="76"/>
       <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

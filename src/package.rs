@@ -105,13 +105,16 @@ pub fn documentation_html() -> String {
             }
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::State => "continuous state",
+            Causality::Derivative => "state derivative",
         };
-        let range = if v.causality == Causality::Output {
+        let computed = !matches!(v.causality, Causality::Parameter | Causality::Input);
+        let range = if computed {
             String::new()
         } else {
             format!("{} .. {}", v.min, v.max)
         };
-        let start = if v.causality == Causality::Output {
+        let start = if computed {
             String::new()
         } else {
             format!("{}", v.start)

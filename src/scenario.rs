@@ -360,7 +360,7 @@ impl Scenario {
         let rows = self.stop_time / self.output_interval + 1.0;
         let columns = 1 + VARIABLES
             .iter()
-            .filter(|v| v.causality != Causality::Parameter)
+            .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
             .count();
         rows * columns as f64 * CELL_BYTES
     }

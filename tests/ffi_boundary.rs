@@ -3,6 +3,7 @@
 mod common;
 
 use hydrowave::fmi::ffi::*;
+use hydrowave::fmi::ffi_me::*;
 use hydrowave::fmi::types::*;
 use hydrowave::model::params::GUID;
 use std::ffi::CString;
@@ -30,11 +31,11 @@ fn bad_instantiation_returns_null() {
     let name = CString::new("t").unwrap();
     let wrong = CString::new("{not-the-guid}").unwrap();
     let guid = CString::new(GUID).unwrap();
-    // (name, type, GUID): a null name, a wrong GUID, Model Exchange, a null GUID.
+    // (name, type, GUID): a null name, a wrong GUID, an unknown fmuType, a null GUID.
     let cases = [
         (null(), FMI2_CO_SIMULATION, guid.as_ptr()),
-        (name.as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr()),
-        (name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr()),
+        (name.as_ptr(), FMI2_MODEL_EXCHANGE, wrong.as_ptr()),
+        (name.as_ptr(), 2, guid.as_ptr()),
         (name.as_ptr(), FMI2_CO_SIMULATION, null()),
     ];
     for (n, kind, g) in cases {

@@ -2,6 +2,7 @@
 mod common;
 
 use hydrowave::fmi::ffi::*;
+use hydrowave::fmi::ffi_me::*;
 use hydrowave::fmi::types::*;
 use hydrowave::model::params::variable_by_name;
 use std::ptr::null_mut;
@@ -49,6 +50,20 @@ impl Fmu {
         }
     }
 
+    /// Deserializes without freeing the instance (it belongs to someone else).
+    fn deserialize_then_forget(self, bytes: &[u8]) -> fmi2Status {
+        let st = self.deserialize(bytes);
+        std::mem::forget(self);
+        st
+    }
+
+    /// Serializes without freeing the instance (it belongs to someone else).
+    fn serialize_then_forget(self) -> Vec<u8> {
+        let b = self.serialize();
+        std::mem::forget(self);
+        b
+    }
+
     fn deserialize(&self, bytes: &[u8]) -> fmi2Status {
         unsafe {
             let mut s: fmi2FMUstate = null_mut();
@@ -72,6 +87,95 @@ impl Drop for Fmu {
     fn drop(&mut self) {
         unsafe { fmi2FreeInstance(self.0) }
     }
+}
+
+/// A model-exchange instance integrated by a fixed-step midpoint rule through the C API, as a
+/// simple importer would; events at every time event the FMU announces.
+struct Me {
+    c: fmi2Component,
+    t: f64,
+    next_event: f64,
+}
+
+impl Me {
+    fn new(params: &[(&str, f64)]) -> Me {
+        let c = common::capi::initialised_as("me", FMI2_MODEL_EXCHANGE, params, None);
+        let mut me = Me {
+            c,
+            t: 0.0,
+            next_event: 0.0,
+        };
+        me.event();
+        me
+    }
+
+    fn event(&mut self) {
+        let mut info = fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        unsafe {
+            assert_eq!(fmi2NewDiscreteStates(self.c, &mut info), FMI2_OK);
+            assert_eq!(fmi2EnterContinuousTimeMode(self.c), FMI2_OK);
+        }
+        assert_eq!(info.nextEventTimeDefined, FMI2_TRUE);
+        self.next_event = info.nextEventTime;
+    }
+
+    fn derivatives(&self, t: f64, x: &[f64; 7]) -> [f64; 7] {
+        let mut d = [0.0; 7];
+        unsafe {
+            assert_eq!(fmi2SetTime(self.c, t), FMI2_OK);
+            assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), 7), FMI2_OK);
+            assert_eq!(fmi2GetDerivatives(self.c, d.as_mut_ptr(), 7), FMI2_OK);
+        }
+        d
+    }
+
+    /// Runs to `t_end` at steps of at most `h`; returns the position at each event.
+    fn run(&mut self, t_end: f64, h: f64) -> Vec<f64> {
+        let mut x = [0.0; 7];
+        let mut positions = vec![];
+        unsafe { assert_eq!(fmi2GetContinuousStates(self.c, x.as_mut_ptr(), 7), FMI2_OK) };
+        while self.t < t_end - 1e-12 {
+            let t1 = (self.t + h).min(self.next_event).min(t_end);
+            let dt = t1 - self.t;
+            let k1 = self.derivatives(self.t, &x);
+            let mid: [f64; 7] = std::array::from_fn(|i| x[i] + 0.5 * dt * k1[i]);
+            let k2 = self.derivatives(self.t + 0.5 * dt, &mid);
+            x = std::array::from_fn(|i| x[i] + dt * k2[i]);
+            self.t = t1;
+            let (mut enter, mut stop) = (0, 0);
+            unsafe {
+                assert_eq!(fmi2SetTime(self.c, t1), FMI2_OK);
+                assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), 7), FMI2_OK);
+                assert_eq!(
+                    fmi2CompletedIntegratorStep(self.c, 1, &mut enter, &mut stop),
+                    FMI2_OK
+                );
+            }
+            if (t1 - self.next_event).abs() < 1e-12 {
+                assert_eq!(fmi2EnterEventMode(self.c), FMI2_OK);
+                self.event();
+                positions.push(x[4]);
+            }
+        }
+        positions
+    }
+}
+
+impl Drop for Me {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+fn serialize(c: fmi2Component) -> Vec<u8> {
+    Fmu(c).serialize_then_forget()
 }
 
 fn params_of(i: usize) -> Vec<(&'static str, f64)> {
@@ -144,4 +248,40 @@ fn every_corrupt_or_truncated_buffer_is_refused_and_changes_nothing() {
         victim.serialize() == before,
         "a refused state changed the instance"
     );
+}
+
+#[test]
+fn model_exchange_instances_in_four_threads_give_the_single_threaded_results() {
+    let run = |i: usize| Me::new(&params_of(i)).run(0.5, 1e-5);
+    let single: Vec<_> = (0..4).map(run).collect();
+    let handles: Vec<_> = (0..4).map(|i| std::thread::spawn(move || run(i))).collect();
+    for (i, h) in handles.into_iter().enumerate() {
+        assert!(
+            h.join().unwrap() == single[i],
+            "model-exchange thread {i} differs"
+        );
+    }
+    assert_eq!(single[0].len(), 500);
+}
+
+#[test]
+fn a_model_exchange_state_continues_bit_for_bit_and_stays_with_its_interface() {
+    let p = [("reference.kind", 3.0), ("valve.dead_time", 0.0042)];
+    let mut a = Me::new(&p);
+    a.run(0.2345, 1e-5);
+    let bytes = serialize(a.c);
+    let (t, next) = (a.t, a.next_event);
+    let cont = a.run(0.4, 1e-5);
+    let mut b = Me::new(&[]);
+    assert_eq!(Fmu(b.c).deserialize_then_forget(&bytes), FMI2_OK);
+    (b.t, b.next_event) = (t, next);
+    assert!(b.run(0.4, 1e-5) == cont);
+    // A co-simulation state does not fit a model-exchange instance, nor the other way round.
+    let cs = Fmu::new(&[]);
+    cs.run(0.0, 10);
+    assert_eq!(
+        Fmu(b.c).deserialize_then_forget(&cs.serialize()),
+        FMI2_ERROR
+    );
+    assert_eq!(cs.deserialize(&bytes), FMI2_ERROR);
 }

@@ -2,7 +2,7 @@
 //! [`Instance`] method inside one panic boundary ([`boundary`]) and forwards the messages to
 //! the importer's logger. Nothing here knows any physics.
 
-use super::instance::{Category, FmiError, FmiResult, Instance, Phase};
+use super::instance::{Category, FmiError, FmiResult, Instance, Interface, Phase};
 use super::types::*;
 use crate::model::params::{VarKind, GUID};
 use std::collections::BTreeSet;
@@ -106,7 +106,7 @@ fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// Checks the component pointer, runs `f` behind the panic boundary, logs and maps the result.
-fn boundary(
+pub(super) fn boundary(
     c: fmi2Component,
     function: &str,
     f: impl FnOnce(&mut Instance) -> FmiResult<()>,
@@ -173,7 +173,7 @@ fn boundary(
 
 /// # Safety
 /// `p` is null or a NUL-terminated string.
-unsafe fn str_arg(p: fmi2String) -> Option<String> {
+pub(super) unsafe fn str_arg(p: fmi2String) -> Option<String> {
     if p.is_null() {
         None
     } else {
@@ -182,7 +182,7 @@ unsafe fn str_arg(p: fmi2String) -> Option<String> {
 }
 
 /// Checks an (array pointer, length) pair; `n == 0` accepts a null pointer.
-fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult<()> {
+pub(super) fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult<()> {
     if n > MAX_ARRAY {
         return Err(FmiError::error(format!(
             "{what}: n = {n} is larger than any array this FMU takes"
@@ -198,7 +198,7 @@ fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult<()> {
 
 /// # Safety
 /// `p` points to `n` valid values when `n > 0` (checked non-null by `check_array`).
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 {
         &[]
     } else {
@@ -248,11 +248,15 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(name) = name.clone() else {
             return refuse("fmi2Instantiate: instanceName is null");
         };
-        if fmuType != FMI2_CO_SIMULATION {
-            return refuse(&format!(
-                "fmi2Instantiate: fmuType = {fmuType}; this FMU supports Co-Simulation (1) only"
-            ));
-        }
+        let interface = match fmuType {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE => Interface::ModelExchange,
+            _ => {
+                return refuse(&format!(
+                    "fmi2Instantiate: fmuType = {fmuType}; this FMU supports Model Exchange (0) and Co-Simulation (1)"
+                ))
+            }
+        };
         match str_arg(fmuGUID) {
             Some(g) if g == GUID => {}
             Some(g) => {
@@ -274,7 +278,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let comp = Box::new(Component {
             magic: COMPONENT_MAGIC,
             poisoned: false,
-            instance: Instance::new(&name, &resources, loggingOn != FMI2_FALSE, start),
+            instance: Instance::new(&name, interface, &resources, loggingOn != FMI2_FALSE, start),
             logger,
             environment: env,
         });
@@ -679,25 +683,6 @@ fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
     })
 }
 
-const ME_ONLY: &str = "a Model Exchange function; this FMU is Co-Simulation only";
-
-#[no_mangle]
-pub extern "C" fn fmi2GetDirectionalDerivative(
-    c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
-) -> fmi2Status {
-    unsupported(
-        c,
-        "fmi2GetDirectionalDerivative",
-        "providesDirectionalDerivative is false",
-    )
-}
-
 #[no_mangle]
 pub extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
@@ -852,84 +837,6 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
         "fmi2GetStringStatus",
         &format!("no string status (kind {s})"),
     )
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    unsupported(c, "fmi2EnterEventMode", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2NewDiscreteStates(
-    c: fmi2Component,
-    _fmi2eventInfo: *mut fmi2EventInfo,
-) -> fmi2Status {
-    unsupported(c, "fmi2NewDiscreteStates", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    unsupported(c, "fmi2EnterContinuousTimeMode", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2CompletedIntegratorStep(
-    c: fmi2Component,
-    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-    _enterEventMode: *mut fmi2Boolean,
-    _terminateSimulation: *mut fmi2Boolean,
-) -> fmi2Status {
-    unsupported(c, "fmi2CompletedIntegratorStep", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
-    unsupported(c, "fmi2SetTime", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2SetContinuousStates(
-    c: fmi2Component,
-    _x: *const fmi2Real,
-    _nx: usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2SetContinuousStates", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2GetDerivatives(
-    c: fmi2Component,
-    _derivatives: *mut fmi2Real,
-    _nx: usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2GetDerivatives", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2GetEventIndicators(
-    c: fmi2Component,
-    _eventIndicators: *mut fmi2Real,
-    _ni: usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2GetEventIndicators", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2GetContinuousStates(
-    c: fmi2Component,
-    _x: *mut fmi2Real,
-    _nx: usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2GetContinuousStates", ME_ONLY)
-}
-
-#[no_mangle]
-pub extern "C" fn fmi2GetNominalsOfContinuousStates(
-    c: fmi2Component,
-    _x_nominal: *mut fmi2Real,
-    _nx: usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2GetNominalsOfContinuousStates", ME_ONLY)
 }
 
 #[cfg(test)]

@@ -11,7 +11,15 @@ use crate::model::params::{
 use crate::model::{Parameters, Rig};
 use crate::simulator::{EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
 
-/// The states of FMI 2.0 section 4.2.4 this FMU can be in.
+/// Which interface an instance was made for (fmi2Instantiate's fmuType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+/// The states of the FMI 2.0 state machines this FMU can be in: co-simulation (section 4.2.4)
+/// steps, model exchange (section 3.2.3) switches between event and continuous-time mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
     Instantiated,
@@ -19,6 +27,8 @@ pub enum Phase {
     StepComplete,
     StepFailed,
     Terminated,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl Phase {
@@ -29,6 +39,8 @@ impl Phase {
             Phase::StepComplete => "StepComplete",
             Phase::StepFailed => "StepFailed",
             Phase::Terminated => "Terminated",
+            Phase::EventMode => "EventMode",
+            Phase::ContinuousTimeMode => "ContinuousTimeMode",
         }
     }
 
@@ -39,6 +51,8 @@ impl Phase {
             Phase::StepComplete => 2,
             Phase::StepFailed => 3,
             Phase::Terminated => 4,
+            Phase::EventMode => 5,
+            Phase::ContinuousTimeMode => 6,
         }
     }
 
@@ -49,6 +63,8 @@ impl Phase {
             2 => Phase::StepComplete,
             3 => Phase::StepFailed,
             4 => Phase::Terminated,
+            5 => Phase::EventMode,
+            6 => Phase::ContinuousTimeMode,
             _ => return None,
         })
     }
@@ -139,6 +155,7 @@ pub struct Snapshot {
 
 pub struct Instance {
     pub name: String,
+    pub interface: Interface,
     pub resource_location: String,
     pub phase: Phase,
     pub params: Parameters,
@@ -159,12 +176,19 @@ pub struct Instance {
     warned_ignored: [bool; N_INPUTS],
 }
 
-const COMM_POINT_TOLERANCE: f64 = 1e-9;
+pub(super) const COMM_POINT_TOLERANCE: f64 = 1e-9;
 
 impl Instance {
-    pub fn new(name: &str, resource_location: &str, logging_on: bool, start: Parameters) -> Self {
+    pub fn new(
+        name: &str,
+        interface: Interface,
+        resource_location: &str,
+        logging_on: bool,
+        start: Parameters,
+    ) -> Self {
         Instance {
             name: name.to_string(),
+            interface,
             resource_location: resource_location.to_string(),
             phase: Phase::Instantiated,
             params: start.clone(),
@@ -212,9 +236,10 @@ impl Instance {
         }
     }
 
-    /// Refuses `function` unless the state table (`calls.rs`) allows it in the current state.
+    /// Refuses `function` unless the state table of this instance's interface (`calls.rs`)
+    /// allows it in the current state. The C boundary asks before every call.
     pub fn require(&self, function: &str) -> FmiResult<()> {
-        super::calls::check(self.phase, function)
+        super::calls::check(self.interface, self.phase, function)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> FmiResult<()> {
@@ -249,7 +274,6 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> FmiResult<()> {
-        self.require("fmi2SetupExperiment")?;
         if let Some(t) = tolerance {
             if !(t > 0.0 && t < 1.0) {
                 return Err(FmiError::error(format!(
@@ -278,12 +302,11 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult<()> {
-        self.require("fmi2EnterInitializationMode")?;
         self.phase = Phase::InitializationMode;
         Ok(())
     }
 
-    fn build_simulator(&self) -> FmiResult<Simulator> {
+    pub(super) fn fresh_simulator(&self) -> FmiResult<Simulator> {
         Simulator::new(
             self.params.clone(),
             self.inputs,
@@ -294,16 +317,17 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult<()> {
-        self.require("fmi2ExitInitializationMode")?;
-        let sim = self.build_simulator()?;
+        let sim = self.fresh_simulator()?;
         self.last_successful_time = sim.time();
         self.sim = Some(sim);
-        self.phase = Phase::StepComplete;
+        self.phase = match self.interface {
+            Interface::CoSimulation => Phase::StepComplete,
+            Interface::ModelExchange => Phase::EventMode,
+        };
         Ok(())
     }
 
     pub fn terminate(&mut self) -> FmiResult<()> {
-        self.require("fmi2Terminate")?;
         self.phase = Phase::Terminated;
         Ok(())
     }
@@ -311,6 +335,7 @@ impl Instance {
     pub fn reset(&mut self) {
         let fresh = Instance::new(
             &self.name,
+            self.interface,
             &self.resource_location,
             self.logging_on,
             self.start.clone(),
@@ -341,7 +366,7 @@ impl Instance {
     fn outputs(&self) -> FmiResult<[f64; N_OUTPUTS]> {
         match &self.sim {
             Some(s) => Ok(s.outputs()),
-            None => Ok(self.build_simulator()?.outputs()),
+            None => Ok(self.fresh_simulator()?.outputs()),
         }
     }
 
@@ -361,13 +386,21 @@ impl Instance {
         function: &str,
         mut put: impl FnMut(usize, f64),
     ) -> FmiResult<()> {
-        self.require(function)?;
-        let mut any_output = false;
+        let (mut any_output, mut any_state) = (false, false);
         for &vr in vrs {
-            any_output |= self.lookup(vr, kind, function)?.causality == Causality::Output;
+            match self.lookup(vr, kind, function)?.causality {
+                Causality::Output => any_output = true,
+                Causality::State | Causality::Derivative => any_state = true,
+                _ => {}
+            }
         }
         let outputs = if any_output {
             Some(self.outputs()?)
+        } else {
+            None
+        };
+        let states = if any_state {
+            Some(self.states_and_derivatives()?)
         } else {
             None
         };
@@ -379,10 +412,21 @@ impl Instance {
                     Causality::Parameter => self.current_params().get(v.index),
                     Causality::Input => self.inputs[v.index],
                     Causality::Output => outputs.map(|o| o[v.index]).unwrap_or(0.0),
+                    Causality::State => states.map(|s| s.0[v.index]).unwrap_or(0.0),
+                    Causality::Derivative => states.map(|s| s.1[v.index]).unwrap_or(0.0),
                 },
             );
         }
         Ok(())
+    }
+
+    /// The continuous state and its derivative now (before initialisation: those of the start).
+    fn states_and_derivatives(&self) -> FmiResult<(crate::model::State, crate::model::State)> {
+        let pair = |s: &Simulator| (*s.state(), s.derivative_now());
+        match &self.sim {
+            Some(s) => Ok(pair(s)),
+            None => Ok(pair(&self.fresh_simulator()?)),
+        }
     }
 
     /// Sets values atomically: every value is checked before any is stored.
@@ -393,24 +437,35 @@ impl Instance {
         kind: VarKind,
         function: &str,
     ) -> FmiResult<()> {
-        self.require(function)?;
-        let running = self.phase == Phase::StepComplete;
+        let running = self.sim.is_some();
+        let continuous_time = self.phase == Phase::ContinuousTimeMode;
         let mut params = self.params.clone();
         let mut inputs = self.inputs;
         let mut rig: Option<Rig> = self.sim.as_ref().map(|s| s.rig.clone());
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.lookup(vr, kind, function)?;
             match v.causality {
-                Causality::Output => {
+                Causality::Output | Causality::State | Causality::Derivative => {
                     return Err(FmiError::error(format!(
-                        "{function}: '{}' is an output and cannot be set",
-                        v.name
+                        "{function}: '{}' is computed by the FMU and cannot be set{}",
+                        v.name,
+                        if v.causality == Causality::Output {
+                            ""
+                        } else {
+                            " (continuous states: fmi2SetContinuousStates)"
+                        }
                     )))
                 }
                 Causality::Input => {
                     check_value(v, value)
                         .map_err(|e| FmiError::error(format!("{function}: input {e}")))?;
                     inputs[v.index] = value;
+                }
+                Causality::Parameter if continuous_time => {
+                    return Err(FmiError::error(format!(
+                        "{function}: '{}' is a parameter; in Continuous-Time Mode only inputs can be set (tunable parameters in Event Mode)",
+                        v.name
+                    )))
                 }
                 Causality::Parameter => {
                     if running {
@@ -440,7 +495,6 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<()> {
-        self.require("fmi2DoStep")?;
         let sim = self
             .sim
             .as_mut()
@@ -502,7 +556,7 @@ impl Instance {
         }
     }
 
-    fn report_events(&mut self, before: EventCounts, after: EventCounts, t: f64) {
+    pub(super) fn report_events(&mut self, before: EventCounts, after: EventCounts, t: f64) {
         if after.cavitation_floor > before.cavitation_floor {
             self.log(
                 Category::Events,
@@ -559,6 +613,20 @@ impl Instance {
 
     /// Restores a snapshot; the instance is unchanged if it does not fit this FMU.
     pub fn restore(&mut self, snap: &Snapshot) -> FmiResult<()> {
+        let belongs = match snap.phase {
+            Phase::StepComplete | Phase::StepFailed => self.interface == Interface::CoSimulation,
+            Phase::EventMode | Phase::ContinuousTimeMode => {
+                self.interface == Interface::ModelExchange
+            }
+            _ => true,
+        };
+        if !belongs {
+            return Err(FmiError::error(format!(
+                "the FMU state was taken in state {} of the other interface; this instance is {:?}",
+                snap.phase.name(),
+                self.interface
+            )));
+        }
         let sim = match &snap.sim {
             None => None,
             Some(s) => {

@@ -1,9 +1,11 @@
-//! The FMI 2.0 co-simulation boundary: C types, the exported functions, the instance state
-//! machine and the FMU state format.
+//! The FMI 2.0 boundary, co-simulation and model exchange: C types, the exported functions, the
+//! instance and its state machines, and the FMU state format.
 #![allow(non_snake_case)]
 
 pub mod calls;
+pub mod exchange;
 pub mod ffi;
+pub mod ffi_me;
 pub mod instance;
 pub mod resources;
 pub mod state;

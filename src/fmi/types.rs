@@ -59,8 +59,13 @@ pub struct fmi2CallbackFunctions {
     pub component_environment: fmi2ComponentEnvironment,
 }
 
-/// Model-exchange event info; opaque here (this FMU is co-simulation only).
+/// What fmi2NewDiscreteStates reports (fmi2FunctionTypes.h).
 #[repr(C)]
 pub struct fmi2EventInfo {
-    _private: [u8; 0],
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
 }

@@ -15,6 +15,10 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// A continuous state that is no output (Model Exchange); `index` is its place in the state.
+    State,
+    /// The time derivative of continuous state `index` (Model Exchange).
+    Derivative,
 }
 
 /// One row of the variable table.

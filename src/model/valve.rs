@@ -104,6 +104,18 @@ impl CommandDelay {
         self.changes[0].1
     }
 
+    /// u_c(t - dead_time) without dropping history, for a caller whose time may go back (a
+    /// Model Exchange integrator within its step).
+    pub fn value_at(&self, t: f64, dead_time: f64) -> f64 {
+        let t_seen = t - dead_time;
+        self.changes
+            .iter()
+            .take_while(|c| c.0 <= t_seen + 1e-12)
+            .last()
+            .or(self.changes.front())
+            .map_or(0.0, |c| c.1)
+    }
+
     /// The next time after `t` at which the delayed command changes.
     pub fn next_breakpoint(&self, t: f64, dead_time: f64) -> Option<f64> {
         self.changes

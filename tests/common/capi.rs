@@ -9,6 +9,11 @@ use std::ptr::{null, null_mut};
 
 /// A co-simulation instance with no logger, freshly instantiated.
 pub fn instantiate(name: &str) -> fmi2Component {
+    instantiate_as(name, FMI2_CO_SIMULATION)
+}
+
+/// An instance of `fmu_type` (co-simulation or model exchange) with no logger.
+pub fn instantiate_as(name: &str, fmu_type: fmi2Type) -> fmi2Component {
     let name = CString::new(name).unwrap();
     let guid = CString::new(GUID).unwrap();
     let cb = fmi2CallbackFunctions {
@@ -19,22 +24,22 @@ pub fn instantiate(name: &str) -> fmi2Component {
         component_environment: null_mut(),
     };
     // SAFETY: valid strings and callbacks; the FMU copies what it keeps.
-    unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &cb,
-            0,
-            0,
-        )
-    }
+    unsafe { fmi2Instantiate(name.as_ptr(), fmu_type, guid.as_ptr(), null(), &cb, 0, 0) }
 }
 
 /// An instance set up with `tol` (or the default), with `params` set by name, initialised.
 pub fn initialised(name: &str, params: &[(&str, f64)], tol: Option<f64>) -> fmi2Component {
-    let c = instantiate(name);
+    initialised_as(name, FMI2_CO_SIMULATION, params, tol)
+}
+
+/// `initialised` for an instance of `fmu_type`.
+pub fn initialised_as(
+    name: &str,
+    fmu_type: fmi2Type,
+    params: &[(&str, f64)],
+    tol: Option<f64>,
+) -> fmi2Component {
+    let c = instantiate_as(name, fmu_type);
     assert!(!c.is_null());
     unsafe {
         assert_eq!(

@@ -1,6 +1,8 @@
 """The shared library driven directly through ctypes, the way a careless importer might: every
 fmi2 function with a state restriction (and every unsupported one) in every state it is not
-allowed in, Instantiated, InitializationMode, StepComplete, StepFailed and Terminated, null and huge arrays, unknown references,
+allowed in, for both interfaces: co-simulation (Instantiated, InitializationMode, StepComplete,
+StepFailed, Terminated) and model exchange (Instantiated, InitializationMode, EventMode,
+ContinuousTimeMode, Terminated); null and huge arrays, unknown references,
 NaN and infinite values, unphysical parameters, bad steps, a null logger, a solver failure.
 Each refusal returns fmi2Error (fmi2Discard for the failed step), logs a message naming what was
 wrong, and leaves the instance exactly as it was (its serialized state is unchanged)."""
@@ -64,15 +66,25 @@ def lib(unzipdir):
     return Lib(pathlib.Path(unzipdir) / "binaries" / "linux64" / "HydroWave.so")
 
 
+class EventInfo(C.Structure):
+    _fields_ = [("newDiscreteStatesNeeded", C.c_int), ("terminateSimulation", C.c_int),
+                ("nominalsOfContinuousStatesChanged", C.c_int), ("valuesOfContinuousStatesChanged", C.c_int),
+                ("nextEventTimeDefined", C.c_int), ("nextEventTime", C.c_double)]
+
+
+CO_SIMULATION, MODEL_EXCHANGE = 1, 0
+
+
 class Inst:
-    def __init__(self, lib, md, logger=True):
+    def __init__(self, lib, md, logger=True, fmu_type=CO_SIMULATION):
         self.lib, self.d = lib, lib.dll
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.messages = []
         self._log = LOGGER(lambda env, name, status, cat, fmt, arg: self.messages.append(
             (status, (cat or b"").decode(), (arg if fmt == b"%s" else fmt or b"").decode())))
         self.cb = Callbacks(C.cast(self._log, C.c_void_p).value if logger else None, None, None, None, None)
-        self.c = self.d.fmi2Instantiate(b"abuse", 1, md.guid.encode(), b"file:///tmp", C.byref(self.cb), 0, 0)
+        self.fmu_type = fmu_type
+        self.c = self.d.fmi2Instantiate(b"abuse", fmu_type, md.guid.encode(), b"file:///tmp", C.byref(self.cb), 0, 0)
         assert self.c
         self.t = 0.0
 
@@ -118,6 +130,8 @@ class Inst:
         if phase == "InitializationMode":
             return self
         assert d.fmi2ExitInitializationMode(self.c) == OK
+        if self.fmu_type == MODEL_EXCHANGE:
+            return self.to_exchange_phase(phase)
         assert d.fmi2DoStep(self.c, 0.0, 1e-3, 1) == OK
         self.t = 1e-3
         if phase == "StepComplete":
@@ -126,7 +140,21 @@ class Inst:
         return self
 
 
+    def to_exchange_phase(self, phase):
+        d = self.d
+        info = EventInfo()
+        assert d.fmi2NewDiscreteStates(self.c, C.byref(info)) == OK
+        if phase == "EventMode":
+            return self
+        assert d.fmi2EnterContinuousTimeMode(self.c) == OK
+        if phase == "ContinuousTimeMode":
+            return self
+        assert d.fmi2Terminate(self.c) == OK
+        return self
+
+
 PHASES = ["Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated"]
+EXCHANGE_PHASES = ["Instantiated", "InitializationMode", "EventMode", "ContinuousTimeMode", "Terminated"]
 
 
 def calls(inst):
@@ -180,14 +208,75 @@ def calls(inst):
     ]
 
 
-@pytest.mark.parametrize("phase", PHASES)
-def test_every_function_in_every_state_it_is_not_allowed_in(lib, md, phase):
-    probe = Inst(lib, md).to(phase)
-    names = [n for n, _, _ in calls(probe)]
+def exchange_calls(inst):
+    """Each call with valid arguments, and the phases the standard allows it in for model exchange
+    (FMI 2.0, section 3.2.3); co-simulation's own functions are allowed in none."""
+    d, c = inst.d, inst.c
+    pos = (C.c_uint * 1)(inst.vr["position"])
+    state = (C.c_uint * 1)(inst.vr["position"])
+    der = (C.c_uint * 1)(inst.vr["der(position)"])
+    inp = (C.c_uint * 1)(inst.vr["pto_force"])
+    val = (C.c_double * 1)(12.0)
+    x = (C.c_double * 7)()
+    ival = (C.c_int * 1)(0)
+    out = C.c_int()
+    text = C.c_char_p()
+    info = EventInfo()
+    get = {"InitializationMode", "EventMode", "ContinuousTimeMode", "Terminated"}
+    running = {"EventMode", "ContinuousTimeMode"}
+    discrete_set = {"Instantiated", "InitializationMode", "EventMode"}
+    cs_only = {n for n, _, _ in calls(inst)} - {n for n in ME_SHARED}
+    rows = [
+        ("fmi2SetupExperiment", lambda: d.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), {"Instantiated"}),
+        ("fmi2EnterInitializationMode", lambda: d.fmi2EnterInitializationMode(c), {"Instantiated"}),
+        ("fmi2ExitInitializationMode", lambda: d.fmi2ExitInitializationMode(c), {"InitializationMode"}),
+        ("fmi2Terminate", lambda: d.fmi2Terminate(c), running),
+        ("fmi2GetReal", lambda: d.fmi2GetReal(c, pos, 1, val), get),
+        ("fmi2GetInteger", lambda: d.fmi2GetInteger(c, None, 0, ival), get),
+        ("fmi2GetBoolean", lambda: d.fmi2GetBoolean(c, None, 0, ival), get),
+        ("fmi2GetString", lambda: d.fmi2GetString(c, None, 0, C.byref(text)), get),
+        ("fmi2SetReal", lambda: d.fmi2SetReal(c, inp, 1, val), discrete_set | {"ContinuousTimeMode"}),
+        ("fmi2SetInteger", lambda: d.fmi2SetInteger(c, None, 0, ival), discrete_set),
+        ("fmi2SetBoolean", lambda: d.fmi2SetBoolean(c, None, 0, ival), discrete_set),
+        ("fmi2SetString", lambda: d.fmi2SetString(c, None, 0, C.byref(text)), discrete_set),
+        ("fmi2GetDirectionalDerivative", lambda: d.fmi2GetDirectionalDerivative(c, der, 1, state, 1, val, val), get),
+        ("fmi2EnterEventMode", lambda: d.fmi2EnterEventMode(c), running),
+        ("fmi2NewDiscreteStates", lambda: d.fmi2NewDiscreteStates(c, C.byref(info)), {"EventMode"}),
+        ("fmi2EnterContinuousTimeMode", lambda: d.fmi2EnterContinuousTimeMode(c), {"EventMode"}),
+        ("fmi2CompletedIntegratorStep", lambda: d.fmi2CompletedIntegratorStep(c, 1, C.byref(out), C.byref(out)),
+         {"ContinuousTimeMode"}),
+        ("fmi2SetTime", lambda: d.fmi2SetTime(c, C.c_double(0.0)), running),
+        ("fmi2SetContinuousStates", lambda: d.fmi2SetContinuousStates(c, x, 7), {"ContinuousTimeMode"}),
+        ("fmi2GetDerivatives", lambda: d.fmi2GetDerivatives(c, x, 7), get),
+        ("fmi2GetEventIndicators", lambda: d.fmi2GetEventIndicators(c, None, 0), get),
+        ("fmi2GetContinuousStates", lambda: d.fmi2GetContinuousStates(c, x, 7), get),
+        ("fmi2GetNominalsOfContinuousStates", lambda: d.fmi2GetNominalsOfContinuousStates(c, x, 7),
+         get | {"Instantiated"}),
+    ]
+    return rows + [(n, f, set()) for n, f, _ in calls(inst) if n in cs_only]
+
+
+# The functions both interfaces have (their model-exchange rows are above).
+ME_SHARED = {"fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+             "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
+             "fmi2SetBoolean", "fmi2SetString", "fmi2GetDirectionalDerivative", "fmi2EnterEventMode",
+             "fmi2EnterContinuousTimeMode", "fmi2NewDiscreteStates", "fmi2SetTime", "fmi2GetDerivatives",
+             "fmi2GetContinuousStates", "fmi2SetContinuousStates", "fmi2GetEventIndicators",
+             "fmi2GetNominalsOfContinuousStates", "fmi2CompletedIntegratorStep"}
+
+
+CASES = [(CO_SIMULATION, p) for p in PHASES] + [(MODEL_EXCHANGE, p) for p in EXCHANGE_PHASES]
+
+
+@pytest.mark.parametrize("fmu_type,phase", CASES, ids=[("cs-" if t else "me-") + p for t, p in CASES])
+def test_every_function_in_every_state_it_is_not_allowed_in(lib, md, fmu_type, phase):
+    table = calls if fmu_type == CO_SIMULATION else exchange_calls
+    probe = Inst(lib, md, fmu_type=fmu_type).to(phase)
+    names = [n for n, _, _ in table(probe)]
     probe.free()
     for name in names:
-        inst = Inst(lib, md).to(phase)
-        call, allowed = next((f, a) for n, f, a in calls(inst) if n == name)
+        inst = Inst(lib, md, fmu_type=fmu_type).to(phase)
+        call, allowed = next((f, a) for n, f, a in table(inst) if n == name)
         if phase in allowed:
             inst.free()
             continue

@@ -2,6 +2,7 @@
 compiler check every exported signature, and a small C program then runs the FMU through them."""
 import os
 import pathlib
+import shutil
 import subprocess
 
 import fmpy
@@ -76,3 +77,23 @@ def test_header_matches_fmi2_and_the_library_runs_from_c(tmp_path, md):
     assert out.returncode == 0, out.stdout + out.stderr
     y = float(out.stdout.strip().splitlines()[-1].split()[1])
     assert abs(y) < 0.1
+
+
+def test_the_stress_program_runs_both_interfaces_clean(tmp_path, md):
+    """tests/c/stress.c (scripts/stress runs it for 10^6 steps under valgrind): a short run here,
+    under valgrind memcheck where it is installed."""
+    header_dir = ROOT / "target" / "include"
+    exe = tmp_path / "stress"
+    libdir = ROOT / "target" / "release"
+    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O1", "-g", "-Wall", "-Werror", "-I", str(header_dir),
+                    "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / "stress.c"), "-L", str(libdir),
+                    "-lhydrowave", "-o", str(exe)], check=True)
+    env = dict(os.environ, LD_LIBRARY_PATH=str(libdir))
+    cmd = [str(exe), md.guid, "20000"]
+    if shutil.which("valgrind"):
+        cmd = ["valgrind", "--quiet", "--error-exitcode=1", "--leak-check=full",
+               "--errors-for-leak-kinds=definite,indirect"] + cmd
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    print(out.stdout)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "model exchange: 2000 steps" in out.stdout

@@ -26,8 +26,11 @@ const WORK_PER_SAMPLE: u64 = 2_000;
 /// Position error the default tolerance keeps within, checked by tests/convergence.rs.
 pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
 
-/// Typical magnitude of each state; absolute tolerance = rtol * scale.
-pub const STATE_SCALE: State = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7];
+/// Typical magnitude of each state; absolute tolerance = rtol * scale. These are the nominal
+/// values modelDescription.xml declares for the continuous states.
+pub const STATE_SCALE: State = crate::model::params::STATE_NOMINALS;
+
+mod exchange;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -418,15 +421,20 @@ impl Simulator {
             budget = budget.saturating_sub(stats.steps + stats.rejected);
             self.s.stats.add(&stats);
             self.s.time = t_b;
-            if !was_at_floor && self.at_floor() {
-                self.s.events.cavitation_floor += 1;
-            }
-            if self.s.x[state::POSITION].abs() > self.rig.chambers.half_stroke_m {
-                self.s.events.end_stop += 1;
-            }
+            self.count_contacts(was_at_floor);
         }
         self.s.time = t_end;
         Ok(())
+    }
+
+    /// Counts a new vapour-floor contact and an end-stop contact after an interval or step.
+    fn count_contacts(&mut self, was_at_floor: bool) {
+        if !was_at_floor && self.at_floor() {
+            self.s.events.cavitation_floor += 1;
+        }
+        if self.s.x[state::POSITION].abs() > self.rig.chambers.half_stroke_m {
+            self.s.events.end_stop += 1;
+        }
     }
 
     fn at_floor(&self) -> bool {

@@ -1,0 +1,141 @@
+//! The Model Exchange side of an [`Instance`]: the importer sets time and continuous states and
+//! reads derivatives; at each time event (a controller sample, a dead-time breakpoint) it lets
+//! the simulator take what is due. A refused call leaves the instance as it was.
+
+use super::instance::{FmiError, FmiResult, Instance, Phase};
+use crate::model::params::{variable_by_vr, Causality, STATE_VRS};
+use crate::model::{State, N_STATES};
+use crate::simulator::Simulator;
+
+impl Instance {
+    fn simulator(&self) -> FmiResult<&Simulator> {
+        self.sim
+            .as_ref()
+            .ok_or_else(|| FmiError::error("not initialised"))
+    }
+
+    fn simulator_mut(&mut self) -> FmiResult<&mut Simulator> {
+        self.sim
+            .as_mut()
+            .ok_or_else(|| FmiError::error("not initialised"))
+    }
+
+    pub fn enter_event_mode(&mut self) -> FmiResult<()> {
+        self.phase = Phase::EventMode;
+        Ok(())
+    }
+
+    /// Takes the controller sample due now, if any; returns the next time event.
+    pub fn new_discrete_states(&mut self) -> FmiResult<Option<f64>> {
+        let before = self.simulator()?.s.events;
+        let sim = self.simulator_mut()?;
+        sim.take_due_sample();
+        let (after, t, next) = (sim.s.events, sim.time(), sim.next_event_time());
+        self.last_successful_time = t;
+        self.report_events(before, after, t);
+        let stop = self.experiment.stop_time.unwrap_or(f64::INFINITY);
+        Ok(
+            (next <= stop + super::instance::COMM_POINT_TOLERANCE * stop.abs().max(1.0))
+                .then_some(next),
+        )
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> FmiResult<()> {
+        self.phase = Phase::ContinuousTimeMode;
+        Ok(())
+    }
+
+    pub fn completed_integrator_step(&mut self) -> FmiResult<()> {
+        let sim = self.simulator()?;
+        let (before, was_at_floor, t) = (sim.s.events, sim.at_vapour_floor(), sim.time());
+        let sim = self.simulator_mut()?;
+        sim.completed_step(was_at_floor);
+        let after = sim.s.events;
+        self.last_successful_time = t;
+        self.report_events(before, after, t);
+        Ok(())
+    }
+
+    /// Sets the time; not before the last event (an integrator never goes back past one).
+    pub fn set_time(&mut self, t: f64) -> FmiResult<()> {
+        let since = self.last_successful_time;
+        if !t.is_finite()
+            || t < since - super::instance::COMM_POINT_TOLERANCE * since.abs().max(1.0)
+        {
+            return Err(FmiError::error(format!(
+                "time = {t} s must be finite and not before the last event or accepted step at t = {since} s"
+            )));
+        }
+        self.simulator_mut()?.set_time(t);
+        Ok(())
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult<()> {
+        let state: State = x.try_into().map_err(|_| {
+            FmiError::error(format!("nx = {}, but this FMU has {N_STATES}", x.len()))
+        })?;
+        if let Some(i) = state.iter().position(|v| !v.is_finite()) {
+            return Err(FmiError::error(format!(
+                "x[{i}] ({}) = {} is not a finite number",
+                crate::model::params::STATE_NAMES[i],
+                state[i]
+            )));
+        }
+        self.simulator_mut()?.set_state(&state);
+        Ok(())
+    }
+
+    /// The continuous states now (before initialisation: the start state).
+    pub fn continuous_states(&self) -> FmiResult<State> {
+        match &self.sim {
+            Some(s) => Ok(*s.state()),
+            None => Ok(*self.fresh_simulator()?.state()),
+        }
+    }
+
+    pub fn derivatives(&self) -> FmiResult<State> {
+        match &self.sim {
+            Some(s) => Ok(s.derivative_now()),
+            None => Ok(self.fresh_simulator()?.derivative_now()),
+        }
+    }
+
+    /// J v for derivatives (or states) as unknowns and states as knowns, from the analytic
+    /// Jacobian of the right-hand side.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+    ) -> FmiResult<Vec<f64>> {
+        let mut dx = [0.0; N_STATES];
+        for (&vr, &s) in knowns.iter().zip(seed) {
+            let j = STATE_VRS.iter().position(|&v| v == vr).ok_or_else(|| {
+                FmiError::error(format!(
+                    "known value reference {vr} is not a continuous state; directional derivatives are given with respect to the states ({STATE_VRS:?})"
+                ))
+            })?;
+            dx[j] += s;
+        }
+        let jac = match &self.sim {
+            Some(s) => s.jacobian_now(),
+            None => self.fresh_simulator()?.jacobian_now(),
+        };
+        let jv = jac * nalgebra::SVector::<f64, N_STATES>::from(dx);
+        unknowns
+            .iter()
+            .map(|&vr| {
+                let v = variable_by_vr(vr);
+                match v.map(|v| (v.causality, v.index)) {
+                    Some((Causality::Derivative, i)) => Ok(jv[i]),
+                    _ => match STATE_VRS.iter().position(|&s| s == vr) {
+                        Some(i) => Ok(dx[i]),
+                        None => Err(FmiError::error(format!(
+                            "unknown value reference {vr} is neither a state derivative nor a state"
+                        ))),
+                    },
+                }
+            })
+            .collect()
+    }
+}
