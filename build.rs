@@ -91,6 +91,10 @@ fn main() {
     println!("cargo:rerun-if-changed=src/fmi/ffi_me.rs");
     println!("cargo:rerun-if-changed=src/fmi/types.rs");
     println!("cargo:rerun-if-changed=cbindgen.toml");
+    println!("cargo:rerun-if-changed=cbindgen3.toml");
+    println!("cargo:rerun-if-changed=src/fmi/types3.rs");
+    println!("cargo:rerun-if-changed=src/fmi/ffi3.rs");
+    println!("cargo:rerun-if-changed=src/fmi/ffi3_me.rs");
     let xml = std::fs::read_to_string("modelDescription/modelDescription.xml")
         .expect("modelDescription/modelDescription.xml must exist");
     let fmd: Fmd = quick_xml::de::from_str(&xml).expect("modelDescription.xml does not parse");
@@ -235,4 +239,19 @@ fn main() {
         .expect("cbindgen could not read the FMI boundary")
         .write_to_file(&header);
     println!("cargo:rustc-env=HYDROWAVE_FMI2_HEADER={}", header.display());
+
+    let header3 = out_dir.join("HydroWave_fmi3.h");
+    let config3 = cbindgen::Config::from_file("cbindgen3.toml").expect("cbindgen3.toml");
+    cbindgen::Builder::new()
+        .with_config(config3)
+        .with_src("src/fmi/types3.rs")
+        .with_src("src/fmi/ffi3.rs")
+        .with_src("src/fmi/ffi3_me.rs")
+        .generate()
+        .expect("cbindgen could not read the FMI 3.0 boundary")
+        .write_to_file(&header3);
+    println!(
+        "cargo:rustc-env=HYDROWAVE_FMI3_HEADER={}",
+        header3.display()
+    );
 }

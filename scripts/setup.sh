@@ -27,6 +27,7 @@ build_fmu() {
   ./target/release/hydrowave fmu --out target/fmu/HydroWave.fmu
   ./target/release/hydrowave header --out target/include/HydroWave_fmi2.h
   export HYDROWAVE_FMU="$ROOT/target/fmu/HydroWave.fmu"
+  export HYDROWAVE_FMU3="$ROOT/target/fmu/HydroWave3.fmu"
   export HYDROWAVE_BIN="$ROOT/target/release/hydrowave"
 }
 

@@ -17,6 +17,7 @@ pub mod files;
 pub mod fmi;
 pub mod model;
 pub mod package;
+pub mod package3;
 pub mod plot;
 pub mod scenario;
 pub mod sea;

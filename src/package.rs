@@ -162,6 +162,51 @@ fmi2SetupExperiment, default 1e-4) restarts at every controller sample.</p>
 pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), FileError> {
     let lib = std::fs::read(library).map_err(FileError::io(library))?;
     let xml = model_description_with_starts(starts)?;
+    let binary = format!("binaries/{}/{}", platform(), library_file_name());
+    write_archive(out, &fmu_files(xml, binary, lib, starts)?)
+}
+
+/// Writes the FMI 3.0 archive (`HydroWave3.fmu`) to `out`: the same library, the 3.0 model
+/// description derived from the 2.0 one.
+pub fn write_fmu3(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result<(), FileError> {
+    let lib = std::fs::read(library).map_err(FileError::io(library))?;
+    let xml = crate::package3::model_description(starts)?;
+    let binary = format!(
+        "binaries/{}/{}",
+        crate::package3::platform(),
+        library_file_name()
+    );
+    write_archive(out, &fmu_files(xml, binary, lib, starts)?)
+}
+
+/// The files of an FMU: model description, library, start values (if any), documentation.
+fn fmu_files(
+    xml: String,
+    binary: String,
+    lib: Vec<u8>,
+    starts: &[(String, f64)],
+) -> Result<Vec<(String, Vec<u8>)>, FileError> {
+    let mut files = vec![
+        ("modelDescription.xml".to_string(), xml.into_bytes()),
+        (binary, lib),
+    ];
+    if !starts.is_empty() {
+        let map: std::collections::BTreeMap<&str, f64> =
+            starts.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let json = serde_json::to_string_pretty(&map)
+            .map_err(|err| FileError::Content(format!("start values: {err}")))?;
+        let name = format!("resources/{}", crate::fmi::resources::START_VALUES);
+        files.push((name, json.into_bytes()));
+    }
+    files.push((
+        "documentation/index.html".to_string(),
+        documentation_html().into_bytes(),
+    ));
+    Ok(files)
+}
+
+/// Writes a zip archive of `files` to `out`, atomically (a partial archive never stays).
+fn write_archive(out: &Path, files: &[(String, Vec<u8>)]) -> Result<(), FileError> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         crate::files::create_dir(dir)?;
     }
@@ -175,30 +220,13 @@ pub fn write_fmu(out: &Path, library: &Path, starts: &[(String, f64)]) -> Result
             path: tmp.clone(),
             source,
         };
-        let io = |source: std::io::Error| FileError::Io {
-            path: tmp.clone(),
-            source,
-        };
-        zip.start_file("modelDescription.xml", opts).map_err(e)?;
-        zip.write_all(xml.as_bytes()).map_err(io)?;
-        zip.start_file(
-            format!("binaries/{}/{}", platform(), library_file_name()),
-            opts,
-        )
-        .map_err(e)?;
-        zip.write_all(&lib).map_err(io)?;
-        if !starts.is_empty() {
-            let map: std::collections::BTreeMap<&str, f64> =
-                starts.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-            let json = serde_json::to_string_pretty(&map)
-                .map_err(|err| FileError::Content(format!("start values: {err}")))?;
-            let name = format!("resources/{}", crate::fmi::resources::START_VALUES);
-            zip.start_file(name, opts).map_err(e)?;
-            zip.write_all(json.as_bytes()).map_err(io)?;
+        for (name, bytes) in files {
+            zip.start_file(name.as_str(), opts).map_err(e)?;
+            zip.write_all(bytes).map_err(|source| FileError::Io {
+                path: tmp.clone(),
+                source,
+            })?;
         }
-        zip.start_file("documentation/index.html", opts)
-            .map_err(e)?;
-        zip.write_all(documentation_html().as_bytes()).map_err(io)?;
         zip.finish().map_err(e)?;
         Ok(())
     })();

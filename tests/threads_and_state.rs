@@ -285,3 +285,114 @@ fn a_model_exchange_state_continues_bit_for_bit_and_stays_with_its_interface() {
     );
     assert_eq!(cs.deserialize(&bytes), FMI2_ERROR);
 }
+
+/// An FMI 3.0 co-simulation instance through the C API.
+struct Fmu3(hydrowave::fmi::types3::fmi3Instance);
+
+impl Fmu3 {
+    fn new(params: &[(&str, f64)]) -> Fmu3 {
+        use hydrowave::fmi::ffi3::*;
+        let (name, token) = (
+            c"t3",
+            std::ffi::CString::new(hydrowave::model::params::GUID).unwrap(),
+        );
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                null_mut(),
+                None,
+                None,
+            )
+        };
+        assert!(!c.is_null());
+        unsafe {
+            assert_eq!(
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                0
+            );
+            for (n, v) in params {
+                let var = variable_by_name(n).unwrap();
+                assert_eq!(fmi3SetFloat64(c, &var.vr, 1, v, 1), 0, "{n}");
+            }
+            assert_eq!(fmi3ExitInitializationMode(c), 0);
+        }
+        Fmu3(c)
+    }
+
+    fn run(&self, t0: f64, n: usize) -> Vec<f64> {
+        use hydrowave::fmi::ffi3::*;
+        let vr = variable_by_name("position").unwrap().vr;
+        let (mut a, mut b, mut e, mut last, mut y) = (false, false, false, 0.0, 0.0);
+        (0..n)
+            .map(|k| unsafe {
+                let t = t0 + k as f64 * 1e-3;
+                assert_eq!(
+                    fmi3DoStep(self.0, t, 1e-3, true, &mut a, &mut b, &mut e, &mut last),
+                    0
+                );
+                assert_eq!(fmi3GetFloat64(self.0, &vr, 1, &mut y, 1), 0);
+                y
+            })
+            .collect()
+    }
+}
+
+impl Drop for Fmu3 {
+    fn drop(&mut self) {
+        unsafe { hydrowave::fmi::ffi3::fmi3FreeInstance(self.0) }
+    }
+}
+
+#[test]
+fn fmi3_instances_in_four_threads_match_their_fmi2_twins() {
+    let handles: Vec<_> = (0..4)
+        .map(|i| std::thread::spawn(move || Fmu3::new(&params_of(i)).run(0.0, 20_000)))
+        .collect();
+    for (i, h) in handles.into_iter().enumerate() {
+        let fmi2: Vec<f64> = Fmu::new(&params_of(i))
+            .run(0.0, 20_000)
+            .iter()
+            .map(|r| r[0])
+            .collect();
+        assert!(
+            h.join().unwrap() == fmi2,
+            "FMI 3.0 thread {i} differs from FMI 2.0"
+        );
+    }
+}
+
+#[test]
+fn an_fmi3_state_continues_bit_for_bit_in_a_new_instance() {
+    use hydrowave::fmi::ffi3::*;
+    let a = Fmu3::new(&[("valve.dead_time", 0.0042)]);
+    a.run(0.0, 777);
+    let mut s: *mut std::ffi::c_void = null_mut();
+    let mut bytes = vec![];
+    unsafe {
+        assert_eq!(fmi3GetFMUState(a.0, &mut s), 0);
+        let mut n = 0;
+        assert_eq!(fmi3SerializedFMUStateSize(a.0, s, &mut n), 0);
+        bytes.resize(n, 0u8);
+        assert_eq!(fmi3SerializeFMUState(a.0, s, bytes.as_mut_ptr(), n), 0);
+        assert_eq!(fmi3FreeFMUState(a.0, &mut s), 0);
+    }
+    let cont = a.run(0.777, 1000);
+    let b = Fmu3::new(&[]);
+    unsafe {
+        assert_eq!(
+            fmi3DeserializeFMUState(b.0, bytes.as_ptr(), bytes.len(), &mut s),
+            0
+        );
+        assert_eq!(fmi3SetFMUState(b.0, s), 0);
+        assert_eq!(fmi3FreeFMUState(b.0, &mut s), 0);
+    }
+    assert!(b.run(0.777, 1000) == cont);
+}

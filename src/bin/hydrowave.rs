@@ -21,9 +21,12 @@ struct Cli {
 enum Command {
     /// Package the FMU (modelDescription.xml, the shared library, documentation).
     Fmu {
-        /// Where to write the FMU.
+        /// Where to write the FMI 2.0 FMU (co-simulation and model exchange).
         #[arg(long, default_value = "target/fmu/HydroWave.fmu")]
         out: PathBuf,
+        /// Where to write the FMI 3.0 FMU (default: HydroWave3.fmu beside --out).
+        #[arg(long)]
+        out3: Option<PathBuf>,
         /// The cdylib to package (default: the one built beside this executable).
         #[arg(long)]
         lib: Option<PathBuf>,
@@ -154,11 +157,15 @@ enum Command {
     Header {
         #[arg(long, default_value = "target/include/HydroWave_fmi2.h")]
         out: PathBuf,
+        /// Where to write the FMI 3.0 header (default: HydroWave_fmi3.h beside --out).
+        #[arg(long)]
+        out3: Option<PathBuf>,
     },
 }
 
-/// The header cbindgen generated for this build (see build.rs).
+/// The headers cbindgen generated for this build (see build.rs).
 const HEADER: &str = include_str!(env!("HYDROWAVE_FMI2_HEADER"));
+const HEADER3: &str = include_str!(env!("HYDROWAVE_FMI3_HEADER"));
 
 /// A `name=value` argument that is not one.
 #[derive(Debug, thiserror::Error)]
@@ -195,12 +202,23 @@ fn parse_start(s: &str) -> Result<(String, f64), NameValueError> {
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
-        Command::Fmu { out, lib, starts } => {
+        Command::Fmu {
+            out,
+            out3,
+            lib,
+            starts,
+        } => {
             let lib = lib.or_else(package::default_library).ok_or_else(|| CliError::Usage(
                 "no shared library found beside this executable; build with `cargo build --release` or pass --lib".into(),
             ))?;
+            let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave3.fmu"));
             package::write_fmu(&out, &lib, &starts)?;
-            println!("wrote {}", out.display());
+            package::write_fmu3(&out3, &lib, &starts)?;
+            println!(
+                "wrote {} (FMI 2.0) and {} (FMI 3.0)",
+                out.display(),
+                out3.display()
+            );
         }
         Command::Simulate {
             scenario: path,
@@ -308,12 +326,15 @@ fn run(cli: Cli) -> Result<(), CliError> {
             std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
         }
-        Command::Header { out } => {
-            if let Some(d) = out.parent() {
-                std::fs::create_dir_all(d).map_err(FileError::io(d))?;
+        Command::Header { out, out3 } => {
+            let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave_fmi3.h"));
+            for (path, text) in [(&out, HEADER), (&out3, HEADER3)] {
+                if let Some(d) = path.parent() {
+                    std::fs::create_dir_all(d).map_err(FileError::io(d))?;
+                }
+                std::fs::write(path, text).map_err(FileError::io(path))?;
             }
-            std::fs::write(&out, HEADER).map_err(FileError::io(&out))?;
-            println!("wrote {}", out.display());
+            println!("wrote {} and {}", out.display(), out3.display());
         }
         Command::Check => {
             let rows = checks::paper_checks()?;

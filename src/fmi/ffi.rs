@@ -15,14 +15,44 @@ const STATE_MAGIC: u64 = 0x4859_4457_5354_4154;
 /// Larger arrays than this are certainly a caller's mistake (the FMU has ~80 variables).
 const MAX_ARRAY: usize = 1 << 20;
 
-struct Component {
+/// The importer's logger: FMI 2.0's variadic one or FMI 3.0's, with the environment to pass.
+#[derive(Clone, Copy)]
+pub(super) enum Logger {
+    Fmi2(fmi2CallbackLogger, fmi2ComponentEnvironment),
+    Fmi3(super::types3::fmi3LogMessageCallback, *mut std::ffi::c_void),
+}
+
+pub(super) struct Component {
     magic: u64,
     /// Set when a call panicked: the instance may be half-updated, so only fmi2FreeInstance
     /// is allowed from then on.
     poisoned: bool,
     instance: Instance,
-    logger: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
+    logger: Logger,
+}
+
+/// A new component for the importer, as the pointer it keeps.
+pub(super) fn new_component(instance: Instance, logger: Logger) -> *mut std::ffi::c_void {
+    Box::into_raw(Box::new(Component {
+        magic: COMPONENT_MAGIC,
+        poisoned: false,
+        instance,
+        logger,
+    })) as *mut std::ffi::c_void
+}
+
+/// # Safety
+/// `c` is null or a pointer this library returned and the importer has not freed.
+pub(super) unsafe fn free_component(c: *mut std::ffi::c_void) {
+    if c.is_null() {
+        return;
+    }
+    let comp = c as *mut Component;
+    if (*comp).magic != COMPONENT_MAGIC {
+        return;
+    }
+    (*comp).magic = 0;
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(comp))));
 }
 
 struct StateBox {
@@ -62,39 +92,34 @@ fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
-fn emit(
-    logger: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
-    name: &str,
-    cat: Category,
-    msg: &str,
-) {
-    if let Some(log) = logger {
-        let (name, category, msg) = (c_string(name), c_string(cat.name()), c_string(msg));
-        // SAFETY: the importer gave this logger in fmi2Instantiate; "%s" keeps the message from
-        // being read as a format string.
-        unsafe {
-            log(
-                env,
-                name.as_ptr(),
-                status_of(cat),
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            );
+pub(super) fn emit(logger: Logger, name: &str, cat: Category, msg: &str) {
+    let (name_c, category, text) = (c_string(name), c_string(cat.name()), c_string(msg));
+    match logger {
+        Logger::Fmi2(Some(log), env) => {
+            // SAFETY: the importer gave this logger in fmi2Instantiate; "%s" keeps the message
+            // from being read as a format string.
+            unsafe {
+                log(
+                    env,
+                    name_c.as_ptr(),
+                    status_of(cat),
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    text.as_ptr(),
+                );
+            }
         }
+        Logger::Fmi3(Some(log), env) => {
+            // SAFETY: the importer gave this callback when it instantiated.
+            unsafe { log(env, status_of(cat), category.as_ptr(), text.as_ptr()) };
+        }
+        _ => {}
     }
 }
 
 fn flush_log(comp: &mut Component) {
     for (cat, msg) in std::mem::take(&mut comp.instance.pending_log) {
-        emit(
-            comp.logger,
-            comp.environment,
-            &comp.instance.name,
-            cat,
-            &msg,
-        );
+        emit(comp.logger, &comp.instance.name, cat, &msg);
     }
 }
 
@@ -107,7 +132,7 @@ fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
 
 /// Checks the component pointer, runs `f` behind the panic boundary, logs and maps the result.
 pub(super) fn boundary(
-    c: fmi2Component,
+    c: *mut std::ffi::c_void,
     function: &str,
     f: impl FnOnce(&mut Instance) -> FmiResult<()>,
 ) -> fmi2Status {
@@ -237,8 +262,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = str_arg(instanceName);
         let refuse = |msg: &str| {
             emit(
-                logger,
-                env,
+                Logger::Fmi2(logger, env),
                 name.as_deref().unwrap_or("HydroWave"),
                 Category::Error,
                 msg,
@@ -275,14 +299,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 ))
             }
         };
-        let comp = Box::new(Component {
-            magic: COMPONENT_MAGIC,
-            poisoned: false,
-            instance: Instance::new(&name, interface, &resources, loggingOn != FMI2_FALSE, start),
-            logger,
-            environment: env,
-        });
-        Box::into_raw(comp) as fmi2Component
+        let instance = Instance::new(&name, interface, &resources, loggingOn != FMI2_FALSE, start);
+        new_component(instance, Logger::Fmi2(logger, env))
     });
     made.unwrap_or(std::ptr::null_mut())
 }
@@ -291,15 +309,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` is null or a live component of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let comp = c as *mut Component;
-    if (*comp).magic != COMPONENT_MAGIC {
-        return;
-    }
-    (*comp).magic = 0;
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(comp))));
+    free_component(c)
 }
 
 /// # Safety
@@ -368,7 +378,7 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
-unsafe fn get_numbers<T: Copy>(
+pub(super) unsafe fn get_numbers<T: Copy>(
     c: fmi2Component,
     function: &str,
     vr: *const fmi2ValueReference,
@@ -389,7 +399,7 @@ unsafe fn get_numbers<T: Copy>(
 
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
-unsafe fn set_numbers<T: Copy>(
+pub(super) unsafe fn set_numbers<T: Copy>(
     c: fmi2Component,
     function: &str,
     vr: *const fmi2ValueReference,
@@ -459,7 +469,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
 }
 
 /// The FMU has no Boolean or String variables: only empty calls succeed.
-fn no_variables_of_type(
+pub(super) fn no_variables_of_type(
     inst: &mut Instance,
     function: &str,
     vr: *const fmi2ValueReference,
@@ -553,6 +563,99 @@ unsafe fn state_box<'a>(state: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
     Ok(b)
 }
 
+/// The FMU-state functions of both standards, on `*mut c_void` states (fmi2FMUstate and
+/// fmi3FMUState are both that).
+pub(super) mod states {
+    use super::*;
+    type State = *mut std::ffi::c_void;
+
+    /// # Safety
+    /// `out` is null or points to a state pointer the importer owns.
+    pub unsafe fn get(inst: &Instance, out: *mut State) -> FmiResult<()> {
+        if out.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        let bytes = inst.serialize();
+        if (*out).is_null() {
+            *out = new_state(bytes);
+        } else {
+            state_box(*out)?.bytes = bytes;
+        }
+        Ok(())
+    }
+
+    /// # Safety
+    /// Any pointer: only states this library handed out are followed.
+    pub unsafe fn set(inst: &mut Instance, state: State) -> FmiResult<()> {
+        let b = state_box(state)?;
+        inst.deserialize(&b.bytes)
+    }
+
+    /// # Safety
+    /// `state` is null or points to a state pointer the importer owns.
+    pub unsafe fn free(state: *mut State) -> FmiResult<()> {
+        if state.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        if (*state).is_null() {
+            return Ok(());
+        }
+        let b = state_box(*state)?;
+        b.magic = 0;
+        live_states().remove(&(*state as usize));
+        drop(Box::from_raw(b as *mut StateBox));
+        *state = std::ptr::null_mut();
+        Ok(())
+    }
+
+    /// # Safety
+    /// `size` is null or writable.
+    pub unsafe fn size(state: State, size: *mut usize) -> FmiResult<()> {
+        if size.is_null() {
+            return Err(FmiError::error("size pointer is null"));
+        }
+        *size = state_box(state)?.bytes.len();
+        Ok(())
+    }
+
+    /// # Safety
+    /// `buffer` points to `size` writable bytes.
+    pub unsafe fn serialize(state: State, buffer: *mut u8, size: usize) -> FmiResult<()> {
+        let b = state_box(state)?;
+        check_array(buffer as *const u8, size, "serializedState")?;
+        if size < b.bytes.len() {
+            return Err(FmiError::error(format!(
+                "serializedState has {size} bytes; the state needs {}",
+                b.bytes.len()
+            )));
+        }
+        std::ptr::copy_nonoverlapping(b.bytes.as_ptr(), buffer, b.bytes.len());
+        Ok(())
+    }
+
+    /// # Safety
+    /// `buffer` points to `size` bytes; `out` is null or points to a state pointer.
+    pub unsafe fn deserialize(buffer: *const u8, size: usize, out: *mut State) -> FmiResult<()> {
+        if out.is_null() {
+            return Err(FmiError::error("FMUstate pointer is null"));
+        }
+        if size > (1 << 28) {
+            return Err(FmiError::error(format!(
+                "serialized state of {size} bytes is far larger than this FMU writes"
+            )));
+        }
+        check_array(buffer, size, "serializedState")?;
+        let bytes = slice(buffer, size).to_vec();
+        crate::fmi::state::decode(&bytes).map_err(|e| FmiError::error(e.0))?;
+        if (*out).is_null() {
+            *out = new_state(bytes);
+        } else {
+            state_box(*out)?.bytes = bytes;
+        }
+        Ok(())
+    }
+}
+
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
@@ -560,28 +663,14 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    boundary(c, "fmi2GetFMUstate", |inst| {
-        if FMUstate.is_null() {
-            return Err(FmiError::error("FMUstate pointer is null"));
-        }
-        let bytes = inst.serialize();
-        if (*FMUstate).is_null() {
-            *FMUstate = new_state(bytes);
-        } else {
-            state_box(*FMUstate)?.bytes = bytes;
-        }
-        Ok(())
-    })
+    boundary(c, "fmi2GetFMUstate", |inst| states::get(inst, FMUstate))
 }
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    boundary(c, "fmi2SetFMUstate", |inst| {
-        let b = state_box(FMUstate)?;
-        inst.deserialize(&b.bytes)
-    })
+    boundary(c, "fmi2SetFMUstate", |inst| states::set(inst, FMUstate))
 }
 
 /// # Safety
@@ -591,20 +680,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    boundary(c, "fmi2FreeFMUstate", |_| {
-        if FMUstate.is_null() {
-            return Err(FmiError::error("FMUstate pointer is null"));
-        }
-        if (*FMUstate).is_null() {
-            return Ok(());
-        }
-        let b = state_box(*FMUstate)?;
-        b.magic = 0;
-        live_states().remove(&(*FMUstate as usize));
-        drop(Box::from_raw(b as *mut StateBox));
-        *FMUstate = std::ptr::null_mut();
-        Ok(())
-    })
+    boundary(c, "fmi2FreeFMUstate", |_| states::free(FMUstate))
 }
 
 /// # Safety
@@ -616,11 +692,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     boundary(c, "fmi2SerializedFMUstateSize", |_| {
-        if size.is_null() {
-            return Err(FmiError::error("size pointer is null"));
-        }
-        *size = state_box(FMUstate)?.bytes.len();
-        Ok(())
+        states::size(FMUstate, size)
     })
 }
 
@@ -634,16 +706,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2SerializeFMUstate", |_| {
-        let b = state_box(FMUstate)?;
-        check_array(serializedState as *const fmi2Byte, size, "serializedState")?;
-        if size < b.bytes.len() {
-            return Err(FmiError::error(format!(
-                "serializedState has {size} bytes; the state needs {}",
-                b.bytes.len()
-            )));
-        }
-        std::ptr::copy_nonoverlapping(b.bytes.as_ptr(), serializedState as *mut u8, b.bytes.len());
-        Ok(())
+        states::serialize(FMUstate, serializedState as *mut u8, size)
     })
 }
 
@@ -657,27 +720,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     boundary(c, "fmi2DeSerializeFMUstate", |_| {
-        if FMUstate.is_null() {
-            return Err(FmiError::error("FMUstate pointer is null"));
-        }
-        if size > (1 << 28) {
-            return Err(FmiError::error(format!(
-                "serialized state of {size} bytes is far larger than this FMU writes"
-            )));
-        }
-        check_array(serializedState, size, "serializedState")?;
-        let bytes = slice(serializedState as *const u8, size).to_vec();
-        super::state::decode(&bytes).map_err(|e| FmiError::error(e.0))?;
-        if (*FMUstate).is_null() {
-            *FMUstate = new_state(bytes);
-        } else {
-            state_box(*FMUstate)?.bytes = bytes;
-        }
-        Ok(())
+        states::deserialize(serializedState as *const u8, size, FMUstate)
     })
 }
 
-fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
+pub(super) fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
     boundary(c, function, |_| {
         Err(FmiError::error(format!("not supported: {why}")))
     })

@@ -6,7 +6,7 @@ use super::instance::FmiError;
 use super::types::*;
 use crate::model::N_STATES;
 
-fn flag(b: bool) -> fmi2Boolean {
+pub(super) fn flag(b: bool) -> fmi2Boolean {
     if b {
         FMI2_TRUE
     } else {
@@ -15,7 +15,7 @@ fn flag(b: bool) -> fmi2Boolean {
 }
 
 /// Checks an output array of `n` values, which must be exactly `want` long.
-fn out_array<'a>(
+pub(super) fn out_array<'a>(
     p: *mut fmi2Real,
     n: usize,
     want: usize,

@@ -11,11 +11,30 @@ use crate::model::params::{
 use crate::model::{Parameters, Rig};
 use crate::simulator::{EventCounts, SimError, Simulator, DEFAULT_TOLERANCE};
 
-/// Which interface an instance was made for (fmi2Instantiate's fmuType).
+/// Which interface an instance was made for: fmi2Instantiate's fmuType, or which of
+/// fmi3InstantiateCoSimulation and fmi3InstantiateModelExchange made it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
     CoSimulation,
     ModelExchange,
+    CoSimulation3,
+    ModelExchange3,
+}
+
+impl Interface {
+    pub fn is_model_exchange(self) -> bool {
+        matches!(self, Interface::ModelExchange | Interface::ModelExchange3)
+    }
+
+    /// The standard's name of the interface and version, for messages.
+    pub fn title(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "FMI 2.0 Co-Simulation",
+            Interface::ModelExchange => "FMI 2.0 Model Exchange",
+            Interface::CoSimulation3 => "FMI 3.0 Co-Simulation",
+            Interface::ModelExchange3 => "FMI 3.0 Model Exchange",
+        }
+    }
 }
 
 /// The states of the FMI 2.0 state machines this FMU can be in: co-simulation (section 4.2.4)
@@ -320,9 +339,10 @@ impl Instance {
         let sim = self.fresh_simulator()?;
         self.last_successful_time = sim.time();
         self.sim = Some(sim);
-        self.phase = match self.interface {
-            Interface::CoSimulation => Phase::StepComplete,
-            Interface::ModelExchange => Phase::EventMode,
+        self.phase = if self.interface.is_model_exchange() {
+            Phase::EventMode
+        } else {
+            Phase::StepComplete
         };
         Ok(())
     }
@@ -498,23 +518,23 @@ impl Instance {
         let sim = self
             .sim
             .as_mut()
-            .ok_or_else(|| FmiError::error("fmi2DoStep: not initialised"))?;
+            .ok_or_else(|| FmiError::error("not initialised"))?;
         if !(h.is_finite() && h > 0.0) {
             return Err(FmiError::error(format!(
-                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+                "communicationStepSize = {h} must be positive and finite"
             )));
         }
         let now = sim.time();
         if !t.is_finite() || (t - now).abs() > COMM_POINT_TOLERANCE * now.abs().max(1.0) {
             return Err(FmiError::error(format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} s but the FMU is at t = {now} s"
+                "currentCommunicationPoint = {t} s but the FMU is at t = {now} s"
             )));
         }
         let t_end = t + h;
         if let Some(stop) = self.experiment.stop_time {
             if t_end > stop + COMM_POINT_TOLERANCE * stop.abs().max(1.0) {
                 return Err(FmiError::error(format!(
-                    "fmi2DoStep: step to t = {t_end} s goes past stopTime = {stop} s"
+                    "step to t = {t_end} s goes past stopTime = {stop} s"
                 )));
             }
         }
@@ -550,7 +570,7 @@ impl Instance {
                 let discard = matches!(e, SimError::Solver(_));
                 Err(FmiError {
                     discard,
-                    message: format!("fmi2DoStep from t = {t} s: {e}; state kept at t = {t} s"),
+                    message: format!("from t = {t} s: {e}; state kept at t = {t} s"),
                 })
             }
         }
@@ -614,17 +634,15 @@ impl Instance {
     /// Restores a snapshot; the instance is unchanged if it does not fit this FMU.
     pub fn restore(&mut self, snap: &Snapshot) -> FmiResult<()> {
         let belongs = match snap.phase {
-            Phase::StepComplete | Phase::StepFailed => self.interface == Interface::CoSimulation,
-            Phase::EventMode | Phase::ContinuousTimeMode => {
-                self.interface == Interface::ModelExchange
-            }
+            Phase::StepComplete | Phase::StepFailed => !self.interface.is_model_exchange(),
+            Phase::EventMode | Phase::ContinuousTimeMode => self.interface.is_model_exchange(),
             _ => true,
         };
         if !belongs {
             return Err(FmiError::error(format!(
-                "the FMU state was taken in state {} of the other interface; this instance is {:?}",
+                "the FMU state was taken in state {} of the other interface; this instance is {}",
                 snap.phase.name(),
-                self.interface
+                self.interface.title()
             )));
         }
         let sim = match &snap.sim {

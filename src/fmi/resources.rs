@@ -31,11 +31,17 @@ pub fn uri_to_path(uri: &str) -> Option<PathBuf> {
     Some(PathBuf::from(String::from_utf8(out).ok()?))
 }
 
-/// The start values: the defaults, overridden by `start_values.json` when the resources hold one.
+/// The start values: the defaults, overridden by `start_values.json` when the resources (a
+/// file URI, as FMI 2.0 gives them) hold one.
 pub fn start_values(resource_location: &str) -> Result<Parameters, crate::files::FileError> {
+    start_values_in(uri_to_path(resource_location))
+}
+
+/// `start_values` for the resources folder `dir` (a native path, as FMI 3.0 gives it).
+pub fn start_values_in(dir: Option<PathBuf>) -> Result<Parameters, crate::files::FileError> {
     use crate::files::FileError;
     let mut p = Parameters::default();
-    let Some(dir) = uri_to_path(resource_location) else {
+    let Some(dir) = dir else {
         return Ok(p);
     };
     let file = dir.join(START_VALUES);

@@ -79,14 +79,18 @@ def test_header_matches_fmi2_and_the_library_runs_from_c(tmp_path, md):
     assert abs(y) < 0.1
 
 
-def test_the_stress_program_runs_both_interfaces_clean(tmp_path, md):
-    """tests/c/stress.c (scripts/stress runs it for 10^6 steps under valgrind): a short run here,
-    under valgrind memcheck where it is installed."""
+@pytest.mark.parametrize("program,header", [("stress.c", "HydroWave_fmi2.h"), ("stress3.c", "HydroWave_fmi3.h")])
+def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, header):
+    """tests/c/stress.c (FMI 2.0) and stress3.c (FMI 3.0), each through the official headers of
+    its version, co-simulation then model exchange: scripts/stress runs them for 10^6 steps
+    under valgrind; a short run here, under valgrind memcheck where it is installed."""
     header_dir = ROOT / "target" / "include"
+    if not (header_dir / header).exists():
+        pytest.fail(f"target/include/{header} is missing: scripts/test writes it (hydrowave header)")
     exe = tmp_path / "stress"
     libdir = ROOT / "target" / "release"
     subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O1", "-g", "-Wall", "-Werror", "-I", str(header_dir),
-                    "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / "stress.c"), "-L", str(libdir),
+                    "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / program), "-L", str(libdir),
                     "-lhydrowave", "-o", str(exe)], check=True)
     env = dict(os.environ, LD_LIBRARY_PATH=str(libdir))
     cmd = [str(exe), md.guid, "20000"]
@@ -97,3 +101,5 @@ def test_the_stress_program_runs_both_interfaces_clean(tmp_path, md):
     print(out.stdout)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "model exchange: 2000 steps" in out.stdout
+    # One core behind both versions: the same co-simulation numbers.
+    assert "position -0.042900907 m, p_A 5535947.0 Pa" in out.stdout
