@@ -1,8 +1,8 @@
 //! The C boundary of FMI 3.0 model exchange: the 2.0 model-exchange methods of [`Instance`]
 //! under the 3.0 names and signatures.
 
-use super::ffi::{boundary, check_array, slice};
-use super::ffi_me::out_array;
+use super::ffi::boundary;
+use super::ffi_me::shared;
 use super::instance::FmiError;
 use super::types3::*;
 use crate::model::N_STATES;
@@ -67,18 +67,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     boundary(instance, "fmi3CompletedIntegratorStep", |inst| {
-        if enterEventMode.is_null() || terminateSimulation.is_null() {
-            return Err(FmiError::error(
-                "enterEventMode or terminateSimulation is a null pointer",
-            ));
-        }
-        inst.completed_integrator_step()?;
-        // SAFETY: both checked non-null.
-        unsafe {
-            *enterEventMode = false;
-            *terminateSimulation = false;
-        }
-        Ok(())
+        shared::completed_step(inst, enterEventMode, terminateSimulation)
     })
 }
 
@@ -96,8 +85,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     nContinuousStates: usize,
 ) -> fmi3Status {
     boundary(instance, "fmi3SetContinuousStates", |inst| {
-        check_array(continuousStates, nContinuousStates, "continuousStates")?;
-        inst.set_continuous_states(slice(continuousStates, nContinuousStates))
+        shared::set_states(inst, continuousStates, nContinuousStates)
     })
 }
 
@@ -110,9 +98,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     nContinuousStates: usize,
 ) -> fmi3Status {
     boundary(instance, "fmi3GetContinuousStateDerivatives", |inst| {
-        let out = out_array(derivatives, nContinuousStates, N_STATES, "derivatives")?;
-        out.copy_from_slice(&inst.derivatives()?);
-        Ok(())
+        shared::derivatives(inst, derivatives, nContinuousStates)
     })
 }
 
@@ -125,7 +111,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     nEventIndicators: usize,
 ) -> fmi3Status {
     boundary(instance, "fmi3GetEventIndicators", |_| {
-        out_array(eventIndicators, nEventIndicators, 0, "eventIndicators").map(|_| ())
+        shared::event_indicators(eventIndicators, nEventIndicators)
     })
 }
 
@@ -138,14 +124,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     nContinuousStates: usize,
 ) -> fmi3Status {
     boundary(instance, "fmi3GetContinuousStates", |inst| {
-        let out = out_array(
-            continuousStates,
-            nContinuousStates,
-            N_STATES,
-            "continuousStates",
-        )?;
-        out.copy_from_slice(&inst.continuous_states()?);
-        Ok(())
+        shared::states(inst, continuousStates, nContinuousStates)
     })
 }
 
@@ -158,9 +137,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     nContinuousStates: usize,
 ) -> fmi3Status {
     boundary(instance, "fmi3GetNominalsOfContinuousStates", |_| {
-        let out = out_array(nominals, nContinuousStates, N_STATES, "nominals")?;
-        out.copy_from_slice(&crate::model::params::STATE_NOMINALS);
-        Ok(())
+        shared::nominals(nominals, nContinuousStates)
     })
 }
 
@@ -227,16 +204,12 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
                 "nSeed = {nSeed} but nKnowns = {nKnowns}"
             )));
         }
-        check_array(unknowns, nUnknowns, "unknowns")?;
-        check_array(knowns, nKnowns, "knowns")?;
-        check_array(seed, nSeed, "seed")?;
-        let out = out_array(sensitivity, nSensitivity, nUnknowns, "sensitivity")?;
-        let values = inst.directional_derivative(
-            slice(unknowns, nUnknowns),
-            slice(knowns, nKnowns),
-            slice(seed, nSeed),
-        )?;
-        out.copy_from_slice(&values);
-        Ok(())
+        shared::directional(
+            inst,
+            (unknowns, nUnknowns),
+            (knowns, nKnowns),
+            seed,
+            (sensitivity, nSensitivity),
+        )
     })
 }

@@ -34,6 +34,88 @@ pub(super) fn out_array<'a>(
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// What the model-exchange functions of both FMI versions do with their arrays, once.
+pub(super) mod shared {
+    use super::*;
+    use crate::fmi::instance::{FmiResult, Instance};
+
+    /// # Safety
+    /// `x` points to `n` values.
+    pub unsafe fn set_states(inst: &mut Instance, x: *const f64, n: usize) -> FmiResult<()> {
+        check_array(x, n, "x")?;
+        inst.set_continuous_states(slice(x, n))
+    }
+
+    /// # Safety
+    /// `out` points to `n` writable values.
+    pub unsafe fn derivatives(inst: &Instance, out: *mut f64, n: usize) -> FmiResult<()> {
+        out_array(out, n, N_STATES, "derivatives")?.copy_from_slice(&inst.derivatives()?);
+        Ok(())
+    }
+
+    /// # Safety
+    /// `out` points to `n` writable values.
+    pub unsafe fn states(inst: &Instance, out: *mut f64, n: usize) -> FmiResult<()> {
+        out_array(out, n, N_STATES, "x")?.copy_from_slice(&inst.continuous_states()?);
+        Ok(())
+    }
+
+    /// # Safety
+    /// `out` points to `n` writable values.
+    pub unsafe fn nominals(out: *mut f64, n: usize) -> FmiResult<()> {
+        out_array(out, n, N_STATES, "nominals")?
+            .copy_from_slice(&crate::model::params::STATE_NOMINALS);
+        Ok(())
+    }
+
+    /// numberOfEventIndicators = 0: only an empty request is right.
+    pub fn event_indicators(out: *mut f64, n: usize) -> FmiResult<()> {
+        out_array(out, n, 0, "eventIndicators").map(|_| ())
+    }
+
+    /// # Safety
+    /// The two flags are null or the importer's.
+    pub unsafe fn completed_step<B: From<bool>>(
+        inst: &mut Instance,
+        enter_event_mode: *mut B,
+        terminate: *mut B,
+    ) -> FmiResult<()> {
+        if enter_event_mode.is_null() || terminate.is_null() {
+            return Err(FmiError::error(
+                "enterEventMode or terminateSimulation is a null pointer",
+            ));
+        }
+        inst.completed_integrator_step()?;
+        *enter_event_mode = B::from(false);
+        *terminate = B::from(false);
+        Ok(())
+    }
+
+    /// J v into `out` (`n_out` long, one per unknown).
+    ///
+    /// # Safety
+    /// Arrays of the given lengths.
+    pub unsafe fn directional(
+        inst: &Instance,
+        (unknowns, n_unknowns): (*const u32, usize),
+        (knowns, n_knowns): (*const u32, usize),
+        seed: *const f64,
+        (out, n_out): (*mut f64, usize),
+    ) -> FmiResult<()> {
+        check_array(unknowns, n_unknowns, "unknowns")?;
+        check_array(knowns, n_knowns, "knowns")?;
+        check_array(seed, n_knowns, "seed")?;
+        let out = out_array(out, n_out, n_unknowns, "sensitivity")?;
+        let values = inst.directional_derivative(
+            slice(unknowns, n_unknowns),
+            slice(knowns, n_knowns),
+            slice(seed, n_knowns),
+        )?;
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+}
+
 #[no_mangle]
 pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     boundary(c, "fmi2EnterEventMode", |inst| inst.enter_event_mode())
@@ -80,18 +162,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     boundary(c, "fmi2CompletedIntegratorStep", |inst| {
-        if enterEventMode.is_null() || terminateSimulation.is_null() {
-            return Err(FmiError::error(
-                "enterEventMode or terminateSimulation is a null pointer",
-            ));
-        }
-        inst.completed_integrator_step()?;
-        // SAFETY: both non-null, the importer's.
-        unsafe {
-            *enterEventMode = FMI2_FALSE;
-            *terminateSimulation = FMI2_FALSE;
-        }
-        Ok(())
+        shared::completed_step(inst, enterEventMode, terminateSimulation)
     })
 }
 
@@ -109,8 +180,7 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
     nx: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2SetContinuousStates", |inst| {
-        check_array(x, nx, "x")?;
-        inst.set_continuous_states(slice(x, nx))
+        shared::set_states(inst, x, nx)
     })
 }
 
@@ -123,9 +193,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     nx: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2GetDerivatives", |inst| {
-        let out = out_array(derivatives, nx, N_STATES, "derivatives")?;
-        out.copy_from_slice(&inst.derivatives()?);
-        Ok(())
+        shared::derivatives(inst, derivatives, nx)
     })
 }
 
@@ -138,8 +206,7 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     ni: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2GetEventIndicators", |_| {
-        // numberOfEventIndicators = 0: only an empty request is right.
-        out_array(eventIndicators, ni, 0, "eventIndicators").map(|_| ())
+        shared::event_indicators(eventIndicators, ni)
     })
 }
 
@@ -152,9 +219,7 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
     nx: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2GetContinuousStates", |inst| {
-        let out = out_array(x, nx, N_STATES, "x")?;
-        out.copy_from_slice(&inst.continuous_states()?);
-        Ok(())
+        shared::states(inst, x, nx)
     })
 }
 
@@ -167,9 +232,7 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     nx: usize,
 ) -> fmi2Status {
     boundary(c, "fmi2GetNominalsOfContinuousStates", |_| {
-        let out = out_array(x_nominal, nx, N_STATES, "x_nominal")?;
-        out.copy_from_slice(&crate::model::params::STATE_NOMINALS);
-        Ok(())
+        shared::nominals(x_nominal, nx)
     })
 }
 
@@ -186,16 +249,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     boundary(c, "fmi2GetDirectionalDerivative", |inst| {
-        check_array(vUnknown_ref, nUnknown, "vUnknown_ref")?;
-        check_array(vKnown_ref, nKnown, "vKnown_ref")?;
-        check_array(dvKnown, nKnown, "dvKnown")?;
-        let out = out_array(dvUnknown, nUnknown, nUnknown, "dvUnknown")?;
-        let values = inst.directional_derivative(
-            slice(vUnknown_ref, nUnknown),
-            slice(vKnown_ref, nKnown),
-            slice(dvKnown, nKnown),
-        )?;
-        out.copy_from_slice(&values);
-        Ok(())
+        shared::directional(
+            inst,
+            (vUnknown_ref, nUnknown),
+            (vKnown_ref, nKnown),
+            dvKnown,
+            (dvUnknown, nUnknown),
+        )
     })
 }

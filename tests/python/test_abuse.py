@@ -13,6 +13,8 @@ import re
 
 import pytest
 
+from refusals import assert_refused_where_not_allowed
+
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p)
 
@@ -271,22 +273,8 @@ CASES = [(CO_SIMULATION, p) for p in PHASES] + [(MODEL_EXCHANGE, p) for p in EXC
 @pytest.mark.parametrize("fmu_type,phase", CASES, ids=[("cs-" if t else "me-") + p for t, p in CASES])
 def test_every_function_in_every_state_it_is_not_allowed_in(lib, md, fmu_type, phase):
     table = calls if fmu_type == CO_SIMULATION else exchange_calls
-    probe = Inst(lib, md, fmu_type=fmu_type).to(phase)
-    names = [n for n, _, _ in table(probe)]
-    probe.free()
-    for name in names:
-        inst = Inst(lib, md, fmu_type=fmu_type).to(phase)
-        call, allowed = next((f, a) for n, f, a in table(inst) if n == name)
-        if phase in allowed:
-            inst.free()
-            continue
-        before = inst.snapshot()
-        inst.messages.clear()
-        status = call()
-        assert status == ERROR, f"{name} in {phase} returned {status}"
-        assert inst.messages and name in inst.messages[-1][2], (name, phase, inst.messages)
-        assert inst.snapshot() == before, f"{name} in {phase} changed the instance"
-        inst.free()
+    assert_refused_where_not_allowed(lambda: Inst(lib, md, fmu_type=fmu_type).to(phase), table, phase,
+                                     ("cs " if fmu_type == CO_SIMULATION else "me ") + phase)
 
 
 def test_null_and_huge_arrays_and_unknown_references(lib, md):

@@ -12,6 +12,7 @@ import pytest
 from fmpy import extract, read_model_description
 
 from conftest import ROOT
+from refusals import assert_refused_where_not_allowed
 
 OK, DISCARD, ERROR = 0, 2, 3
 LOG = C.CFUNCTYPE(None, C.c_void_p, C.c_int, C.c_char_p, C.c_char_p)
@@ -166,22 +167,7 @@ CASES = [("cs", p) for p in ["Instantiated", "InitializationMode", "StepComplete
 
 @pytest.mark.parametrize("kind,phase", CASES, ids=[f"{k}-{p}" for k, p in CASES])
 def test_every_fmi3_function_in_every_state_it_is_not_allowed_in(fmu3, kind, phase):
-    probe = Inst(fmu3, kind).to(phase)
-    names = [name for name, _, _ in calls(probe)]
-    probe.free()
-    for name in names:
-        inst = Inst(fmu3, kind).to(phase)
-        call, allowed = next((f, a) for n, f, a in calls(inst) if n == name)
-        if phase in allowed:
-            inst.free()
-            continue
-        before = inst.snapshot()
-        inst.messages.clear()
-        status = call()
-        assert status == ERROR, f"{name} in {kind} {phase} returned {status}"
-        assert inst.messages and name in inst.messages[-1][1], (name, phase, inst.messages)
-        assert inst.snapshot() == before, f"{name} in {kind} {phase} changed the instance"
-        inst.free()
+    assert_refused_where_not_allowed(lambda: Inst(fmu3, kind).to(phase), calls, phase, f"{kind} {phase}")
 
 
 def test_a_bad_token_or_event_mode_is_refused_at_instantiation(fmu3):
