@@ -132,7 +132,7 @@ pub fn documentation_html() -> String {
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px}}</style></head>
 <body>
 <h1>HydroWave: electro-hydraulic wave simulator</h1>
-<p>An FMI 2.0 co-simulation model of the wave-energy test rig of Gomaa, Aly and Mahmoud (Helwan University,
+<p>An FMI model (2.0 in HydroWave.fmu, 3.0 in HydroWave3.fmu; co-simulation and model exchange) of the wave-energy test rig of Gomaa, Aly and Mahmoud (Helwan University,
 "Development and testing of electro-hydraulic wave energy simulator"): a Bosch Rexroth 4WRPEH6 proportional
 valve drives a 50/30 mm double-rod cylinder (50 cm stroke) loaded by a PTO damper and spring; a discrete PID
 position loop (1 ms) makes the rod follow a step, a regular wave or an irregular JONSWAP sea (Froude-scaled),
@@ -142,7 +142,8 @@ or an external reference. Inputs: <code>valve_command</code> (open loop), <code>
 overlap and leak area; regularised turbulent orifice flow; chamber pressures with leakage and entrained-air bulk
 modulus; rod motion with viscous, Stribeck and end-stop forces; ideal or pump + relief supply. Every effect is
 off at its nominal parameter value. An embedded L-stable Rosenbrock integrator (error-controlled; tolerance from
-fmi2SetupExperiment, default 1e-4) restarts at every controller sample.</p>
+the experiment set-up, default 1e-4) restarts at every controller sample in co-simulation; in model exchange
+the importer integrates the seven continuous states and every controller sample is a time event.</p>
 <h2>What it reproduces from the paper</h2>
 <ul>
 <li>Valve step 0 to 5 V: 0-90 % rise 4 ms, overshoot 15 % (paper Fig. 18-19).</li>
