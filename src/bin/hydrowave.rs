@@ -207,19 +207,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out3,
             lib,
             starts,
-        } => {
-            let lib = lib.or_else(package::default_library).ok_or_else(|| CliError::Usage(
-                "no shared library found beside this executable; build with `cargo build --release` or pass --lib".into(),
-            ))?;
-            let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave3.fmu"));
-            package::write_fmu(&out, &lib, &starts)?;
-            package::write_fmu3(&out3, &lib, &starts)?;
-            println!(
-                "wrote {} (FMI 2.0) and {} (FMI 3.0)",
-                out.display(),
-                out3.display()
-            );
-        }
+        } => package_fmus(&out, out3, lib, &starts)?,
         Command::Simulate {
             scenario: path,
             out,
@@ -326,16 +314,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
         }
-        Command::Header { out, out3 } => {
-            let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave_fmi3.h"));
-            for (path, text) in [(&out, HEADER), (&out3, HEADER3)] {
-                if let Some(d) = path.parent() {
-                    std::fs::create_dir_all(d).map_err(FileError::io(d))?;
-                }
-                std::fs::write(path, text).map_err(FileError::io(path))?;
-            }
-            println!("wrote {} and {}", out.display(), out3.display());
-        }
+        Command::Header { out, out3 } => write_headers(&out, out3)?,
         Command::Check => {
             let rows = checks::paper_checks()?;
             println!("{:<36} | {:<30} | {:<60} | ok", "check", "paper", "model");
@@ -561,5 +540,39 @@ fn envelope(
         out.display(),
         plots.len()
     );
+    Ok(())
+}
+
+/// `hydrowave fmu`: HydroWave.fmu (FMI 2.0) and HydroWave3.fmu (FMI 3.0) from one library.
+fn package_fmus(
+    out: &Path,
+    out3: Option<PathBuf>,
+    lib: Option<PathBuf>,
+    starts: &[(String, f64)],
+) -> Result<(), CliError> {
+    let lib = lib.or_else(package::default_library).ok_or_else(|| CliError::Usage(
+        "no shared library found beside this executable; build with `cargo build --release` or pass --lib".into(),
+    ))?;
+    let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave3.fmu"));
+    package::write_fmu(out, &lib, starts)?;
+    package::write_fmu3(&out3, &lib, starts)?;
+    println!(
+        "wrote {} (FMI 2.0) and {} (FMI 3.0)",
+        out.display(),
+        out3.display()
+    );
+    Ok(())
+}
+
+/// `hydrowave header`: the FMI 2.0 and 3.0 headers cbindgen made for this build.
+fn write_headers(out: &Path, out3: Option<PathBuf>) -> Result<(), CliError> {
+    let out3 = out3.unwrap_or_else(|| out.with_file_name("HydroWave_fmi3.h"));
+    for (path, text) in [(out, HEADER), (out3.as_path(), HEADER3)] {
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d).map_err(FileError::io(d))?;
+        }
+        std::fs::write(path, text).map_err(FileError::io(path))?;
+    }
+    println!("wrote {} and {}", out.display(), out3.display());
     Ok(())
 }
