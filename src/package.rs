@@ -2,7 +2,7 @@
 //! shared library under binaries/linux64 and documentation/index.html.
 
 use crate::files::FileError;
-use crate::model::params::{Causality, VARIABLES};
+use crate::model::params::{Causality, Variable, VARIABLES};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -46,23 +46,29 @@ pub fn default_library() -> Option<PathBuf> {
         .find(|p| p.exists())
 }
 
+/// The parameter a `--start name=value` changes, once its name and value are checked.
+pub fn start_parameter(name: &str, value: f64) -> Result<&'static Variable, FileError> {
+    let v = VARIABLES
+        .iter()
+        .find(|v| v.name == name && v.causality == Causality::Parameter)
+        .ok_or_else(|| {
+            let hint = crate::model::params::did_you_mean(name, Causality::Parameter)
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default();
+            FileError::Content(format!(
+                "--start {name}=...: '{name}' is not a parameter of the FMU{hint}"
+            ))
+        })?;
+    crate::model::params::check_value(v, value)
+        .map_err(|e| FileError::Content(format!("--start {name}={value}: {e}")))?;
+    Ok(v)
+}
+
 /// modelDescription.xml with the start values of some parameters replaced.
 pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String, FileError> {
     let mut xml = MODEL_DESCRIPTION.to_string();
     for (name, value) in starts {
-        let v = VARIABLES
-            .iter()
-            .find(|v| v.name == name && v.causality == Causality::Parameter)
-            .ok_or_else(|| {
-                let hint = crate::model::params::did_you_mean(name, Causality::Parameter)
-                    .map(|s| format!(" (did you mean '{s}'?)"))
-                    .unwrap_or_default();
-                FileError::Content(format!(
-                    "--start {name}=...: '{name}' is not a parameter of the FMU{hint}"
-                ))
-            })?;
-        crate::model::params::check_value(v, *value)
-            .map_err(|e| FileError::Content(format!("--start {name}={value}: {e}")))?;
+        let v = start_parameter(name, *value)?;
         let broken =
             |what: &str| FileError::Content(format!("modelDescription.xml: {what} of '{name}'"));
         let key = format!("name=\"{name}\"");
@@ -85,10 +91,12 @@ pub fn model_description_with_starts(starts: &[(String, f64)]) -> Result<String,
     Ok(xml)
 }
 
-fn escape(s: &str) -> String {
+/// Text made safe for XML and HTML, in elements and in attribute values.
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// documentation/index.html: what the model is and every variable with its unit.

@@ -6,7 +6,7 @@ use crate::files::FileError;
 use crate::model::params::{
     Causality, VarKind, Variable, DERIVATIVE_VRS, GUID, STATE_NOMINALS, STATE_VRS, VARIABLES,
 };
-use crate::package::{model_description_with_starts, MODEL_DESCRIPTION};
+use crate::package::{escape, start_parameter, MODEL_DESCRIPTION};
 use std::fmt::Write as _;
 
 /// Platform folder of the FMI 3.0 standard for this build.
@@ -52,7 +52,7 @@ fn root_attribute(name: &str) -> String {
         .unwrap_or_default()
 }
 
-/// The start value of each variable after `starts` (checked as the 2.0 package checks them).
+/// The start value of each variable after `starts` (checked by `start_parameter`).
 fn start_of(v: &Variable, starts: &[(String, f64)]) -> f64 {
     starts
         .iter()
@@ -120,13 +120,6 @@ fn variable(v: &Variable, starts: &[(String, f64)]) -> String {
     a + "/>"
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// The model structure: outputs, state derivatives in state order, and the initial unknowns.
 fn model_structure() -> String {
     let mut s = String::from("  <ModelStructure>\n");
@@ -155,8 +148,9 @@ fn model_structure() -> String {
 
 /// modelDescription.xml of HydroWave3.fmu, with `starts` as start values.
 pub fn model_description(starts: &[(String, f64)]) -> Result<String, FileError> {
-    // The 2.0 package's checks of the start values (names, ranges) apply as they are.
-    model_description_with_starts(starts)?;
+    for (name, value) in starts {
+        start_parameter(name, *value)?;
+    }
     let xml = MODEL_DESCRIPTION;
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(

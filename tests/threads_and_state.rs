@@ -35,51 +35,42 @@ impl Fmu {
     }
 
     fn serialize(&self) -> Vec<u8> {
-        unsafe {
-            let mut s: fmi2FMUstate = null_mut();
-            assert_eq!(fmi2GetFMUstate(self.0, &mut s), FMI2_OK);
-            let mut n = 0;
-            assert_eq!(fmi2SerializedFMUstateSize(self.0, s, &mut n), FMI2_OK);
-            let mut b = vec![0u8; n];
-            assert_eq!(
-                fmi2SerializeFMUstate(self.0, s, b.as_mut_ptr() as *mut fmi2Byte, n),
-                FMI2_OK
-            );
-            assert_eq!(fmi2FreeFMUstate(self.0, &mut s), FMI2_OK);
-            b
-        }
-    }
-
-    /// Deserializes without freeing the instance (it belongs to someone else).
-    fn deserialize_then_forget(self, bytes: &[u8]) -> fmi2Status {
-        let st = self.deserialize(bytes);
-        std::mem::forget(self);
-        st
-    }
-
-    /// Serializes without freeing the instance (it belongs to someone else).
-    fn serialize_then_forget(self) -> Vec<u8> {
-        let b = self.serialize();
-        std::mem::forget(self);
-        b
+        serialize(self.0)
     }
 
     fn deserialize(&self, bytes: &[u8]) -> fmi2Status {
-        unsafe {
-            let mut s: fmi2FMUstate = null_mut();
-            let st = fmi2DeSerializeFMUstate(
-                self.0,
-                bytes.as_ptr() as *const fmi2Byte,
-                bytes.len(),
-                &mut s,
-            );
-            if st != FMI2_OK {
-                return st;
-            }
-            let st = fmi2SetFMUstate(self.0, s);
-            fmi2FreeFMUstate(self.0, &mut s);
-            st
+        deserialize(self.0, bytes)
+    }
+}
+
+/// The FMU state of component `c`, serialized.
+fn serialize(c: fmi2Component) -> Vec<u8> {
+    unsafe {
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), FMI2_OK);
+        let mut n = 0;
+        assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), FMI2_OK);
+        let mut b = vec![0u8; n];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, s, b.as_mut_ptr() as *mut fmi2Byte, n),
+            FMI2_OK
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), FMI2_OK);
+        b
+    }
+}
+
+/// Restores `bytes` into component `c`.
+fn deserialize(c: fmi2Component, bytes: &[u8]) -> fmi2Status {
+    unsafe {
+        let mut s: fmi2FMUstate = null_mut();
+        let st = fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s);
+        if st != FMI2_OK {
+            return st;
         }
+        let st = fmi2SetFMUstate(c, s);
+        fmi2FreeFMUstate(c, &mut s);
+        st
     }
 }
 
@@ -172,10 +163,6 @@ impl Drop for Me {
     fn drop(&mut self) {
         unsafe { fmi2FreeInstance(self.c) }
     }
-}
-
-fn serialize(c: fmi2Component) -> Vec<u8> {
-    Fmu(c).serialize_then_forget()
 }
 
 fn params_of(i: usize) -> Vec<(&'static str, f64)> {
@@ -273,16 +260,13 @@ fn a_model_exchange_state_continues_bit_for_bit_and_stays_with_its_interface() {
     let (t, next) = (a.t, a.next_event);
     let cont = a.run(0.4, 1e-5);
     let mut b = Me::new(&[]);
-    assert_eq!(Fmu(b.c).deserialize_then_forget(&bytes), FMI2_OK);
+    assert_eq!(deserialize(b.c, &bytes), FMI2_OK);
     (b.t, b.next_event) = (t, next);
     assert!(b.run(0.4, 1e-5) == cont);
     // A co-simulation state does not fit a model-exchange instance, nor the other way round.
     let cs = Fmu::new(&[]);
     cs.run(0.0, 10);
-    assert_eq!(
-        Fmu(b.c).deserialize_then_forget(&cs.serialize()),
-        FMI2_ERROR
-    );
+    assert_eq!(deserialize(b.c, &cs.serialize()), FMI2_ERROR);
     assert_eq!(cs.deserialize(&bytes), FMI2_ERROR);
 }
 

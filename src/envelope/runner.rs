@@ -101,13 +101,14 @@ pub fn run_campaign(
         done,
         missing,
     } = plan(c, dir)?;
+    let already_done = done.len();
     let runs = c.runs();
     let todo: Vec<&RunSpec> = missing
         .iter()
         .filter_map(|&i| runs.get(i))
         .take(max_runs.unwrap_or(usize::MAX))
         .collect();
-    let table = Mutex::new(Table::open(c, dir, done.clone())?);
+    let table = Mutex::new(Table::open(c, dir, done)?);
     let finished = std::sync::atomic::AtomicUsize::new(0);
     todo.par_iter().for_each(|r| {
         let wall = Instant::now();
@@ -125,7 +126,7 @@ pub fn run_campaign(
     finish(c, dir, &table.rows, table.timing)?;
     Ok(Outcome {
         total,
-        already_done: done.len(),
+        already_done,
         ran: todo.len(),
         failed,
     })

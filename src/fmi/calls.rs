@@ -98,19 +98,16 @@ pub const MODEL_EXCHANGE: &[Row] = &[
     ),
 ];
 
-const CS3_GET: &[Phase] = CS_GET;
-const CS3_SET: &[Phase] = CS_SET;
-
 /// FMI 3.0 co-simulation (Step Mode is `StepComplete`; no event mode: hasEventMode is false).
 pub const CO_SIMULATION_3: &[Row] = &[
     ("fmi3EnterInitializationMode", &[Instantiated]),
     ("fmi3ExitInitializationMode", &[InitializationMode]),
     ("fmi3Terminate", &[StepComplete, StepFailed]),
     ("fmi3DoStep", &[StepComplete]),
-    ("fmi3GetFloat64", CS3_GET),
-    ("fmi3GetInt32", CS3_GET),
-    ("fmi3SetFloat64", CS3_SET),
-    ("fmi3SetInt32", CS3_SET),
+    ("fmi3GetFloat64", CS_GET),
+    ("fmi3GetInt32", CS_GET),
+    ("fmi3SetFloat64", CS_SET),
+    ("fmi3SetInt32", CS_SET),
 ];
 
 /// FMI 3.0 model exchange.

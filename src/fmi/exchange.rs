@@ -87,17 +87,11 @@ impl Instance {
 
     /// The continuous states now (before initialisation: the start state).
     pub fn continuous_states(&self) -> FmiResult<State> {
-        match &self.sim {
-            Some(s) => Ok(*s.state()),
-            None => Ok(*self.fresh_simulator()?.state()),
-        }
+        self.on_simulator(|s| *s.state())
     }
 
     pub fn derivatives(&self) -> FmiResult<State> {
-        match &self.sim {
-            Some(s) => Ok(s.derivative_now()),
-            None => Ok(self.fresh_simulator()?.derivative_now()),
-        }
+        self.on_simulator(Simulator::derivative_now)
     }
 
     /// J v for derivatives (or states) as unknowns and states as knowns, from the analytic
@@ -117,10 +111,7 @@ impl Instance {
             })?;
             dx[j] += s;
         }
-        let jac = match &self.sim {
-            Some(s) => s.jacobian_now(),
-            None => self.fresh_simulator()?.jacobian_now(),
-        };
+        let jac = self.on_simulator(Simulator::jacobian_now)?;
         let jv = jac * nalgebra::SVector::<f64, N_STATES>::from(dx);
         unknowns
             .iter()

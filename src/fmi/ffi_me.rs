@@ -6,7 +6,7 @@ use super::instance::FmiError;
 use super::types::*;
 use crate::model::N_STATES;
 
-pub(super) fn flag(b: bool) -> fmi2Boolean {
+fn flag(b: bool) -> fmi2Boolean {
     if b {
         FMI2_TRUE
     } else {

@@ -382,12 +382,18 @@ impl Instance {
         }
     }
 
+    /// `f` of the running simulator, or before initialisation of one built from the start
+    /// values (what the getters report then).
+    pub(super) fn on_simulator<T>(&self, f: impl FnOnce(&Simulator) -> T) -> FmiResult<T> {
+        match &self.sim {
+            Some(s) => Ok(f(s)),
+            None => Ok(f(&self.fresh_simulator()?)),
+        }
+    }
+
     /// Outputs at the current time (computed once per get call).
     fn outputs(&self) -> FmiResult<[f64; N_OUTPUTS]> {
-        match &self.sim {
-            Some(s) => Ok(s.outputs()),
-            None => Ok(self.fresh_simulator()?.outputs()),
-        }
+        self.on_simulator(Simulator::outputs)
     }
 
     fn current_params(&self) -> &Parameters {
@@ -442,11 +448,7 @@ impl Instance {
 
     /// The continuous state and its derivative now (before initialisation: those of the start).
     fn states_and_derivatives(&self) -> FmiResult<(crate::model::State, crate::model::State)> {
-        let pair = |s: &Simulator| (*s.state(), s.derivative_now());
-        match &self.sim {
-            Some(s) => Ok(pair(s)),
-            None => Ok(pair(&self.fresh_simulator()?)),
-        }
+        self.on_simulator(|s| (*s.state(), s.derivative_now()))
     }
 
     /// Sets values atomically: every value is checked before any is stored.
