@@ -85,6 +85,17 @@ fn lit(x: f64) -> String {
     }
 }
 
+/// The model description with Cargo.toml's version in place of its placeholder.
+fn with_version(xml: &str) -> String {
+    const PLACEHOLDER: &str = "version=\"CARGO_PKG_VERSION\"";
+    assert!(
+        xml.contains(PLACEHOLDER),
+        "modelDescription.xml must say {PLACEHOLDER}: its version comes from Cargo.toml"
+    );
+    let version = std::env::var("CARGO_PKG_VERSION").expect("cargo sets CARGO_PKG_VERSION");
+    xml.replacen(PLACEHOLDER, &format!("version=\"{version}\""), 1)
+}
+
 fn main() {
     println!("cargo:rerun-if-changed=modelDescription/modelDescription.xml");
     println!("cargo:rerun-if-changed=src/fmi/ffi.rs");
@@ -121,6 +132,8 @@ fn main() {
         .filter_map(|v| attrs(v).1.derivative.map(|d| d - 1))
         .collect();
     for v in vars {
+        // FMI 3.0's independent variable `time` takes value reference 0 in HydroWave3.fmu.
+        assert!(v.vr != 0, "{}: value reference 0 is FMI 3.0's time", v.name);
         let (kind, t) = attrs(v);
         let state_index = states.iter().position(|&s| vars[s].name == v.name);
         let (causality, index) = match (v.causality.as_str(), t.derivative, state_index) {
@@ -227,6 +240,7 @@ fn main() {
 
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     std::fs::write(out_dir.join("variables.rs"), out).unwrap();
+    std::fs::write(out_dir.join("modelDescription.xml"), with_version(&xml)).unwrap();
 
     let header = out_dir.join("HydroWave_fmi2.h");
     let config = cbindgen::Config::from_file("cbindgen.toml").expect("cbindgen.toml");

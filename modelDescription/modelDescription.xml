@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
+<!-- The maintained source of both FMUs' interfaces. build.rs puts the version of Cargo.toml in place of
+     CARGO_PKG_VERSION, so the packages, the CLI and the docs carry one version. -->
 <fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d80}"
   description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, 50/30 mm double-rod cylinder, PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
-  author="HydroWave" version="0.1.0" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
+  author="HydroWave" version="CARGO_PKG_VERSION" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="HydroWave" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="HydroWave" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>

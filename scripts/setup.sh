@@ -31,22 +31,30 @@ build_fmu() {
   export HYDROWAVE_BIN="$ROOT/target/release/hydrowave"
 }
 
-# Debian's chromium renders report.html in the tests (a real browser, headless). Installed only
-# where missing and only when we may (root, as on CI); elsewhere the test says it is missing.
+# Debian's chromium renders report.html in the tests (a real browser, headless).
 ensure_chromium() {
-  if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-    echo "== installing Debian's chromium (report.html test)"
+  ensure_debian /usr/bin/chromium chromium
+}
+
+# ensure_debian FILE PACKAGE...: Debian's PACKAGEs, installed when FILE is missing and we may (root,
+# as on CI); elsewhere the step that needs them says what is missing.
+ensure_debian() {
+  local file=$1
+  shift
+  if [ ! -e "$file" ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "== installing Debian's $*"
     apt-get update -qq >/dev/null
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null
   fi
 }
 
-# The CVODE peer of scripts/bench links the system SUNDIALS 6 and generates its bindings with
-# libclang: Debian's libsundials-dev and libclang-dev, installed where missing and where we may.
+# SUNDIALS 6 (Debian's libsundials-dev): CVODE for the C model-exchange importer of the tests.
 ensure_sundials() {
-  if [ ! -e /usr/include/cvode/cvode.h ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-    echo "== installing Debian's libsundials-dev and libclang-dev (CVODE peer)"
-    apt-get update -qq >/dev/null
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libsundials-dev libclang-dev >/dev/null
-  fi
+  ensure_debian /usr/include/cvode/cvode.h libsundials-dev
+}
+
+# The CVODE peer of scripts/bench links SUNDIALS and generates its bindings with libclang.
+ensure_cvode_peer() {
+  ensure_sundials
+  ensure_debian /usr/include/clang-c/Index.h libclang-dev
 }

@@ -11,8 +11,10 @@ use std::collections::BTreeMap;
 pub fn spool_step(params: &Parameters, volts: f64) -> Result<(f64, f64), SimError> {
     let mut p = params.clone();
     p.set(param::CONTROLLER_MODE, 0.0)?;
-    let mut sim = Simulator::new(p.clone(), [0.0; N_INPUTS], 0.0, DEFAULT_TOLERANCE)?;
-    sim.set_input(input::VALVE_COMMAND, volts)?;
+    // The step is in the command of sample 0, so that it acts from t = 0.
+    let mut inputs = [0.0; N_INPUTS];
+    inputs[input::VALVE_COMMAND] = volts;
+    let mut sim = Simulator::new(p.clone(), inputs, 0.0, DEFAULT_TOLERANCE)?;
     let target = p.get(param::VALVE_GAIN) * volts;
     let dt = 1e-5;
     let (mut rise, mut peak) = (f64::NAN, 0.0_f64);

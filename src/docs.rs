@@ -24,12 +24,13 @@ fn kind(v: &Variable) -> &'static str {
 
 /// docs/parameters.md for `vars`.
 pub fn parameters_markdown(vars: &[Variable]) -> String {
-    let mut s = String::from(
+    let mut s = format!(
         "# Parameters, inputs and outputs\n\n\
-         Generated from `modelDescription/modelDescription.xml` by `hydrowave parameters --out docs/parameters.md`;\n\
+         HydroWave {}. Generated from `modelDescription/modelDescription.xml` by `hydrowave parameters --out docs/parameters.md`;\n\
          a test fails when this file and the model description differ. Units are SI, pressures gauge.\n\
          *tunable* parameters may change during a run (FMU: in step mode; the others only before initialisation).\n\n\
          ## Parameters\n\n| name | unit | default | min | max | | meaning |\n|---|---|---|---|---|---|---|\n",
+        env!("CARGO_PKG_VERSION")
     );
     for v in vars.iter().filter(|v| v.causality == Causality::Parameter) {
         s.push_str(&format!(

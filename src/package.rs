@@ -6,8 +6,9 @@ use crate::model::params::{Causality, Variable, VARIABLES};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The maintained source of the FMU's interface.
-pub const MODEL_DESCRIPTION: &str = include_str!("../modelDescription/modelDescription.xml");
+/// The FMU's interface: modelDescription/modelDescription.xml, the maintained source, with the
+/// version of Cargo.toml (build.rs).
+pub const MODEL_DESCRIPTION: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 
 /// Platform folder of the FMI 2.0 standard for this build.
 pub fn platform() -> &'static str {

@@ -3,6 +3,7 @@
 //! Int32, the same units, log categories and default experiment, and the 3.0 model structure.
 
 use crate::files::FileError;
+use crate::fmi::instance::TIME_VR;
 use crate::model::params::{
     Causality, VarKind, Variable, DERIVATIVE_VRS, GUID, STATE_NOMINALS, STATE_VRS, VARIABLES,
 };
@@ -43,10 +44,12 @@ fn block(xml: &str, open: &str, close: &str) -> Result<String, FileError> {
 /// An attribute of the 2.0 root element.
 fn root_attribute(name: &str) -> String {
     let key = format!(" {name}=\"");
-    MODEL_DESCRIPTION
-        .find(&key)
+    let root = MODEL_DESCRIPTION
+        .find("<fmiModelDescription")
+        .map_or("", |i| &MODEL_DESCRIPTION[i..]);
+    root.find(&key)
         .and_then(|i| {
-            let rest = &MODEL_DESCRIPTION[i + key.len()..];
+            let rest = &root[i + key.len()..];
             rest.find('"').map(|j| rest[..j].to_string())
         })
         .unwrap_or_default()
@@ -158,7 +161,7 @@ pub fn model_description(starts: &[(String, f64)]) -> Result<String, FileError> 
         "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"HydroWave\" instantiationToken=\"{GUID}\"\n  description=\"{}\"\n  author=\"{}\" version=\"{}\" generationTool=\"HydroWave\" variableNamingConvention=\"structured\">",
         root_attribute("description"),
         root_attribute("author"),
-        root_attribute("version")
+        env!("CARGO_PKG_VERSION")
     );
     out.push_str("  <ModelExchange modelIdentifier=\"HydroWave\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" needsCompletedIntegratorStep=\"false\"/>\n");
     out.push_str("  <CoSimulation modelIdentifier=\"HydroWave\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" canHandleVariableCommunicationStepSize=\"true\" hasEventMode=\"false\" maxOutputDerivativeOrder=\"0\"/>\n");
@@ -169,7 +172,10 @@ pub fn model_description(starts: &[(String, f64)]) -> Result<String, FileError> 
     ] {
         let _ = writeln!(out, "  {}", block(xml, open, close)?);
     }
-    out.push_str("  <ModelVariables>\n    <Float64 name=\"time\" valueReference=\"0\" causality=\"independent\" variability=\"continuous\" description=\"Simulation time\" unit=\"s\"/>\n");
+    let _ = writeln!(
+        out,
+        "  <ModelVariables>\n    <Float64 name=\"time\" valueReference=\"{TIME_VR}\" causality=\"independent\" variability=\"continuous\" description=\"Simulation time\" unit=\"s\"/>"
+    );
     for v in VARIABLES {
         let _ = writeln!(out, "    {}", variable(v, starts));
     }

@@ -40,3 +40,33 @@ fn no_user_doc_points_outside_the_repository() {
         );
     }
 }
+
+/// The root element's `version` attribute of a model description.
+fn root_version(xml: &str) -> &str {
+    let root = &xml[xml.find("<fmiModelDescription").expect("a root element")..];
+    let at = root.find(" version=\"").expect("a version attribute") + 10;
+    &root[at..at + root[at..].find('"').unwrap()]
+}
+
+#[test]
+fn one_version_from_cargo_toml_everywhere() {
+    let cargo =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml")).unwrap();
+    let line = cargo
+        .lines()
+        .find(|l| l.starts_with("version = "))
+        .expect("Cargo.toml states a version");
+    let version = line.trim_start_matches("version = ").trim_matches('"');
+    assert_eq!(root_version(hydrowave::package::MODEL_DESCRIPTION), version);
+    let md3 = hydrowave::package3::model_description(&[]).unwrap();
+    assert_eq!(root_version(&md3), version);
+    let cli = std::process::Command::new(env!("CARGO_BIN_EXE_hydrowave"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&cli.stdout).trim(),
+        format!("hydrowave {version}")
+    );
+    assert!(parameters().contains(&format!("HydroWave {version}.")));
+}

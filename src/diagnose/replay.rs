@@ -1,5 +1,6 @@
 //! Replays a recording through the model: open loop replays `valve_command`, closed loop re-runs
-//! the controller against `position_reference` (inputs held between rows, as a DAQ holds them).
+//! the controller against `position_reference` (inputs held between rows, as a DAQ holds them;
+//! an open-loop command acts from its row on, which need not be a controller sample).
 
 use super::recording::Recording;
 use crate::model::params::{input, output, N_INPUTS};
@@ -67,6 +68,7 @@ pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace
         for (i, &v) in held.iter().enumerate() {
             sim.set_input(i, v)?;
         }
+        sim.latch_valve_command_now();
         let o = sim.outputs();
         tr.position.push(o[output::POSITION]);
         tr.pressure_a.push(o[output::PRESSURE_A]);

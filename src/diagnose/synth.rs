@@ -417,6 +417,7 @@ fn simulate(
         for (i, &v) in row_inputs(t).iter().enumerate() {
             sim.set_input(i, v).map_err(e)?;
         }
+        sim.latch_valve_command_now();
         let x = sim.state();
         out.push([
             x[state::POSITION],

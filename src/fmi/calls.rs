@@ -1,9 +1,9 @@
-//! Which state of which FMI state machine allows which call: one table per interface, read by
-//! the C boundary before every call. FMI 2.0 co-simulation follows section 4.2.4 of its
-//! standard, model exchange section 3.2.3; FMI 3.0 its sections 4.2 (model exchange) and 4.3
-//! (co-simulation, without event mode). A function that a table does not list is allowed in
-//! every state of that interface (reset, debug logging, the FMU-state functions); a function of
-//! the other interface, or of the other FMI version, is refused with the reason.
+//! Which state of which FMI state machine allows which call, read by the C boundary before every
+//! call. FMI 2.0 gives a table of functions against states: co-simulation follows section 4.2.4
+//! of its standard, model exchange section 3.2.3, one row per restricted function (a function
+//! the table does not list is allowed in every state: reset, debug logging, the FMU-state
+//! functions). FMI 3.0 describes its state machine state by state, and so does [`STATES_3`].
+//! A function of the other interface, or of the other FMI version, is refused with the reason.
 
 use super::instance::{FmiError, FmiResult, Interface, Phase};
 use Phase::*;
@@ -98,59 +98,187 @@ pub const MODEL_EXCHANGE: &[Row] = &[
     ),
 ];
 
-/// FMI 3.0 co-simulation (Step Mode is `StepComplete`; no event mode: hasEventMode is false).
-pub const CO_SIMULATION_3: &[Row] = &[
-    ("fmi3EnterInitializationMode", &[Instantiated]),
-    ("fmi3ExitInitializationMode", &[InitializationMode]),
-    ("fmi3Terminate", &[StepComplete, StepFailed]),
-    ("fmi3DoStep", &[StepComplete]),
-    ("fmi3GetFloat64", CS_GET),
-    ("fmi3GetInt32", CS_GET),
-    ("fmi3SetFloat64", CS_SET),
-    ("fmi3SetInt32", CS_SET),
+/// Every `fmi3Get{VariableType}` and `fmi3Set{VariableType}` of the standard.
+const GET_3: &[&str] = &[
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+];
+const SET_3: &[&str] = &[
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+];
+/// In Continuous-Time Mode only continuous inputs and states may be set, and only floating-point
+/// variables can be continuous.
+const SET_CONTINUOUS_3: &[&str] = &["fmi3SetFloat32", "fmi3SetFloat64"];
+const DERIVATIVES_3: &[&str] = &["fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative"];
+const DEPENDENCIES_3: &[&str] = &[
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+];
+/// The calls of super state Initialized (every state between fmi3ExitInitializationMode and
+/// fmi3Terminate).
+const INITIALIZED_3: &[&str] = &["fmi3GetNominalsOfContinuousStates", "fmi3Terminate"];
+
+/// FMI 3.0, state by state: the standard's "Allowed Function Calls" of each state this FMU can
+/// be in (section 3.2, common states; 3.3.1, Continuous-Time Mode; 4.3.1, Step Mode), with the
+/// calls of the super states it lies in. The calls of super state FMU State Setable (debug
+/// logging, reset, free, the FMU-state functions) are allowed in every state and listed nowhere.
+/// One table serves both interfaces: their states differ (Step Mode is co-simulation's,
+/// Event and Continuous-Time Mode model exchange's), and each interface refuses the other's
+/// functions (`foreign`). Step Mode is `StepComplete`; the FMU has no Configuration,
+/// Reconfiguration, Intermediate Update or (in co-simulation) Event Mode.
+pub const STATES_3: &[(Phase, &[&[&str]])] = &[
+    (
+        Instantiated,
+        &[
+            GET_3,
+            SET_3,
+            &[
+                "fmi3EnterConfigurationMode",
+                "fmi3GetNumberOfContinuousStates",
+                "fmi3GetNumberOfEventIndicators",
+                "fmi3EnterInitializationMode",
+            ],
+        ],
+    ),
+    (
+        InitializationMode,
+        &[
+            GET_3,
+            SET_3,
+            DERIVATIVES_3,
+            &[
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetContinuousStates",
+                "fmi3GetNominalsOfContinuousStates",
+                "fmi3GetEventIndicators",
+                "fmi3GetShiftDecimal",
+                "fmi3GetShiftFraction",
+                "fmi3GetIntervalDecimal",
+                "fmi3GetIntervalFraction",
+                "fmi3SetIntervalDecimal",
+                "fmi3SetIntervalFraction",
+                "fmi3ExitInitializationMode",
+            ],
+        ],
+    ),
+    (
+        EventMode,
+        &[
+            INITIALIZED_3,
+            GET_3,
+            SET_3,
+            DERIVATIVES_3,
+            &[
+                "fmi3SetClock",
+                "fmi3GetClock",
+                "fmi3GetIntervalDecimal",
+                "fmi3GetIntervalFraction",
+                "fmi3GetContinuousStates",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetEventIndicators",
+                "fmi3GetNumberOfContinuousStates",
+                "fmi3GetNumberOfEventIndicators",
+                "fmi3UpdateDiscreteStates",
+                "fmi3EnterConfigurationMode",
+                "fmi3EnterContinuousTimeMode",
+                "fmi3EnterStepMode",
+            ],
+        ],
+    ),
+    (
+        ContinuousTimeMode,
+        &[
+            INITIALIZED_3,
+            GET_3,
+            SET_CONTINUOUS_3,
+            DERIVATIVES_3,
+            DEPENDENCIES_3,
+            &[
+                "fmi3SetTime",
+                "fmi3SetContinuousStates",
+                "fmi3GetContinuousStates",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetEventIndicators",
+                "fmi3CompletedIntegratorStep",
+                "fmi3EnterEventMode",
+            ],
+        ],
+    ),
+    (
+        StepComplete,
+        &[
+            INITIALIZED_3,
+            GET_3,
+            SET_3,
+            DERIVATIVES_3,
+            DEPENDENCIES_3,
+            &[
+                "fmi3GetOutputDerivatives",
+                "fmi3DoStep",
+                "fmi3EnterEventMode",
+                "fmi3EnterConfigurationMode",
+            ],
+        ],
+    ),
+    (
+        Terminated,
+        &[
+            GET_3,
+            DERIVATIVES_3,
+            &[
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetContinuousStates",
+                "fmi3GetNominalsOfContinuousStates",
+                "fmi3GetEventIndicators",
+                "fmi3GetOutputDerivatives",
+            ],
+        ],
+    ),
 ];
 
-/// FMI 3.0 model exchange.
-pub const MODEL_EXCHANGE_3: &[Row] = &[
-    ("fmi3EnterInitializationMode", &[Instantiated]),
-    ("fmi3ExitInitializationMode", &[InitializationMode]),
-    ("fmi3Terminate", ME_RUNNING),
-    ("fmi3GetFloat64", ME_GET),
-    ("fmi3GetInt32", ME_GET),
-    (
-        "fmi3SetFloat64",
-        &[
-            Instantiated,
-            InitializationMode,
-            EventMode,
-            ContinuousTimeMode,
-        ],
-    ),
-    (
-        "fmi3SetInt32",
-        &[Instantiated, InitializationMode, EventMode],
-    ),
-    ("fmi3GetDirectionalDerivative", ME_GET),
-    ("fmi3EnterEventMode", &[ContinuousTimeMode]),
-    ("fmi3UpdateDiscreteStates", &[EventMode]),
-    ("fmi3EnterContinuousTimeMode", &[EventMode]),
-    ("fmi3CompletedIntegratorStep", &[ContinuousTimeMode]),
-    ("fmi3SetTime", ME_RUNNING),
-    ("fmi3SetContinuousStates", &[ContinuousTimeMode]),
-    ("fmi3GetContinuousStateDerivatives", ME_GET),
-    ("fmi3GetEventIndicators", ME_GET),
-    ("fmi3GetContinuousStates", ME_GET),
-    (
-        "fmi3GetNominalsOfContinuousStates",
-        &[
-            Instantiated,
-            InitializationMode,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-        ],
-    ),
+/// The calls of super state FMU State Setable: allowed whatever the state.
+const ANY_STATE_3: &[&str] = &[
+    "fmi3SetDebugLogging",
+    "fmi3Reset",
+    "fmi3FreeInstance",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
 ];
+
+fn allowed_in_3(phase: Phase, function: &str) -> bool {
+    STATES_3
+        .iter()
+        .filter(|(p, _)| *p == phase)
+        .flat_map(|(_, lists)| lists.iter())
+        .any(|list| list.contains(&function))
+}
 
 /// Functions of co-simulation only (FMI 2.0), refused by model exchange whatever its state.
 const CO_SIMULATION_ONLY: &[&str] = &[
@@ -185,7 +313,6 @@ const CO_SIMULATION_3_ONLY: &[&str] = &["fmi3DoStep"];
 
 const MODEL_EXCHANGE_3_ONLY: &[&str] = &[
     "fmi3GetDirectionalDerivative",
-    "fmi3EnterEventMode",
     "fmi3UpdateDiscreteStates",
     "fmi3EnterContinuousTimeMode",
     "fmi3CompletedIntegratorStep",
@@ -199,30 +326,59 @@ const MODEL_EXCHANGE_3_ONLY: &[&str] = &[
     "fmi3GetNumberOfContinuousStates",
 ];
 
-pub fn table(interface: Interface) -> &'static [Row] {
+/// The states an instance of `interface` can be in.
+pub fn phases(interface: Interface) -> &'static [Phase] {
     match interface {
-        Interface::CoSimulation => CO_SIMULATION,
-        Interface::ModelExchange => MODEL_EXCHANGE,
-        Interface::CoSimulation3 => CO_SIMULATION_3,
-        Interface::ModelExchange3 => MODEL_EXCHANGE_3,
+        Interface::CoSimulation => &[
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            Terminated,
+        ],
+        Interface::CoSimulation3 => &[Instantiated, InitializationMode, StepComplete, Terminated],
+        Interface::ModelExchange | Interface::ModelExchange3 => &[
+            Instantiated,
+            InitializationMode,
+            EventMode,
+            ContinuousTimeMode,
+            Terminated,
+        ],
     }
 }
 
-/// The states `function` is allowed in, if it is restricted for `interface`.
-pub fn allowed(interface: Interface, function: &str) -> Option<&'static [Phase]> {
-    table(interface)
+/// The FMI 2.0 table of `interface` (FMI 3.0 has its own, by state).
+fn table_2(interface: Interface) -> &'static [Row] {
+    match interface {
+        Interface::CoSimulation => CO_SIMULATION,
+        _ => MODEL_EXCHANGE,
+    }
+}
+
+/// The states of `interface` that `function` is allowed in, if the state machine restricts it
+/// (None: allowed in every state). An FMI 3.0 function that no state of this interface lists is
+/// a feature the FMU does not offer: the function itself says so, whatever the state.
+pub fn allowed(interface: Interface, function: &str) -> Option<Vec<Phase>> {
+    if !interface.is_fmi3() {
+        return table_2(interface)
+            .iter()
+            .find(|c| c.0 == function)
+            .map(|c| c.1.to_vec());
+    }
+    if ANY_STATE_3.contains(&function) {
+        return None;
+    }
+    let ok: Vec<Phase> = phases(interface)
         .iter()
-        .find(|c| c.0 == function)
-        .map(|c| c.1)
+        .copied()
+        .filter(|&p| allowed_in_3(p, function))
+        .collect();
+    (!ok.is_empty()).then_some(ok)
 }
 
 /// Why `function` is refused by `interface` whatever its state, if it is.
 pub fn foreign(interface: Interface, function: &str) -> Option<String> {
-    let fmi3 = matches!(
-        interface,
-        Interface::CoSimulation3 | Interface::ModelExchange3
-    );
-    if function.starts_with("fmi3") != fmi3 {
+    if function.starts_with("fmi3") != interface.is_fmi3() {
         return Some(format!(
             "{function} is of the other FMI version; this instance was made for {}",
             interface.title()
@@ -242,7 +398,8 @@ pub fn foreign(interface: Interface, function: &str) -> Option<String> {
     })
 }
 
-/// Refuses `function` in `phase` when `interface`'s table does, with a message naming both.
+/// Refuses `function` in `phase` when `interface`'s state machine does, with a message naming
+/// both.
 pub fn check(interface: Interface, phase: Phase, function: &str) -> FmiResult<()> {
     if let Some(why) = foreign(interface, function) {
         return Err(FmiError::error(why));

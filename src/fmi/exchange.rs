@@ -7,6 +7,18 @@ use crate::model::params::{variable_by_vr, Causality, STATE_VRS};
 use crate::model::{State, N_STATES};
 use crate::simulator::Simulator;
 
+/// What an event iteration tells the importer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventUpdate {
+    /// The next time event, if one comes before the stop time.
+    pub next_event_time: Option<f64>,
+    /// The right-hand side differs from the one of the continuous phase before this event (the
+    /// command reaching the valve, the PTO force or a parameter changed): the importer must
+    /// restart its integrator, which the FMI event flag valuesOfContinuousStatesChanged tells
+    /// it. An integrator that keeps its history across such a jump drifts off.
+    pub rhs_jumped: bool,
+}
+
 impl Instance {
     fn simulator(&self) -> FmiResult<&Simulator> {
         self.sim
@@ -25,22 +37,27 @@ impl Instance {
         Ok(())
     }
 
-    /// Takes the controller sample due now, if any; returns the next time event.
-    pub fn new_discrete_states(&mut self) -> FmiResult<Option<f64>> {
+    /// Takes the controller sample due now, if any.
+    pub fn new_discrete_states(&mut self) -> FmiResult<EventUpdate> {
         let before = self.simulator()?.s.events;
         let sim = self.simulator_mut()?;
         sim.take_due_sample();
         let (after, t, next) = (sim.s.events, sim.time(), sim.next_event_time());
+        let drive = sim.discrete_drive();
+        let rhs_jumped = self.continuous_drive.as_ref() != Some(&drive);
         self.last_successful_time = t;
         self.report_events(before, after, t);
         let stop = self.experiment.stop_time.unwrap_or(f64::INFINITY);
-        Ok(
-            (next <= stop + super::instance::COMM_POINT_TOLERANCE * stop.abs().max(1.0))
-                .then_some(next),
-        )
+        Ok(EventUpdate {
+            next_event_time: (next
+                <= stop + super::instance::COMM_POINT_TOLERANCE * stop.abs().max(1.0))
+            .then_some(next),
+            rhs_jumped,
+        })
     }
 
     pub fn enter_continuous_time_mode(&mut self) -> FmiResult<()> {
+        self.continuous_drive = Some(self.simulator()?.discrete_drive());
         self.phase = Phase::ContinuousTimeMode;
         Ok(())
     }

@@ -93,6 +93,11 @@ fn c_string(s: &str) -> CString {
 }
 
 pub(super) fn emit(logger: Logger, name: &str, cat: Category, msg: &str) {
+    emit_as(logger, name, status_of(cat), cat, msg)
+}
+
+/// One message to the importer's logger, under `cat` with the given status.
+fn emit_as(logger: Logger, name: &str, status: fmi2Status, cat: Category, msg: &str) {
     let (name_c, category, text) = (c_string(name), c_string(cat.name()), c_string(msg));
     match logger {
         Logger::Fmi2(Some(log), env) => {
@@ -102,7 +107,7 @@ pub(super) fn emit(logger: Logger, name: &str, cat: Category, msg: &str) {
                 log(
                     env,
                     name_c.as_ptr(),
-                    status_of(cat),
+                    status,
                     category.as_ptr(),
                     c"%s".as_ptr(),
                     text.as_ptr(),
@@ -111,7 +116,7 @@ pub(super) fn emit(logger: Logger, name: &str, cat: Category, msg: &str) {
         }
         Logger::Fmi3(Some(log), env) => {
             // SAFETY: the importer gave this callback when it instantiated.
-            unsafe { log(env, status_of(cat), category.as_ptr(), text.as_ptr()) };
+            unsafe { log(env, status, category.as_ptr(), text.as_ptr()) };
         }
         _ => {}
     }
@@ -153,9 +158,6 @@ pub(super) fn boundary(
         flush_log(comp);
         return FMI2_ERROR;
     }
-    if comp.instance.enabled.contains(&Category::Calls) {
-        comp.instance.log(Category::Calls, function.to_string());
-    }
     let result = catch_unwind(AssertUnwindSafe(|| {
         comp.instance.require(function)?;
         f(&mut comp.instance)
@@ -192,6 +194,11 @@ pub(super) fn boundary(
             FMI2_ERROR
         }
     };
+    // The call itself is logged after it ran, with the status it returned.
+    if comp.instance.enabled.contains(&Category::Calls) {
+        let name = comp.instance.name.clone();
+        emit_as(comp.logger, &name, status, Category::Calls, function);
+    }
     flush_log(comp);
     status
 }

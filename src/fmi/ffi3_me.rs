@@ -10,6 +10,11 @@ use crate::model::N_STATES;
 #[no_mangle]
 pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
     boundary(instance, "fmi3EnterEventMode", |inst| {
+        if !inst.interface.is_model_exchange() {
+            return Err(FmiError::error(
+                "not supported: co-simulation has no event mode here (hasEventMode = false, so eventModeUsed is false)",
+            ));
+        }
         inst.enter_event_mode()
     })
 }
@@ -37,14 +42,16 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         if flags.iter().any(|p| p.is_null()) || nextEventTime.is_null() {
             return Err(FmiError::error("an output pointer is null"));
         }
-        let next = inst.new_discrete_states()?;
+        let update = inst.new_discrete_states()?;
         // SAFETY: all checked non-null.
         unsafe {
-            for p in &flags[..4] {
+            for p in &flags[..3] {
                 **p = false;
             }
-            *nextEventTimeDefined = next.is_some();
-            *nextEventTime = next.unwrap_or(0.0);
+            // As in FMI 2.0: the flag that makes an importer restart its integrator.
+            *valuesOfContinuousStatesChanged = update.rhs_jumped;
+            *nextEventTimeDefined = update.next_event_time.is_some();
+            *nextEventTime = update.next_event_time.unwrap_or(0.0);
         }
         Ok(())
     })

@@ -132,15 +132,17 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
         if eventInfo.is_null() {
             return Err(FmiError::error("eventInfo is a null pointer"));
         }
-        let next = inst.new_discrete_states()?;
+        let update = inst.new_discrete_states()?;
         // SAFETY: non-null, the importer's struct.
         let info = unsafe { &mut *eventInfo };
         info.newDiscreteStatesNeeded = FMI2_FALSE;
         info.terminateSimulation = FMI2_FALSE;
         info.nominalsOfContinuousStatesChanged = FMI2_FALSE;
-        info.valuesOfContinuousStatesChanged = FMI2_FALSE;
-        info.nextEventTimeDefined = flag(next.is_some());
-        info.nextEventTime = next.unwrap_or(0.0);
+        // The states keep their values, but the right-hand side jumped: the flag is what makes
+        // an importer restart its integrator.
+        info.valuesOfContinuousStatesChanged = flag(update.rhs_jumped);
+        info.nextEventTimeDefined = flag(update.next_event_time.is_some());
+        info.nextEventTime = update.next_event_time.unwrap_or(0.0);
         Ok(())
     })
 }

@@ -26,6 +26,10 @@ impl Interface {
         matches!(self, Interface::ModelExchange | Interface::ModelExchange3)
     }
 
+    pub fn is_fmi3(self) -> bool {
+        matches!(self, Interface::CoSimulation3 | Interface::ModelExchange3)
+    }
+
     /// The standard's name of the interface and version, for messages.
     pub fn title(self) -> &'static str {
         match self {
@@ -193,9 +197,15 @@ pub struct Instance {
     rollback: Option<crate::simulator::SimState>,
     /// Inputs already warned about as ignored by the mode (warned once each).
     warned_ignored: [bool; N_INPUTS],
+    /// Model exchange: what drove the right-hand side in the last continuous-time phase, to
+    /// tell the importer when an event makes it jump (none yet: the first event restarts).
+    pub(super) continuous_drive: Option<crate::simulator::DiscreteDrive>,
 }
 
 pub(super) const COMM_POINT_TOLERANCE: f64 = 1e-9;
+
+/// Value reference of FMI 3.0's independent variable `time` (no 2.0 variable uses it).
+pub const TIME_VR: u32 = 0;
 
 impl Instance {
     pub fn new(
@@ -225,6 +235,7 @@ impl Instance {
             pending_log: vec![],
             rollback: None,
             warned_ignored: [false; N_INPUTS],
+            continuous_drive: None,
         }
     }
 
@@ -403,6 +414,18 @@ impl Instance {
             .unwrap_or(&self.params)
     }
 
+    /// Whether `vr` is FMI 3.0's independent variable `time` (the 2.0 interface has none).
+    fn is_time(&self, vr: u32, kind: VarKind) -> bool {
+        vr == TIME_VR && kind == VarKind::Real && self.interface.is_fmi3()
+    }
+
+    /// The current time: the simulator's, or before initialisation the start time.
+    fn time_now(&self) -> f64 {
+        self.sim
+            .as_ref()
+            .map_or(self.experiment.start_time, Simulator::time)
+    }
+
     /// Hands each requested value to `put(i, value)`, after every reference was checked (a
     /// refused call writes nothing). No allocation: importers call this after every step.
     pub fn get_values(
@@ -413,7 +436,7 @@ impl Instance {
         mut put: impl FnMut(usize, f64),
     ) -> FmiResult<()> {
         let (mut any_output, mut any_state) = (false, false);
-        for &vr in vrs {
+        for &vr in vrs.iter().filter(|&&vr| !self.is_time(vr, kind)) {
             match self.lookup(vr, kind, function)?.causality {
                 Causality::Output => any_output = true,
                 Causality::State | Causality::Derivative => any_state = true,
@@ -431,6 +454,10 @@ impl Instance {
             None
         };
         for (i, &vr) in vrs.iter().enumerate() {
+            if self.is_time(vr, kind) {
+                put(i, self.time_now());
+                continue;
+            }
             let v = self.lookup(vr, kind, function)?;
             put(
                 i,
@@ -465,6 +492,11 @@ impl Instance {
         let mut inputs = self.inputs;
         let mut rig: Option<Rig> = self.sim.as_ref().map(|s| s.rig.clone());
         for (&vr, &value) in vrs.iter().zip(values) {
+            if self.is_time(vr, kind) {
+                return Err(FmiError::error(format!(
+                    "{function}: 'time' is the independent variable: fmi3DoStep (co-simulation) and fmi3SetTime (model exchange) move it"
+                )));
+            }
             let v = self.lookup(vr, kind, function)?;
             match v.causality {
                 Causality::Output | Causality::State | Causality::Derivative => {
@@ -568,13 +600,24 @@ impl Instance {
                     r.copy_into(&mut sim.s);
                 }
                 self.last_successful_time = t;
-                self.phase = Phase::StepFailed;
                 let discard = matches!(e, SimError::Solver(_));
+                self.phase = self.phase_after_failed_step(discard);
                 Err(FmiError {
                     discard,
                     message: format!("from t = {t} s: {e}; state kept at t = {t} s"),
                 })
             }
+        }
+    }
+
+    /// FMI 2.0 goes to its StepFailed state. FMI 3.0 has none: a discarded step leaves the FMU
+    /// in Step Mode as it was before the call (the state is rolled back), and an error ends in
+    /// Terminated (section 3.2, super state FMU State Setable).
+    fn phase_after_failed_step(&self, discard: bool) -> Phase {
+        match (self.interface.is_fmi3(), discard) {
+            (false, _) => Phase::StepFailed,
+            (true, true) => Phase::StepComplete,
+            (true, false) => Phase::Terminated,
         }
     }
 
@@ -667,6 +710,7 @@ impl Instance {
         self.experiment = snap.experiment;
         self.sim = sim;
         self.last_successful_time = snap.last_successful_time;
+        self.continuous_drive = None;
         Ok(())
     }
 

@@ -11,10 +11,18 @@
 
 use super::{Simulator, SAMPLE_SNAP_S};
 use crate::model::params::input;
-use crate::model::{Drive, State, N_STATES};
+use crate::model::{Drive, Parameters, State, N_STATES};
 
 /// A state Jacobian, d(dx/dt)/dx.
 pub type StateJacobian = nalgebra::SMatrix<f64, N_STATES, N_STATES>;
+
+/// What the right-hand side depends on besides time and the continuous state. In model
+/// exchange only events change it, and where it jumps an importer's integrator must restart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiscreteDrive {
+    drive: Drive,
+    params: Parameters,
+}
 
 impl Simulator {
     /// The importer's time (any instant after the last event; between events it may go back
@@ -36,6 +44,14 @@ impl Simulator {
                 .delay
                 .value_at(self.s.time, self.rig.valve.dead_time_s),
             pto_force_n: self.s.inputs[input::PTO_FORCE],
+        }
+    }
+
+    /// The drive and the parameters the right-hand side uses now.
+    pub fn discrete_drive(&self) -> DiscreteDrive {
+        DiscreteDrive {
+            drive: self.drive_now(),
+            params: self.rig.params.clone(),
         }
     }
 

@@ -31,6 +31,7 @@ pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
 pub const STATE_SCALE: State = crate::model::params::STATE_NOMINALS;
 
 mod exchange;
+pub use exchange::DiscreteDrive;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -348,6 +349,20 @@ impl Simulator {
         self.s.delay.push(self.s.time, sample.command);
     }
 
+    /// Makes the open-loop valve command act from now on, between controller samples: what a
+    /// recording's row means (its DAQ output changes there, measurement.md). The FMU never calls
+    /// this: there the rig's DAQ acts at its own samples, whatever the communication step.
+    pub fn latch_valve_command_now(&mut self) {
+        if self.rig.mode == ControllerMode::OpenLoop && !self.sample_due() {
+            let u = self
+                .rig
+                .valve
+                .clamp_command(self.s.inputs[input::VALVE_COMMAND]);
+            self.s.command = u;
+            self.s.delay.push(self.s.time, u);
+        }
+    }
+
     /// Advances to `t_end`, taking every controller sample on the way. On error the simulator
     /// is left at the last instant it reached, which `time()` reports.
     pub fn step_to(&mut self, t_end: f64) -> Result<(), SimError> {
@@ -366,15 +381,6 @@ impl Simulator {
                 "cannot step from t = {} s to t = {t_end} s",
                 self.s.time
             )));
-        }
-        // Open loop: the input is held from this communication point on.
-        if self.rig.mode == ControllerMode::OpenLoop {
-            let u = self
-                .rig
-                .valve
-                .clamp_command(self.s.inputs[input::VALVE_COMMAND]);
-            self.s.command = u;
-            self.s.delay.push(self.s.time, u);
         }
         let samples = ((t_end - self.s.time) / self.sample_time()).ceil() as u64 + 1;
         let mut budget = WORK_BASE.saturating_add(WORK_PER_SAMPLE.saturating_mul(samples));
@@ -442,15 +448,12 @@ impl Simulator {
         self.s.x[state::PRESSURE_A] <= P_FLOOR_PA || self.s.x[state::PRESSURE_B] <= P_FLOOR_PA
     }
 
-    /// The outputs of model.md section 9 at the current time. If a controller sample is due now,
-    /// `command` shows what it will apply with the inputs as they are set.
+    /// The outputs of model.md section 9 at the current time. `command` is what the valve gets:
+    /// the command held since the last sample, or, if a controller sample is due now, what it
+    /// will apply from now on with the inputs as they are set.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
         let command = if self.sample_due() {
             self.command_at_sample().command
-        } else if self.rig.mode == ControllerMode::OpenLoop {
-            self.rig
-                .valve
-                .clamp_command(self.s.inputs[input::VALVE_COMMAND])
         } else {
             self.s.command
         };

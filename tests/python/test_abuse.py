@@ -1,6 +1,6 @@
 """The shared library driven directly through ctypes, the way a careless importer might: every
 fmi2 function with a state restriction (and every unsupported one) in every state it is not
-allowed in, for both interfaces: co-simulation (Instantiated, InitializationMode, StepComplete,
+allowed in, and accepted in every state it is, for both interfaces: co-simulation (Instantiated, InitializationMode, StepComplete,
 StepFailed, Terminated) and model exchange (Instantiated, InitializationMode, EventMode,
 ContinuousTimeMode, Terminated); null and huge arrays, unknown references,
 NaN and infinite values, unphysical parameters, bad steps, a null logger, a solver failure.
@@ -13,7 +13,7 @@ import re
 
 import pytest
 
-from refusals import assert_refused_where_not_allowed
+from refusals import assert_accepted_where_allowed, assert_refused_where_not_allowed
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p)
@@ -275,6 +275,13 @@ def test_every_function_in_every_state_it_is_not_allowed_in(lib, md, fmu_type, p
     table = calls if fmu_type == CO_SIMULATION else exchange_calls
     assert_refused_where_not_allowed(lambda: Inst(lib, md, fmu_type=fmu_type).to(phase), table, phase,
                                      ("cs " if fmu_type == CO_SIMULATION else "me ") + phase)
+
+
+@pytest.mark.parametrize("fmu_type,phase", CASES, ids=[("cs-" if t else "me-") + p for t, p in CASES])
+def test_every_function_is_accepted_in_every_state_it_is_allowed_in(lib, md, fmu_type, phase):
+    table = calls if fmu_type == CO_SIMULATION else exchange_calls
+    assert_accepted_where_allowed(lambda: Inst(lib, md, fmu_type=fmu_type).to(phase), table, phase,
+                                  ("cs " if fmu_type == CO_SIMULATION else "me ") + phase)
 
 
 def test_null_and_huge_arrays_and_unknown_references(lib, md):

@@ -1,7 +1,9 @@
-"""The cbindgen header against the official FMI 2.0 headers: compiling them together makes the C
-compiler check every exported signature, and a small C program then runs the FMU through them."""
+"""The cbindgen headers against the official FMI headers: compiling them together makes the C
+compiler check every exported signature, and C programs then run the FMU through them: a small one,
+the stress programs, and an event-naive FMI 3.0 model-exchange importer on SUNDIALS CVODE."""
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 
@@ -103,3 +105,39 @@ def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, he
     assert "model exchange: 2000 steps" in out.stdout
     # One core behind both versions: the same co-simulation numbers.
     assert "position -0.042900907 m, p_A 5535947.0 Pa" in out.stdout
+
+
+def build_naive_importer(tmp_path):
+    """tests/c/naive_me3.c against the FMI 3.0 headers, the library and SUNDIALS CVODE."""
+    header_dir = ROOT / "target" / "include"
+    if not (header_dir / "HydroWave_fmi3.h").exists():
+        pytest.fail("target/include/HydroWave_fmi3.h is missing: scripts/test writes it (hydrowave header)")
+    if not pathlib.Path("/usr/include/cvode/cvode.h").exists():
+        pytest.fail("SUNDIALS is missing: scripts/test installs Debian's libsundials-dev where it may")
+    exe = tmp_path / "naive_me3"
+    libdir = ROOT / "target" / "release"
+    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-Wall", "-Werror", "-I", str(header_dir),
+                    "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / "naive_me3.c"), "-L", str(libdir),
+                    "-lhydrowave", "-lsundials_cvode", "-lsundials_nvecserial", "-lsundials_sunlinsoldense",
+                    "-lsundials_sunmatrixdense", "-lm", "-o", str(exe)], check=True)
+    return exe, dict(os.environ, LD_LIBRARY_PATH=str(libdir))
+
+
+def test_fmi3_from_c_reads_time_and_restarts_cvode_when_told(tmp_path, md):
+    """FMI 3.0 outside fmpy, through the official headers: `time` and the getters in every state,
+    and model exchange under CVODE restarted only where the FMU asks, within 1e-7 m of
+    co-simulation on the open-loop square wave (one restart per command jump)."""
+    exe, env = build_naive_importer(tmp_path)
+    out = subprocess.run([str(exe), md.guid], capture_output=True, text=True, env=env)
+    print(out.stdout)
+    assert out.returncode == 0, out.stdout + out.stderr
+    m = re.search(r"(\d+) restarts, largest difference from co-simulation (\S+) m, (\S+) Pa", out.stdout)
+    assert m, out.stdout
+    restarts, dy, dp = int(m[1]), float(m[2]), float(m[3])
+    assert restarts == 19 and dy < 1e-7 and dp < 100.0, (restarts, dy, dp)
+    # The counter-test: the same driver ignoring the flags does not get there.
+    never = subprocess.run([str(exe), md.guid, "never"], capture_output=True, text=True, env=env)
+    print(never.stdout)
+    assert never.returncode == 0, never.stdout + never.stderr
+    m = re.search(r"difference from co-simulation (\S+) m", never.stdout)
+    assert "CVODE failed" in never.stdout or float(m[1]) > 1e-4, never.stdout
