@@ -1,11 +1,13 @@
 /* FMI 3.0 outside fmpy, through the official headers: `time` read with fmi3GetFloat64 (value
  * reference 0) in every state of both interfaces, every getter with variables accepted there, and
- * the open-loop +-1 V square wave (steps half-way between the 1 ms samples) through co-simulation
- * at 0.5 ms communication steps and through model exchange under SUNDIALS CVODE, driven the way
- * an event-naive importer drives it: CVODE is restarted only when fmi3UpdateDiscreteStates says
- * valuesOfContinuousStatesChanged or nominalsOfContinuousStatesChanged, never on its own.
+ * two cases through co-simulation at 0.5 ms communication steps and through model exchange under
+ * SUNDIALS CVODE, driven the way an event-naive importer drives it: CVODE is restarted only when
+ * fmi3UpdateDiscreteStates says valuesOfContinuousStatesChanged or
+ * nominalsOfContinuousStatesChanged, never on its own. The cases: "square", the open-loop +-1 V
+ * square wave (steps half-way between the 1 ms samples), and "sea", the closed loop on the
+ * built-in regular sea (a new command at every sample).
  *
- * usage: naive_me3 TOKEN [never]   ("never" ignores the flags: the counter-test)
+ * usage: naive_me3 TOKEN square|sea [never]   ("never" ignores the flags: the counter-test)
  * Prints the largest position and pressure differences of model exchange from co-simulation;
  * exit status 0 only if every call returned what it should. */
 #include <math.h>
@@ -68,7 +70,13 @@ static void check_getters(fmi3Instance c, double want_time) {
     CHECK(fmi3SetFloat64(c, &t_vr, 1, &t, 1), fmi3Error);
 }
 
-static fmi3Instance open_loop(const char *token, int model_exchange, double tolerance) {
+static int open_loop_case = 1; /* "square"; 0 for "sea" */
+
+static void set_input(fmi3Instance c, double t) {
+    if (open_loop_case) set_command(c, square(t + 1e-9));
+}
+
+static fmi3Instance make(const char *token, int model_exchange, double tolerance) {
     fmi3Instance c = model_exchange
         ? fmi3InstantiateModelExchange("naive", token, NULL, fmi3False, fmi3False, NULL, logger)
         : fmi3InstantiateCoSimulation("naive", token, NULL, fmi3False, fmi3False, fmi3False, fmi3False,
@@ -78,21 +86,21 @@ static fmi3Instance open_loop(const char *token, int model_exchange, double tole
     CHECK(fmi3EnterInitializationMode(c, fmi3True, tolerance, 0.0, fmi3False, 0.0), fmi3OK);
     check_getters(c, 0.0);
     fmi3ValueReference vr = VR_MODE;
-    fmi3Int32 open = 0;
-    CHECK(fmi3SetInt32(c, &vr, 1, &open, 1), fmi3OK);
-    set_command(c, square(0.0));
+    fmi3Int32 mode = open_loop_case ? 0 : 1;
+    CHECK(fmi3SetInt32(c, &vr, 1, &mode, 1), fmi3OK);
+    set_input(c, 0.0);
     CHECK(fmi3ExitInitializationMode(c), fmi3OK);
     return c;
 }
 
 static void co_simulation(const char *token, double out[SAMPLES + 1][2]) {
-    fmi3Instance c = open_loop(token, 0, 1e-10);
+    fmi3Instance c = make(token, 0, 1e-10);
     fmi3Boolean event, stop, early;
     fmi3Float64 last;
     sample(c, out[0]);
     for (long k = 0; k < 2 * SAMPLES; k++) {
         double t = k * 5e-4;
-        set_command(c, square(t + 1e-9));
+        set_input(c, t);
         CHECK(fmi3DoStep(c, t, 5e-4, fmi3True, &event, &stop, &early, &last), fmi3OK);
         if (k % 2 == 1) sample(c, out[(k + 1) / 2]);
     }
@@ -128,7 +136,7 @@ static int event_iteration(fmi3Instance c, double *next_event) {
 /* Returns the number of restarts, or -1 if CVODE failed. */
 static int model_exchange(const char *token, int obey, double out[SAMPLES + 1][2]) {
     const double rtol = 1e-8;
-    fmi3Instance c = open_loop(token, 1, rtol);
+    fmi3Instance c = make(token, 1, rtol);
     double next_event;
     event_iteration(c, &next_event);
     check_getters(c, 0.0);
@@ -154,7 +162,7 @@ static int model_exchange(const char *token, int obey, double out[SAMPLES + 1][2
     double t = 0.0;
     sample(c, out[0]);
     for (long k = 1; k <= SAMPLES;) {
-        double regular = k * 1e-3, edge = next_edge(t), t_next = fmin(fmin(regular, edge), next_event);
+        double regular = k * 1e-3, edge = open_loop_case ? next_edge(t) : INFINITY, t_next = fmin(fmin(regular, edge), next_event);
         sunrealtype reached;
         if (CVode(cvode, t_next, x, &reached, CV_NORMAL) < 0) { restarts = -1; break; }
         t = t_next;
@@ -163,7 +171,7 @@ static int model_exchange(const char *token, int obey, double out[SAMPLES + 1][2
         if (fabs(t - edge) < 1e-12 || fabs(t - next_event) < 1e-12) {
             CHECK(fmi3EnterEventMode(c), fmi3OK);
             check_getters(c, t);
-            set_command(c, square(t + 1e-9));
+            set_input(c, t);
             int told = event_iteration(c, &next_event);
             CHECK(fmi3EnterContinuousTimeMode(c), fmi3OK);
             if (told && obey) {
@@ -190,8 +198,9 @@ static int model_exchange(const char *token, int obey, double out[SAMPLES + 1][2
 }
 
 int main(int argc, char **argv) {
-    if (argc < 2) { fprintf(stderr, "usage: naive_me3 TOKEN [never]\n"); return 2; }
-    int obey = !(argc > 2 && strcmp(argv[2], "never") == 0);
+    if (argc < 3) { fprintf(stderr, "usage: naive_me3 TOKEN square|sea [never]\n"); return 2; }
+    open_loop_case = strcmp(argv[2], "square") == 0;
+    int obey = !(argc > 3 && strcmp(argv[3], "never") == 0);
     static double cs[SAMPLES + 1][2], me[SAMPLES + 1][2];
     co_simulation(argv[1], cs);
     int restarts = model_exchange(argv[1], obey, me);

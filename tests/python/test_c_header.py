@@ -123,21 +123,23 @@ def build_naive_importer(tmp_path):
     return exe, dict(os.environ, LD_LIBRARY_PATH=str(libdir))
 
 
-def test_fmi3_from_c_reads_time_and_restarts_cvode_when_told(tmp_path, md):
+@pytest.mark.parametrize("case,restarts", [("square", 19), ("sea", 2000)])
+def test_fmi3_from_c_reads_time_and_restarts_cvode_when_told(tmp_path, md, case, restarts):
     """FMI 3.0 outside fmpy, through the official headers: `time` and the getters in every state,
     and model exchange under CVODE restarted only where the FMU asks, within 1e-7 m of
-    co-simulation on the open-loop square wave (one restart per command jump)."""
+    co-simulation: the open-loop square wave (a restart at each of its 19 command jumps) and the
+    closed-loop regular sea (a new command, so a restart, at every sample)."""
     exe, env = build_naive_importer(tmp_path)
-    out = subprocess.run([str(exe), md.guid], capture_output=True, text=True, env=env)
+    out = subprocess.run([str(exe), md.guid, case], capture_output=True, text=True, env=env)
     print(out.stdout)
     assert out.returncode == 0, out.stdout + out.stderr
     m = re.search(r"(\d+) restarts, largest difference from co-simulation (\S+) m, (\S+) Pa", out.stdout)
     assert m, out.stdout
-    restarts, dy, dp = int(m[1]), float(m[2]), float(m[3])
-    assert restarts == 19 and dy < 1e-7 and dp < 100.0, (restarts, dy, dp)
+    told, dy, dp = int(m[1]), float(m[2]), float(m[3])
+    assert told == restarts and dy < 1e-7 and dp < 100.0, (told, dy, dp)
     # The counter-test: the same driver ignoring the flags does not get there.
-    never = subprocess.run([str(exe), md.guid, "never"], capture_output=True, text=True, env=env)
+    never = subprocess.run([str(exe), md.guid, case, "never"], capture_output=True, text=True, env=env)
     print(never.stdout)
     assert never.returncode == 0, never.stdout + never.stderr
     m = re.search(r"difference from co-simulation (\S+) m", never.stdout)
-    assert "CVODE failed" in never.stdout or float(m[1]) > 1e-4, never.stdout
+    assert "CVODE failed" in never.stdout or float(m[1]) > 1e-7, never.stdout

@@ -120,8 +120,11 @@ def test_every_interface_agrees_with_co_simulation(runs, case):
         assert dy < 1e-7 and dp < 100.0, (case, name, dy, dp)
 
 
-def test_fmpy_euler_agrees_within_its_tolerance():
-    sv, name, edges, _ = CASES["open-loop square wave"]
+@pytest.mark.parametrize("case", ["open-loop square wave", "closed loop, square reference"])
+def test_fmpy_euler_agrees_within_its_tolerance(case):
+    """fmpy's explicit Euler at 1e-5 s (first order: the first 0.5 s, the reference's first jump
+    included) within its stated 3e-6 m."""
+    sv, name, edges, _ = CASES[case]
     stop = 0.5
     kw = dict(start_values=sv, stop_time=stop, input=table_of(edges, name, stop), output=OUT)
     cs = simulate_fmu(str(fmu_path()), relative_tolerance=1e-10, output_interval=1e-3, **kw)
@@ -130,7 +133,7 @@ def test_fmpy_euler_agrees_within_its_tolerance():
     a, b = on_grid(cs["time"], {"position": cs["position"]}, stop), on_grid(
         np.round(eu["time"], 9), {"position": eu["position"]}, stop)
     dy = abs(a["position"] - b["position"]).max()
-    print(f"2.0 ME, fmpy Euler 1e-5 s: {dy:.2e} m")
+    print(f"{case}: 2.0 ME, fmpy Euler 1e-5 s: {dy:.2e} m")
     assert dy < 3e-6
 
 
