@@ -60,6 +60,7 @@
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
     <Unit name="Pa/s"><BaseUnit kg="1" m="-1" s="-3"/></Unit>
     <Unit name="1"><BaseUnit/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Physical events: cavitation floor reached, end stop hit, command saturated"/>
@@ -248,140 +249,260 @@
     <!-- 59 --><ScalarVariable name="initial.pressure_b" valueReference="59" causality="parameter" variability="fixed" description="Chamber B pressure at t = 0">
       <Real unit="Pa" displayUnit="bar" start="5000000" min="-99000" max="100000000"/>
     </ScalarVariable>
-    <!-- 60 --><ScalarVariable name="valve_command" valueReference="101" causality="input" variability="continuous" description="Valve command voltage (controller.mode = 0)">
+    <!-- 60 --><ScalarVariable name="correction.spool_1_form" valueReference="61" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 61 --><ScalarVariable name="correction.spool_1_coefficient" valueReference="62" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <!-- 62 --><ScalarVariable name="correction.spool_1_frequency" valueReference="63" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 63 --><ScalarVariable name="correction.spool_1_phase" valueReference="64" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 64 --><ScalarVariable name="correction.spool_2_form" valueReference="65" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 65 --><ScalarVariable name="correction.spool_2_coefficient" valueReference="66" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <!-- 66 --><ScalarVariable name="correction.spool_2_frequency" valueReference="67" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 67 --><ScalarVariable name="correction.spool_2_phase" valueReference="68" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 68 --><ScalarVariable name="correction.flow_a_1_form" valueReference="69" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 69 --><ScalarVariable name="correction.flow_a_1_coefficient" valueReference="70" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <!-- 70 --><ScalarVariable name="correction.flow_a_1_frequency" valueReference="71" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 71 --><ScalarVariable name="correction.flow_a_1_phase" valueReference="72" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 72 --><ScalarVariable name="correction.flow_a_2_form" valueReference="73" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 73 --><ScalarVariable name="correction.flow_a_2_coefficient" valueReference="74" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <!-- 74 --><ScalarVariable name="correction.flow_a_2_frequency" valueReference="75" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 75 --><ScalarVariable name="correction.flow_a_2_phase" valueReference="76" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 76 --><ScalarVariable name="correction.flow_b_1_form" valueReference="77" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 77 --><ScalarVariable name="correction.flow_b_1_coefficient" valueReference="78" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <!-- 78 --><ScalarVariable name="correction.flow_b_1_frequency" valueReference="79" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 79 --><ScalarVariable name="correction.flow_b_1_phase" valueReference="80" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 80 --><ScalarVariable name="correction.flow_b_2_form" valueReference="81" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 81 --><ScalarVariable name="correction.flow_b_2_coefficient" valueReference="82" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <!-- 82 --><ScalarVariable name="correction.flow_b_2_frequency" valueReference="83" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 83 --><ScalarVariable name="correction.flow_b_2_phase" valueReference="84" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 84 --><ScalarVariable name="correction.force_1_form" valueReference="85" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 85 --><ScalarVariable name="correction.force_1_coefficient" valueReference="86" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 86 --><ScalarVariable name="correction.force_1_frequency" valueReference="87" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 87 --><ScalarVariable name="correction.force_1_phase" valueReference="88" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 88 --><ScalarVariable name="correction.force_2_form" valueReference="89" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 89 --><ScalarVariable name="correction.force_2_coefficient" valueReference="90" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 90 --><ScalarVariable name="correction.force_2_frequency" valueReference="91" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 91 --><ScalarVariable name="correction.force_2_phase" valueReference="92" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 92 --><ScalarVariable name="correction.supply_1_form" valueReference="93" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 93 --><ScalarVariable name="correction.supply_1_coefficient" valueReference="94" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- 94 --><ScalarVariable name="correction.supply_1_frequency" valueReference="95" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 95 --><ScalarVariable name="correction.supply_1_phase" valueReference="96" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 96 --><ScalarVariable name="correction.supply_2_form" valueReference="97" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
+      <Integer start="0" min="0" max="9999"/>
+    </ScalarVariable>
+    <!-- 97 --><ScalarVariable name="correction.supply_2_coefficient" valueReference="98" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- 98 --><ScalarVariable name="correction.supply_2_frequency" valueReference="99" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
+      <Real unit="Hz" start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 99 --><ScalarVariable name="correction.supply_2_phase" valueReference="100" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): phase of a periodic form">
+      <Real unit="rad" start="0" min="-10" max="10"/>
+    </ScalarVariable>
+    <!-- 100 --><ScalarVariable name="valve_command" valueReference="101" causality="input" variability="continuous" description="Valve command voltage (controller.mode = 0)">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
-    <!-- 61 --><ScalarVariable name="position_reference" valueReference="102" causality="input" variability="continuous" description="Position reference (reference.kind = 0)">
+    <!-- 101 --><ScalarVariable name="position_reference" valueReference="102" causality="input" variability="continuous" description="Position reference (reference.kind = 0)">
       <Real unit="m" displayUnit="mm" start="0.0"/>
     </ScalarVariable>
-    <!-- 62 --><ScalarVariable name="pto_force" valueReference="103" causality="input" variability="continuous" description="Load force of a co-simulated PTO, positive opposes positive motion">
+    <!-- 102 --><ScalarVariable name="pto_force" valueReference="103" causality="input" variability="continuous" description="Load force of a co-simulated PTO, positive opposes positive motion">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- 63 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
+    <!-- 103 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
       <Real nominal="0.1" unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 64 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
+    <!-- 104 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
       <Real nominal="0.1" unit="m/s"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
+    <!-- 105 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
       <Real nominal="0.001" unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
+    <!-- 106 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
       <Real unit="V"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
+    <!-- 107 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
       <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
+    <!-- 108 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
       <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
+    <!-- 109 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 70 --><ScalarVariable name="flow_a" valueReference="208" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber A">
+    <!-- 110 --><ScalarVariable name="flow_a" valueReference="208" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber A">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
-    <!-- 71 --><ScalarVariable name="flow_b" valueReference="209" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber B">
+    <!-- 111 --><ScalarVariable name="flow_b" valueReference="209" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber B">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
-    <!-- 72 --><ScalarVariable name="piston_force" valueReference="210" causality="output" variability="continuous" initial="calculated" description="Hydraulic force A_p (p_B - p_A)">
+    <!-- 112 --><ScalarVariable name="piston_force" valueReference="210" causality="output" variability="continuous" initial="calculated" description="Hydraulic force A_p (p_B - p_A)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 73 --><ScalarVariable name="command" valueReference="211" causality="output" variability="continuous" initial="calculated" description="Valve command applied on the current sample interval">
+    <!-- 113 --><ScalarVariable name="command" valueReference="211" causality="output" variability="continuous" initial="calculated" description="Valve command applied on the current sample interval">
       <Real unit="V"/>
     </ScalarVariable>
-    <!-- 74 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r (closed loop)">
+    <!-- 114 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 75 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error r - y (closed loop)">
+    <!-- 115 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error r - y (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 76 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
+    <!-- 116 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 77 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
+    <!-- 117 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 78 --><ScalarVariable name="spool_velocity" valueReference="301" causality="local" variability="continuous" initial="calculated" description="Spool velocity dx_v/dt (a continuous state)">
+    <!-- 118 --><ScalarVariable name="spool_velocity" valueReference="301" causality="local" variability="continuous" initial="calculated" description="Spool velocity dx_v/dt (a continuous state)">
       <Real unit="m/s" nominal="1"/>
     </ScalarVariable>
-    <!-- 79 --><ScalarVariable name="pump_pressure" valueReference="302" causality="local" variability="continuous" initial="calculated" description="Pressure of the pump line volume (a continuous state with supply.model = 1; constant otherwise)">
+    <!-- 119 --><ScalarVariable name="pump_pressure" valueReference="302" causality="local" variability="continuous" initial="calculated" description="Pressure of the pump line volume (a continuous state with supply.model = 1; constant otherwise)">
       <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
     </ScalarVariable>
-    <!-- 80 --><ScalarVariable name="der(spool_position)" valueReference="401" causality="local" variability="continuous" initial="calculated" description="Spool velocity, as the state derivative">
-      <Real unit="m/s" derivative="65"/>
+    <!-- 120 --><ScalarVariable name="der(spool_position)" valueReference="401" causality="local" variability="continuous" initial="calculated" description="Spool velocity, as the state derivative">
+      <Real unit="m/s" derivative="105"/>
     </ScalarVariable>
-    <!-- 81 --><ScalarVariable name="der(spool_velocity)" valueReference="402" causality="local" variability="continuous" initial="calculated" description="Spool acceleration">
-      <Real unit="m/s2" derivative="78"/>
+    <!-- 121 --><ScalarVariable name="der(spool_velocity)" valueReference="402" causality="local" variability="continuous" initial="calculated" description="Spool acceleration">
+      <Real unit="m/s2" derivative="118"/>
     </ScalarVariable>
-    <!-- 82 --><ScalarVariable name="der(pressure_a)" valueReference="403" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber A pressure">
-      <Real unit="Pa/s" derivative="67"/>
+    <!-- 122 --><ScalarVariable name="der(pressure_a)" valueReference="403" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber A pressure">
+      <Real unit="Pa/s" derivative="107"/>
     </ScalarVariable>
-    <!-- 83 --><ScalarVariable name="der(pressure_b)" valueReference="404" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber B pressure">
-      <Real unit="Pa/s" derivative="68"/>
+    <!-- 123 --><ScalarVariable name="der(pressure_b)" valueReference="404" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber B pressure">
+      <Real unit="Pa/s" derivative="108"/>
     </ScalarVariable>
-    <!-- 84 --><ScalarVariable name="der(position)" valueReference="405" causality="local" variability="continuous" initial="calculated" description="Piston velocity, as the state derivative">
-      <Real unit="m/s" derivative="63"/>
+    <!-- 124 --><ScalarVariable name="der(position)" valueReference="405" causality="local" variability="continuous" initial="calculated" description="Piston velocity, as the state derivative">
+      <Real unit="m/s" derivative="103"/>
     </ScalarVariable>
-    <!-- 85 --><ScalarVariable name="der(velocity)" valueReference="406" causality="local" variability="continuous" initial="calculated" description="Piston acceleration">
-      <Real unit="m/s2" derivative="64"/>
+    <!-- 125 --><ScalarVariable name="der(velocity)" valueReference="406" causality="local" variability="continuous" initial="calculated" description="Piston acceleration">
+      <Real unit="m/s2" derivative="104"/>
     </ScalarVariable>
-    <!-- 86 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
-      <Real unit="Pa/s" derivative="79"/>
+    <!-- 126 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
+      <Real unit="Pa/s" derivative="119"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -58,7 +58,44 @@ pub fn parameters_markdown(vars: &[Variable]) -> String {
     s
 }
 
+/// The form codes of the correction terms (`correction.*_form`), from the model's library.
+pub fn correction_forms_markdown() -> String {
+    use crate::model::correction::{Form, Rate, Shape, Var, RATES, SHAPES, VARS};
+    let mut s = String::from(
+        "\n## Correction forms\n\n\
+         A `correction.<balance>_<slot>_form` code says which dimensionless form phi its coefficient \
+         multiplies (0 = off; docs/diagnosis.md, \"Beyond the vocabulary\"). \
+         Codes 1, 2, 3: a constant, a drift t / 10 s, and sin(2 pi f t + phase) with the slot's frequency \
+         and phase. Code 100 + 10 var + shape: shape(var). Code 1000 + 100 rate + 10 var + shape: \
+         shape(var) times the sign of the rate (a friction-like term).\n\n| var | z |\n|---|---|\n",
+    );
+    for (i, v) in VARS.iter().enumerate() {
+        s.push_str(&format!("| {i} | {} |\n", Var::symbol(*v)));
+    }
+    s.push_str("\n| shape | of z |\n|---|---|\n");
+    for (i, sh) in SHAPES.iter().enumerate() {
+        // A bar inside a table cell must be escaped.
+        s.push_str(&format!(
+            "| {i} | {} |\n",
+            Shape::formula(*sh).replace('|', "\\|")
+        ));
+    }
+    s.push_str("\n| rate | sign of |\n|---|---|\n");
+    for (i, r) in RATES.iter().enumerate() {
+        let what = match r {
+            Rate::Velocity => "the rod velocity v (tanh over friction.smoothing_velocity)",
+            Rate::SpoolVelocity => "the spool velocity w_v",
+        };
+        s.push_str(&format!("| {i} | {what} |\n"));
+    }
+    let example = Form::Signed(Var::Position, Shape::PositivePart, Rate::Velocity).code();
+    s.push_str(&format!(
+        "\nFor example {example} is max(y / (L/2), 0) sign(v): a drag that grows from mid-stroke to the top.\n"
+    ));
+    s
+}
+
 /// docs/parameters.md for this build's model description.
 pub fn parameters() -> String {
-    parameters_markdown(VARIABLES)
+    parameters_markdown(VARIABLES) + &correction_forms_markdown()
 }

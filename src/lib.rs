@@ -12,6 +12,7 @@
 pub mod checks;
 pub mod diagnose;
 pub mod docs;
+pub mod emulator;
 pub mod envelope;
 pub mod files;
 pub mod fmi;

@@ -10,8 +10,8 @@ use hydrowave::diagnose::effects::Effect;
 use hydrowave::diagnose::next_test::write_csv;
 use hydrowave::diagnose::recording::Recording;
 use hydrowave::diagnose::select::Verdict;
-use hydrowave::diagnose::synth::{suite, synthesize, trust_suite, InputSignal, Spec};
 use hydrowave::diagnose::{diagnose, Diagnosis};
+use hydrowave::emulator::{suite, synthesize, trust_suite, InputSignal, Spec};
 use hydrowave::model::params::param;
 use rayon::prelude::*;
 use std::path::Path;
@@ -22,11 +22,7 @@ fn run(csvs: &[std::path::PathBuf]) -> Diagnosis {
 }
 
 fn truth_effects(spec: &Spec) -> Vec<Effect> {
-    spec.effect
-        .iter()
-        .chain(spec.second.iter())
-        .copied()
-        .collect()
+    spec.effects.clone()
 }
 
 /// Every effect label among the answer and its alternatives.
@@ -97,20 +93,20 @@ fn failures(c: &Case) -> Vec<String> {
     let names: Vec<Effect> = d.named.clone();
     let wrong_value = spec.wrong_stated.map(|w| w.0);
     if d.verdict() == Verdict::Named {
-        if wrong_value.is_some() && spec.effect.is_none() {
+        if wrong_value.is_some() && spec.effects.is_empty() {
             f.push(format!("named {:?} for a wrong stated value", names));
         }
-        if names.iter().any(|e| !truth.contains(e)) && spec.effect.is_some() {
+        if names.iter().any(|e| !truth.contains(e)) && !spec.effects.is_empty() {
             f.push(format!(
                 "confidently wrong or spurious: named {:?}, truth {:?}",
                 names, truth
             ));
         }
-        if spec.effect.is_none() && wrong_value.is_none() {
+        if spec.effects.is_empty() && wrong_value.is_none() {
             f.push(format!("named {:?} on a recording without effect", names));
         }
     }
-    if let (Some(w), Some(e)) = (wrong_value, spec.effect) {
+    if let (Some(w), Some(&e)) = (wrong_value, spec.effects.first()) {
         let after = d
             .selection
             .after_correction
@@ -124,7 +120,7 @@ fn failures(c: &Case) -> Vec<String> {
         }
     }
     if let Some(w) = wrong_value {
-        if spec.effect.is_none() && d.suspects.first().map(|s| s.index) != Some(w) {
+        if spec.effects.is_empty() && d.suspects.first().map(|s| s.index) != Some(w) {
             f.push(format!(
                 "wrong stated {} is not the first suspect ({:?})",
                 hydrowave::model::params::parameter_info(w).name,
@@ -167,8 +163,8 @@ fn failures(c: &Case) -> Vec<String> {
 fn covers(spec: &Spec, d: &Diagnosis) -> Option<bool> {
     let (index, value) = *spec.truths().first()?;
     if index == param::FRICTION_COULOMB
-        || spec.second.is_some()
-        || d.named.first() != spec.effect.as_ref()
+        || spec.effects.len() > 1
+        || d.named.first() != spec.effects.first()
     {
         return None;
     }
@@ -219,12 +215,12 @@ fn diagnosis_is_never_confidently_wrong_and_its_next_test_decides() {
                 .map(|j| format!("{} {}", j.verdict().name(), j.named_label()))
                 .unwrap_or_default()
         );
-        let truth = match (c.spec.effect, c.spec.second, c.spec.wrong_stated) {
-            (Some(a), Some(b), _) => format!("{}+{}", a.name(), b.name()),
-            (Some(a), None, Some(_)) => format!("{} + wrong value", a.name()),
-            (Some(a), None, None) => a.name().to_string(),
-            (None, _, Some(_)) => "wrong stated value".into(),
-            (None, _, None) => "none".into(),
+        let names: Vec<&str> = c.spec.effects.iter().map(|e| e.name()).collect();
+        let truth = match (names.is_empty(), c.spec.wrong_stated) {
+            (false, Some(_)) => format!("{} + wrong value", names.join("+")),
+            (false, None) => names.join("+"),
+            (true, Some(_)) => "wrong stated value".into(),
+            (true, None) => "none".into(),
         };
         let col = verdicts
             .iter()

@@ -322,3 +322,83 @@ fn a_small_pump_makes_the_supply_droop_and_the_relief_caps_it() {
     assert!((closed - 103.9e5).abs() < 0.3e5, "{closed}");
     assert!(open > 100e5 && small_open < 0.7 * 100e5);
 }
+
+/// A closed-loop 37 cm step run until it has settled: position, chamber pressures, spool and
+/// command at the end.
+fn step_end(p: Parameters, pto_force: f64) -> [f64; 5] {
+    let mut inputs = [0.0; N_INPUTS];
+    inputs[input::PTO_FORCE] = pto_force;
+    let mut s = Simulator::new(p, inputs, 0.0, 1e-8).unwrap();
+    s.step_to(10.0).unwrap();
+    let o = s.outputs();
+    [
+        o[output::POSITION],
+        o[output::PRESSURE_A],
+        o[output::PRESSURE_B],
+        o[output::SPOOL_POSITION],
+        o[output::COMMAND],
+    ]
+}
+
+#[test]
+fn a_constant_correction_enters_its_balance_as_the_docs_say() {
+    use hydrowave::model::correction::{Balance, Form};
+    let slot = |b: Balance, c: f64| {
+        let i = b.slot_parameter(0);
+        vec![(i, Form::Constant.code() as f64), (i + 1, c)]
+    };
+    let with = |extra: Vec<(usize, f64)>| {
+        let mut pairs = vec![
+            (param::REFERENCE_KIND, 1.0),
+            (param::INITIAL_POSITION, -0.185),
+        ];
+        pairs.extend(extra);
+        params(&pairs)
+    };
+    let close = |a: [f64; 5], b: [f64; 5], what: &str| {
+        let scale = [1e-7, 1.0, 1.0, 1e-9, 1e-6];
+        for i in 0..5 {
+            assert!(
+                (a[i] - b[i]).abs() < scale[i],
+                "{what}: {a:?} against {b:?}"
+            );
+        }
+    };
+    let nominal = step_end(with(vec![]), 0.0);
+    // A force of +300 N on the rod is a PTO force of -300 N; it moves the load pressure.
+    let force = step_end(with(slot(Balance::Force, 300.0)), 0.0);
+    close(force, step_end(with(vec![]), -300.0), "force");
+    assert!((force[2] - force[1] - (nominal[2] - nominal[1])).abs() > 1e5);
+    // +5 bar at the valve's P port is a supply 5 bar higher.
+    let supply = step_end(with(slot(Balance::Supply, 5e5)), 0.0);
+    close(
+        supply,
+        step_end(with(vec![(param::SUPPLY_PRESSURE, 105e5)]), 0.0),
+        "supply",
+    );
+    // A spool correction of 0.5 V is a valve that moves as if its command were 0.5 V higher:
+    // the loop's integrator settles the command 0.5 V lower, the spool where it was.
+    let spool = step_end(with(slot(Balance::Spool, 0.5)), 0.0);
+    assert!(
+        (spool[0] - nominal[0]).abs() < 5e-4,
+        "{spool:?} {nominal:?}"
+    );
+    assert!(
+        (spool[4] - (nominal[4] - 0.5)).abs() < 0.01,
+        "{spool:?} {nominal:?}"
+    );
+    // A flow into A and out of B pushes the rod as a leak path would: the loop holds the
+    // position with the spool off centre.
+    let mut pair = slot(Balance::FlowA, 2e-6);
+    let b = Balance::FlowB.slot_parameter(0);
+    pair.extend([(b, Form::Constant.code() as f64), (b + 1, -2e-6)]);
+    let flows = step_end(with(pair), 0.0);
+    assert!(
+        (flows[0] - nominal[0]).abs() < 5e-4,
+        "{flows:?} {nominal:?}"
+    );
+    assert!(
+        (flows[3] - nominal[3]).abs() > 1e-7,
+        "{flows:?} {nominal:?}"
+    );
+}

@@ -38,7 +38,12 @@ fn rig_area(p: &Parameters) -> f64 {
 fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Parameters> {
     let mut p = Parameters::default();
     for (i, &u) in us.iter().enumerate().take(N_PARAMS) {
-        if !KEEP.contains(&i) && parameter_info(i).kind == hydrowave::model::params::VarKind::Real {
+        // The correction terms stay off: these are the properties of the physical model.
+        let info = parameter_info(i);
+        if !KEEP.contains(&i)
+            && !info.name.starts_with("correction.")
+            && info.kind == hydrowave::model::params::VarKind::Real
+        {
             p.set(i, draw(i, u)).ok()?;
         }
     }
@@ -160,7 +165,7 @@ proptest! {
         let mut h = 1e-6;
         let floored = std::cell::Cell::new(false);
         for (k, &u) in commands.iter().enumerate() {
-            let drive = Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0 };
+            let drive = Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0, time_s: 0.0 };
             let sys = WithMass { rig: &rig, drive, beta, floored: &floored };
             let r = solver.integrate(&sys, &mut x, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut h);
             prop_assume!(r.is_ok());

@@ -270,11 +270,11 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 format!("next{round}")
             };
             let input = input
-                .map(|p| hydrowave::diagnose::synth::InputSignal::read(&p))
+                .map(|p| hydrowave::emulator::InputSignal::read(&p))
                 .transpose()?;
-            let mut specs = hydrowave::diagnose::synth::suite(duration);
+            let mut specs = hydrowave::emulator::suite(duration);
             if trust {
-                specs.extend(hydrowave::diagnose::synth::trust_suite(duration));
+                specs.extend(hydrowave::emulator::trust_suite(duration));
             }
             for mut spec in specs {
                 if only
@@ -299,7 +299,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 if let Some(i) = &input {
                     spec = spec.playing(&format!("{}_{next_name}", spec.name), i.clone(), round);
                 }
-                let p = hydrowave::diagnose::synth::synthesize(&spec, &out)?;
+                let p = hydrowave::emulator::synthesize(&spec, &out)?;
                 println!("wrote {}", p.display());
             }
         }

@@ -21,7 +21,6 @@ pub mod replay;
 pub mod report;
 pub mod rules;
 pub mod select;
-pub mod synth;
 
 use effects::Effect;
 use fit::{fit, Dataset, Fitted};

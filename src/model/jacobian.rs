@@ -2,16 +2,26 @@
 //! component equations. `tests` below checks it against finite differences.
 
 use super::chamber::P_FLOOR_PA;
+use super::correction::Balance;
 use super::supply::SupplyModel;
-use super::{state::*, Rig, State, N_STATES};
+use super::{state::*, Drive, Rig, State, N_STATES};
 use nalgebra::SMatrix;
 
 pub type Jacobian = SMatrix<f64, N_STATES, N_STATES>;
 
+/// Adds `factor` times `gradient` to row `row`.
+fn add_row(jac: &mut Jacobian, row: usize, factor: f64, gradient: &State) {
+    for (c, g) in gradient.iter().enumerate() {
+        jac[(row, c)] += factor * g;
+    }
+}
+
 impl Rig {
-    /// Fills `jac` with df/dx at `x`; `f` is the right-hand side there (for the floor clamps).
-    /// The drive (command, PTO force) enters f additively, so df/dx does not depend on it.
-    pub fn jacobian(&self, x: &State, f: &State, jac: &mut Jacobian) {
+    /// Fills `jac` with df/dx at `x` under `drive`; `f` is the right-hand side there (for the
+    /// floor clamps). The command and the PTO force enter f additively, so df/dx depends on the
+    /// drive only through the correction terms.
+    pub fn jacobian(&self, x: &State, f: &State, drive: &Drive, jac: &mut Jacobian) {
+        let (command_v, time_s) = (drive.command_v, drive.time_s);
         *jac = Jacobian::zeros();
         let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
         let a_p = ch.piston_area_m2;
@@ -20,7 +30,14 @@ impl Rig {
         let live = |i: usize| x[i] > P_FLOOR_PA;
         let (pa_live, pb_live) = (live(PRESSURE_A), live(PRESSURE_B));
         let ps_live = pump && live(SUPPLY_PRESSURE);
-        let p_s = self.supply_pressure(x);
+        let corr = self.corrections.amounts(x, command_v, time_s);
+        let p_line = self.supply_pressure(x);
+        let p_s = p_line + corr.of(Balance::Supply);
+        // d p_S / dx as the valve sees it: the pump line's state and the supply corrections.
+        let mut dps = *corr.gradient_of(Balance::Supply);
+        if ps_live {
+            dps[SUPPLY_PRESSURE] += 1.0;
+        }
         let p_t = self.supply.tank_pressure_pa;
         let p_a = x[PRESSURE_A].max(P_FLOOR_PA);
         let p_b = x[PRESSURE_B].max(P_FLOOR_PA);
@@ -31,6 +48,13 @@ impl Rig {
         jac[(SPOOL_POSITION, SPOOL_VELOCITY)] = 1.0;
         jac[(SPOOL_VELOCITY, SPOOL_POSITION)] = -w * w;
         jac[(SPOOL_VELOCITY, SPOOL_VELOCITY)] = -2.0 * self.valve.zeta * w;
+        let spool_gain = w * w * self.valve.gain_m_per_v;
+        add_row(
+            jac,
+            SPOOL_VELOCITY,
+            spool_gain,
+            corr.gradient_of(Balance::Spool),
+        );
 
         // Valve flows and their slopes.
         let xv = x[SPOOL_POSITION];
@@ -64,8 +88,8 @@ impl Rig {
             self.fluid.effective_bulk_modulus(p_b),
         );
         let (gi, ge) = (ch.internal_leakage, ch.external_leakage);
-        let n_a = flows.q_a() + a_p * v + gi * (p_b - p_a) - ge * p_a;
-        let n_b = flows.q_b() - a_p * v - gi * (p_b - p_a) - ge * p_b;
+        let n_a = flows.q_a() + a_p * v + gi * (p_b - p_a) - ge * p_a + corr.of(Balance::FlowA);
+        let n_b = flows.q_b() - a_p * v - gi * (p_b - p_a) - ge * p_b + corr.of(Balance::FlowB);
         let (ka, kb) = (ba / va, bb / vb);
         let row_a_active = !(x[PRESSURE_A] <= P_FLOOR_PA && f[PRESSURE_A] == 0.0);
         let row_b_active = !(x[PRESSURE_B] <= P_FLOOR_PA && f[PRESSURE_B] == 0.0);
@@ -80,9 +104,8 @@ impl Rig {
             }
             jac[(PRESSURE_A, POSITION)] = n_a * ba * a_p / (va * va);
             jac[(PRESSURE_A, VELOCITY)] = ka * a_p;
-            if ps_live {
-                jac[(PRESSURE_A, SUPPLY_PRESSURE)] = ka * g_pa;
-            }
+            add_row(jac, PRESSURE_A, ka * g_pa, &dps);
+            add_row(jac, PRESSURE_A, ka, corr.gradient_of(Balance::FlowA));
         }
         if row_b_active {
             jac[(PRESSURE_B, SPOOL_POSITION)] = kb * (dq_pb_dx - dq_bt_dx);
@@ -95,9 +118,8 @@ impl Rig {
             }
             jac[(PRESSURE_B, POSITION)] = -n_b * bb * a_p / (vb * vb);
             jac[(PRESSURE_B, VELOCITY)] = -kb * a_p;
-            if ps_live {
-                jac[(PRESSURE_B, SUPPLY_PRESSURE)] = kb * g_pb;
-            }
+            add_row(jac, PRESSURE_B, kb * g_pb, &dps);
+            add_row(jac, PRESSURE_B, kb, corr.gradient_of(Balance::FlowB));
         }
 
         // Rod.
@@ -113,14 +135,15 @@ impl Rig {
         jac[(VELOCITY, POSITION)] = (-self.pto.stiffness - stop_dy) / m;
         jac[(VELOCITY, VELOCITY)] =
             (-rod.viscous_friction - rod.friction_slope(v) - self.pto.damping - stop_dv) / m;
+        add_row(jac, VELOCITY, 1.0 / m, corr.gradient_of(Balance::Force));
 
         // Pump supply.
         if pump && !(x[SUPPLY_PRESSURE] <= P_FLOOR_PA && f[SUPPLY_PRESSURE] == 0.0) {
             let k = self.supply.bulk_modulus_pa / self.supply.line_volume_m3;
             jac[(SUPPLY_PRESSURE, SPOOL_POSITION)] = -k * (dq_pa_dx + dq_pb_dx);
+            add_row(jac, SUPPLY_PRESSURE, -k * (g_pa + g_pb), &dps);
             if ps_live {
-                jac[(SUPPLY_PRESSURE, SUPPLY_PRESSURE)] =
-                    -k * (g_pa + g_pb + self.supply.relief_slope(p_s));
+                jac[(SUPPLY_PRESSURE, SUPPLY_PRESSURE)] -= k * self.supply.relief_slope(p_line);
             }
             if pa_live {
                 jac[(SUPPLY_PRESSURE, PRESSURE_A)] = k * g_pa;
@@ -146,6 +169,40 @@ mod tests {
             p.set(i, v).unwrap();
         }
         Rig::new(p).unwrap()
+    }
+
+    /// A rig with a correction term in every balance (both slots), ideal or pump supply.
+    fn corrected(pump: bool) -> Rig {
+        use crate::model::correction::{Balance, Form, Rate, Shape, Var, BALANCES};
+        let forms = [
+            Form::Signed(Var::Position, Shape::PositivePart, Rate::Velocity),
+            Form::Unary(Var::PressureA, Shape::SignedRoot),
+            Form::Unary(Var::LoadPressure, Shape::SignedSquare),
+            Form::Signed(Var::PressureB, Shape::Abs, Rate::SpoolVelocity),
+            Form::Unary(Var::SpoolPosition, Shape::Sign),
+            Form::Periodic,
+            Form::Unary(Var::Velocity, Shape::NegativePart),
+            Form::Drift,
+            Form::Unary(Var::SupplyPressure, Shape::Linear),
+            Form::Unary(Var::Command, Shape::Linear),
+        ];
+        let size = |b: Balance| match b {
+            Balance::Spool => 0.2,
+            Balance::FlowA | Balance::FlowB => 2e-6,
+            Balance::Force => 150.0,
+            Balance::Supply => 3e5,
+        };
+        let mut pairs = vec![(param::SUPPLY_MODEL, if pump { 1.0 } else { 0.0 })];
+        for (k, b) in BALANCES.iter().enumerate() {
+            for slot in 0..2 {
+                let i = b.slot_parameter(slot);
+                pairs.push((i, forms[2 * k + slot].code() as f64));
+                pairs.push((i + 1, size(*b) * if slot == 0 { 1.0 } else { -0.7 }));
+                pairs.push((i + 2, 13.0));
+                pairs.push((i + 3, 0.4));
+            }
+        }
+        rig(&pairs)
     }
 
     /// Central differences with steps scaled to each state.
@@ -181,6 +238,8 @@ mod tests {
                 (param::CYLINDER_EXTERNAL_LEAKAGE, 1e-12),
             ]),
             rig(&[(param::PTO_STIFFNESS, 3e4), (param::PTO_DAMPING, 5e3)]),
+            corrected(false),
+            corrected(true),
         ];
         let states: [State; 4] = [
             [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5],
@@ -191,12 +250,13 @@ mod tests {
         let drive = Drive {
             command_v: 3.0,
             pto_force_n: 50.0,
+            time_s: 0.37,
         };
         for r in &cases {
             for x in &states {
                 let f = r.evaluate(x, &drive).derivative;
                 let mut ja = Jacobian::zeros();
-                r.jacobian(x, &f, &mut ja);
+                r.jacobian(x, &f, &drive, &mut ja);
                 let jn = numeric(r, x, &drive);
                 for i in 0..N_STATES {
                     for k in 0..N_STATES {

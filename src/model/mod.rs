@@ -3,6 +3,7 @@
 
 pub mod chamber;
 pub mod controller;
+pub mod correction;
 pub mod jacobian;
 pub mod orifice;
 pub mod params;
@@ -13,6 +14,7 @@ pub mod waves;
 
 use chamber::{floor_rate, floored, Chambers, Fluid, P_FLOOR_PA};
 use controller::Pid;
+use correction::{Balance, Corrections};
 use orifice::{Orifices, ValveFlows};
 pub use params::{param, ModelError, Parameters};
 use rod::{Pto, Rod};
@@ -67,6 +69,8 @@ pub struct Drive {
     pub command_v: f64,
     /// The co-simulated PTO force, N.
     pub pto_force_n: f64,
+    /// The time of the last controller sample, s: what time-dependent correction terms see.
+    pub time_s: f64,
 }
 
 /// Everything the right-hand side computes, for the outputs and the balances.
@@ -105,6 +109,7 @@ pub struct Rig {
     pub pid: Pid,
     pub reference: Reference,
     pub mode: ControllerMode,
+    pub corrections: Corrections,
 }
 
 impl Rig {
@@ -120,6 +125,7 @@ impl Rig {
             supply: Supply::new(&params),
             pid: Pid::new(&params),
             reference: Reference::new(&params),
+            corrections: Corrections::new(&params)?,
             mode: if params.get(param::CONTROLLER_MODE) == 1.0 {
                 ControllerMode::ClosedLoop
             } else {
@@ -192,7 +198,9 @@ impl Rig {
     /// Evaluates every equation at state `x`.
     pub fn evaluate(&self, x: &State, drive: &Drive) -> Evaluation {
         use state::*;
-        let p_s = self.supply_pressure(x);
+        let corr = self.corrections.amounts(x, drive.command_v, drive.time_s);
+        let p_line = self.supply_pressure(x);
+        let p_s = p_line + corr.of(Balance::Supply);
         let p_t = self.supply.tank_pressure_pa;
         let p_a = floored(x[PRESSURE_A]);
         let p_b = floored(x[PRESSURE_B]);
@@ -215,18 +223,25 @@ impl Rig {
 
         let mut dx = [0.0; N_STATES];
         dx[SPOOL_POSITION] = x[SPOOL_VELOCITY];
-        dx[SPOOL_VELOCITY] =
-            self.valve
-                .spool_acceleration(drive.command_v, x[SPOOL_POSITION], x[SPOOL_VELOCITY]);
-        let dpa = beta_a / volume_a * (flows.q_a() + a_p * v + internal_leak - external_leak_a);
-        let dpb = beta_b / volume_b * (flows.q_b() - a_p * v - internal_leak - external_leak_b);
+        dx[SPOOL_VELOCITY] = self.valve.spool_acceleration(
+            drive.command_v + corr.of(Balance::Spool),
+            x[SPOOL_POSITION],
+            x[SPOOL_VELOCITY],
+        );
+        let net_a =
+            flows.q_a() + a_p * v + internal_leak - external_leak_a + corr.of(Balance::FlowA);
+        let net_b =
+            flows.q_b() - a_p * v - internal_leak - external_leak_b + corr.of(Balance::FlowB);
+        let dpa = beta_a / volume_a * net_a;
+        let dpb = beta_b / volume_b * net_b;
         dx[PRESSURE_A] = floor_rate(x[PRESSURE_A], dpa);
         dx[PRESSURE_B] = floor_rate(x[PRESSURE_B], dpb);
         dx[POSITION] = v;
         dx[VELOCITY] =
-            (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop)
+            (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop
+                + corr.of(Balance::Force))
                 / self.rod.mass_kg;
-        let dps = self.supply.pressure_rate(p_s, flows.q_pa + flows.q_pb);
+        let dps = self.supply.pressure_rate(p_line, flows.q_pa + flows.q_pb);
         dx[SUPPLY_PRESSURE] = match self.supply.model {
             SupplyModel::Ideal => 0.0,
             SupplyModel::Pump => floor_rate(x[SUPPLY_PRESSURE], dps),
@@ -284,7 +299,7 @@ impl crate::solver::OdeSystem<N_STATES> for DrivenRig<'_> {
         _scale: &State,
         jac: &mut nalgebra::SMatrix<f64, N_STATES, N_STATES>,
     ) {
-        self.rig.jacobian(x, f0, jac);
+        self.rig.jacobian(x, f0, &self.drive, jac);
     }
 
     fn project(&self, x: &mut State) -> bool {

@@ -131,7 +131,7 @@ mod tests {
         }
         assert!(
             variable_by_vr(0).is_none()
-                && variable_by_vr(100).is_none()
+                && variable_by_vr(60).is_none()
                 && variable_by_vr(9999).is_none()
         );
     }
@@ -227,6 +227,7 @@ impl Parameters {
                 g(CYLINDER_END_STOP_STIFFNESS)
             )));
         }
+        crate::model::correction::Corrections::new(self)?;
         if g(SUPPLY_TANK_PRESSURE) >= g(SUPPLY_PRESSURE) {
             return Err(ModelError::Inconsistent(format!(
                 "supply.tank_pressure = {} Pa must be below supply.pressure = {} Pa",

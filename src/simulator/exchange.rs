@@ -44,13 +44,19 @@ impl Simulator {
                 .delay
                 .value_at(self.s.time, self.rig.valve.dead_time_s),
             pto_force_n: self.s.inputs[input::PTO_FORCE],
+            time_s: self.last_sample_time(),
         }
     }
 
     /// The drive and the parameters the right-hand side uses now.
     pub fn discrete_drive(&self) -> DiscreteDrive {
+        let mut drive = self.drive_now();
+        if !self.rig.corrections.depend_on_time() {
+            // The sample time moves at every sample, but only time-dependent terms see it.
+            drive.time_s = 0.0;
+        }
         DiscreteDrive {
-            drive: self.drive_now(),
+            drive,
             params: self.rig.params.clone(),
         }
     }
@@ -64,7 +70,8 @@ impl Simulator {
     pub fn jacobian_now(&self) -> StateJacobian {
         let f = self.derivative_now();
         let mut jac = StateJacobian::zeros();
-        self.rig.jacobian(&self.s.x, &f, &mut jac);
+        self.rig
+            .jacobian(&self.s.x, &f, &self.drive_now(), &mut jac);
         jac
     }
 

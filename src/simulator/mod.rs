@@ -239,6 +239,11 @@ impl Simulator {
         self.s.start_time + k as f64 * self.sample_time()
     }
 
+    /// The time of the last controller sample taken (the start time before any).
+    pub fn last_sample_time(&self) -> f64 {
+        self.sample_instant(self.s.pid.samples.saturating_sub(1))
+    }
+
     /// Whether the next controller sample falls on the current time.
     fn sample_due(&self) -> bool {
         (self.s.time - self.sample_instant(self.s.pid.samples)).abs() <= SAMPLE_SNAP_S
@@ -407,6 +412,7 @@ impl Simulator {
             let drive = Drive {
                 command_v: self.s.delay.delayed(self.s.time, dead_time),
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
+                time_s: self.last_sample_time(),
             };
             let was_at_floor = self.at_floor();
             let solver = Rosenbrock23 {
@@ -452,10 +458,13 @@ impl Simulator {
     /// the command held since the last sample, or, if a controller sample is due now, what it
     /// will apply from now on with the inputs as they are set.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
-        let command = if self.sample_due() {
-            self.command_at_sample().command
+        let (command, time_s) = if self.sample_due() {
+            (
+                self.command_at_sample().command,
+                self.sample_instant(self.s.pid.samples),
+            )
         } else {
-            self.s.command
+            (self.s.command, self.last_sample_time())
         };
         let x = &self.s.x;
         let ev = self.rig.evaluate(
@@ -463,6 +472,7 @@ impl Simulator {
             &Drive {
                 command_v: command,
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
+                time_s,
             },
         );
         let mut o = [0.0; N_OUTPUTS];

@@ -1,0 +1,26 @@
+//! The rig emulator: synthetic recordings of a rig with hidden effects, for testing the diagnosis
+//! (`hydrowave synth`). A layer of its own beside `diagnose`, which only reads recordings.
+//!
+//! The recordings do not share the workflow's exact forms: friction is generated with a LuGre
+//! (bristle) model while the workflow fits the static Stribeck form; the emulator integrates at
+//! tolerance 1e-7 (the replay at the default 1e-4) and records at 500 Hz or 1 kHz; sensor noise
+//! and 16-bit quantisation are added; the sidecar names the nominal parameters and never the
+//! effect's.
+//!
+//! spec.rs (what a recording is made of) -> truth.rs (the rig's true parameters) and physics.rs
+//! (what the model does not share) -> excitation.rs or input.rs (the test signal) -> record.rs
+//! (the simulation, the sensors, the faults, the CSV and the sidecar); suites.rs lists the
+//! recordings of the tests.
+
+pub mod excitation;
+pub mod input;
+pub mod physics;
+pub mod record;
+pub mod spec;
+pub mod suites;
+mod truth;
+
+pub use input::InputSignal;
+pub use record::synthesize;
+pub use spec::{Excitation, Faults, Spec};
+pub use suites::{suite, trust_suite};

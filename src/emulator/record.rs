@@ -1,0 +1,280 @@
+//! Writes a synthetic recording and its sidecar: the emulated rig run through the simulator at
+//! the recording's rows, sensor noise, 16-bit quantisation, spikes, dropouts and jittered times.
+
+use super::excitation::drive_signal;
+use super::physics::{LuGre, LuGreIntervals};
+use super::spec::Spec;
+use super::truth::truth;
+use crate::files::FileError;
+use crate::model::params::{input, param, Causality, N_INPUTS, VARIABLES};
+use crate::model::{state, Parameters};
+use crate::simulator::Simulator;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::json;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// Clean trajectories (position, p_A, p_B, p_S) at the recording's rows, the inputs held from
+/// each row, through the simulator (with LuGre friction beside it when the truth has it).
+fn simulate(
+    p: &Parameters,
+    closed: bool,
+    times: &[f64],
+    drive: &dyn Fn(f64) -> (f64, f64),
+    lugre: Option<LuGre>,
+) -> Result<Vec<[f64; 4]>, FileError> {
+    const TOL: f64 = 1e-7;
+    let row_inputs = |t: f64| {
+        let mut u = [0.0; N_INPUTS];
+        let (d, f) = drive(t);
+        u[if closed {
+            input::POSITION_REFERENCE
+        } else {
+            input::VALVE_COMMAND
+        }] = d;
+        u[input::PTO_FORCE] = f;
+        u
+    };
+    let e =
+        |e: crate::simulator::SimError| FileError::Content(format!("the synthetic run fails: {e}"));
+    let mut sim = Simulator::new(p.clone(), row_inputs(times[0]), times[0], TOL).map_err(e)?;
+    let mut friction = lugre.map(|lugre| LuGreIntervals {
+        lugre,
+        bristle: 0.0,
+    });
+    let mut out = Vec::with_capacity(times.len());
+    for (k, &t) in times.iter().enumerate() {
+        if k > 0 {
+            match friction.as_mut() {
+                Some(f) => sim.step_to_with(t, f),
+                None => sim.step_to(t),
+            }
+            .map_err(e)?;
+        }
+        for (i, &v) in row_inputs(t).iter().enumerate() {
+            sim.set_input(i, v).map_err(e)?;
+        }
+        sim.latch_valve_command_now();
+        let x = sim.state();
+        out.push([
+            x[state::POSITION],
+            x[state::PRESSURE_A],
+            x[state::PRESSURE_B],
+            sim.rig.supply_pressure(x),
+        ]);
+    }
+    Ok(out)
+}
+
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let (u1, u2): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
+    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+}
+
+fn quantize(v: f64, step: f64) -> f64 {
+    (v / step).round() * step
+}
+
+/// Sample times: on the grid, or jittered (the recorded times are the true sampling instants).
+fn sample_times(spec: &Spec, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let n = (spec.duration_s * spec.sample_rate_hz).round() as usize + 1;
+    let dt = 1.0 / spec.sample_rate_hz;
+    let j = spec.faults.jitter_s.min(0.4 * dt);
+    (0..n)
+        .map(|k| {
+            let t = k as f64 * dt;
+            if k == 0 || j == 0.0 {
+                t
+            } else {
+                t + rng.gen_range(-j..j)
+            }
+        })
+        .collect()
+}
+
+/// The recorded value of one measured channel: noise, quantisation, spikes, dropouts.
+struct Channel {
+    noise: f64,
+    step: f64,
+}
+
+fn noisy(v: f64, c: &Channel, rng: &mut ChaCha8Rng) -> f64 {
+    quantize(v + c.noise * gaussian(rng), c.step)
+}
+
+/// Rows (per channel) turned into spikes and into empty cells.
+fn fault_rows(spec: &Spec, n: usize, rate: f64, rng: &mut ChaCha8Rng) -> (Vec<usize>, Vec<usize>) {
+    let spikes = (0..spec.faults.spikes)
+        .map(|_| rng.gen_range(5..n - 5))
+        .collect();
+    let mut empty: Vec<usize> = (0..spec.faults.dropouts)
+        .map(|_| rng.gen_range(1..n))
+        .collect();
+    if spec.faults.dropouts > 0 {
+        let start = rng.gen_range(n / 4..n / 2);
+        empty.extend(start..(start + (0.3 * rate) as usize).min(n));
+    }
+    (spikes, empty)
+}
+
+/// Writes `dir/NAME.csv` and `dir/NAME.json`; returns the CSV path.
+pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let closed = spec.closed();
+    let (p, lugre) = truth(spec)?;
+    let levels: Vec<f64> = (0..16)
+        .map(|_| {
+            if closed {
+                rng.gen_range(-0.15..0.15)
+            } else {
+                rng.gen_range(1.5..6.0)
+            }
+        })
+        .collect();
+    let phases: Vec<f64> = (0..4).map(|_| rng.gen_range(0.0..2.0 * PI)).collect();
+    let drive = |t: f64| match &spec.input {
+        Some(i) => i.at(t),
+        None => (drive_signal(spec.excitation, t, &levels, &phases), 0.0),
+    };
+    let times = sample_times(spec, &mut rng);
+    let clean = simulate(&p, closed, &times, &drive, lugre)?;
+    let (pos_noise, p_noise) = if spec.noise == 0 {
+        (1e-5, 2e3)
+    } else {
+        (5e-5, 1e4)
+    };
+    let (pos_q, p_q) = (0.5 / 65536.0, 250e5 / 65536.0);
+    let pos = Channel {
+        noise: pos_noise,
+        step: pos_q,
+    };
+    let pres = Channel {
+        noise: p_noise,
+        step: p_q,
+    };
+    let (spikes, empty) = fault_rows(spec, times.len(), spec.sample_rate_hz, &mut rng);
+    crate::files::create_dir(dir)?;
+    let csv_path = dir.join(format!("{}.csv", spec.name));
+    let mut w = csv::Writer::from_path(&csv_path).map_err(FileError::csv(&csv_path))?;
+    let drive_name = if closed {
+        "position_reference"
+    } else {
+        "valve_command"
+    };
+    let mut header = vec!["time", "position", drive_name, "pto_force"];
+    if !spec.position_only {
+        header.extend(["pressure_a", "pressure_b", "supply_pressure"]);
+    }
+    w.write_record(&header).map_err(FileError::csv(&csv_path))?;
+    for (k, &t) in times.iter().enumerate() {
+        let (d, f) = drive(t);
+        let mut values = vec![(noisy(clean[k][0], &pos, &mut rng), pos_noise)];
+        if !spec.position_only {
+            for &v in &clean[k][1..4] {
+                values.push((noisy(v, &pres, &mut rng), p_noise));
+            }
+        }
+        let mut row = vec![format!("{t:.6}")];
+        for (i, (v, sigma)) in values.into_iter().enumerate() {
+            let sign = if rng.gen::<bool>() { 1.0 } else { -1.0 };
+            let spiked = if spikes.contains(&k) {
+                v + sign * rng.gen_range(30.0..100.0) * sigma
+            } else {
+                v
+            };
+            // Each channel drops its own cells: the position and the pressures at other rows.
+            let dropped = empty.contains(&((k + 7 * i) % times.len().max(1)));
+            row.push(if dropped {
+                String::new()
+            } else if i == 0 {
+                format!("{spiked:.9e}")
+            } else {
+                format!("{spiked:.6e}")
+            });
+            if i == 0 {
+                row.push(format!("{d:.9e}"));
+                row.push(format!("{f:.6e}"));
+            }
+        }
+        w.write_record(&row).map_err(FileError::csv(&csv_path))?;
+    }
+    w.flush().map_err(FileError::io(&csv_path))?;
+    write_sidecar(spec, dir, closed, [pos_noise, pos_q, p_noise, p_q])
+}
+
+/// The sidecar states what a rig's file knows: every nominal parameter but the effects', one of
+/// them possibly wrong.
+fn write_sidecar(
+    spec: &Spec,
+    dir: &Path,
+    closed: bool,
+    noise: [f64; 4],
+) -> Result<PathBuf, FileError> {
+    let [pos_noise, pos_q, p_noise, p_q] = noise;
+    let hidden = [
+        param::FRICTION_COULOMB,
+        param::FRICTION_STATIC,
+        param::FRICTION_STRIBECK_VELOCITY,
+        param::FRICTION_SMOOTHING_VELOCITY,
+        param::VALVE_DEAD_TIME,
+        param::VALVE_OVERLAP,
+        param::CYLINDER_INTERNAL_LEAKAGE,
+        param::FLUID_AIR_FRACTION,
+        param::SUPPLY_MODEL,
+        param::SUPPLY_PUMP_FLOW,
+        param::CONTROLLER_MODE,
+        param::REFERENCE_KIND,
+        param::LOAD_VISCOUS_FRICTION,
+    ];
+    let nominal = Parameters::default();
+    let mut params = serde_json::Map::new();
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && !hidden.contains(&v.index))
+    {
+        if !v.name.starts_with("initial.") {
+            params.insert(
+                v.name.to_string(),
+                json!(if v.index == param::PTO_DAMPING {
+                    4000.0
+                } else {
+                    nominal.get(v.index)
+                }),
+            );
+        }
+    }
+    if !spec.uncertain_viscous {
+        params.insert("load.viscous_friction".into(), json!(1500.0));
+    }
+    if let Some((index, value)) = spec.wrong_stated {
+        params.insert(
+            crate::model::params::parameter_info(index).name.into(),
+            json!(value),
+        );
+    }
+    let mut sidecar = json!({
+        "format": "hydrowave-recording/1",
+        "description": format!("synthetic {} test, {} Hz", spec.excitation.name(), spec.sample_rate_hz),
+        "mode": if closed { "closed_loop" } else { "open_loop" },
+        "parameters": params,
+        "initial": { "position": 0.0, "pressure_a": 5.0e6, "pressure_b": 5.0e6 },
+        "sensors": {
+            "position": { "noise_std": pos_noise, "resolution": pos_q },
+            "pressure_a": { "noise_std": p_noise, "resolution": p_q },
+            "pressure_b": { "noise_std": p_noise, "resolution": p_q },
+            "supply_pressure": { "noise_std": p_noise, "resolution": p_q }
+        }
+    });
+    if spec.uncertain_viscous {
+        sidecar["uncertain"] = json!({ "load.viscous_friction": [1000.0, 2500.0] });
+    }
+    if spec.position_only {
+        sidecar["sensors"] = json!({ "position": { "noise_std": pos_noise, "resolution": pos_q } });
+    }
+    let json_path = dir.join(format!("{}.json", spec.name));
+    let text = serde_json::to_string_pretty(&sidecar)
+        .map_err(|e| FileError::Content(format!("{}: {e}", json_path.display())))?;
+    std::fs::write(&json_path, text).map_err(FileError::io(&json_path))?;
+    Ok(dir.join(format!("{}.csv", spec.name)))
+}

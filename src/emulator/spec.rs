@@ -1,0 +1,128 @@
+//! What a synthetic recording is made of: the test (excitation or a played input file), the
+//! hidden truth, the sensors and the faults of the data acquisition.
+
+use super::input::InputSignal;
+use super::truth::apply_truth;
+use crate::diagnose::effects::Effect;
+use crate::model::params::param;
+use crate::model::Parameters;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Excitation {
+    /// Open loop: voltage pulses +a, 0, -a, 0 of random height.
+    OpenSteps,
+    /// Open loop: a +-5 V triangle, 2 s period.
+    OpenTriangle,
+    /// Open loop: small commands around centre (+-1 V triangle and +-0.6 V pulses).
+    OpenCentre,
+    /// Closed loop: reference steps to random levels.
+    ClosedSteps,
+    /// Closed loop: a four-tone multisine reference.
+    ClosedMultisine,
+}
+
+impl Excitation {
+    pub fn name(self) -> &'static str {
+        match self {
+            Excitation::OpenSteps => "open_steps",
+            Excitation::OpenTriangle => "open_triangle",
+            Excitation::OpenCentre => "open_centre",
+            Excitation::ClosedSteps => "closed_steps",
+            Excitation::ClosedMultisine => "closed_multisine",
+        }
+    }
+
+    pub(super) fn closed(self) -> bool {
+        matches!(self, Excitation::ClosedSteps | Excitation::ClosedMultisine)
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Spec {
+    pub name: String,
+    /// The hidden effects of the vocabulary, most important first (none, one, two or three).
+    pub effects: Vec<Effect>,
+    /// 0 or 1: the smaller or the larger magnitude of the effects.
+    pub magnitude: usize,
+    pub excitation: Excitation,
+    /// 0 or 1: quiet or noisy sensors.
+    pub noise: usize,
+    pub duration_s: f64,
+    pub sample_rate_hz: f64,
+    pub seed: u64,
+    /// Whether the sidecar declares the viscous friction uncertain (and the rig's differs).
+    pub uncertain_viscous: bool,
+    /// Data-acquisition faults written into the recording.
+    pub faults: Faults,
+    /// A stated value the sidecar gets wrong: (parameter index, value written in the sidecar).
+    pub wrong_stated: Option<(usize, f64)>,
+    /// Record the position only (no pressure channels).
+    pub position_only: bool,
+    /// Play these inputs instead of the excitation (a next_test.csv).
+    pub input: Option<InputSignal>,
+}
+
+/// The faults of a data acquisition (spec: never to be named as effects).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Faults {
+    /// Outlier spikes per channel, 30-100 noise standard deviations, at random rows.
+    pub spikes: usize,
+    /// Empty cells: this many random single cells plus one stretch of 0.3 s in every channel.
+    pub dropouts: usize,
+    /// Sample times jittered uniformly by up to +-this many seconds.
+    pub jitter_s: f64,
+}
+
+impl Spec {
+    /// A 8 s open-loop step recording without effect, faults or mistakes, to build on.
+    pub fn plain() -> Spec {
+        Spec {
+            name: "plain".into(),
+            effects: vec![],
+            magnitude: 0,
+            excitation: Excitation::OpenSteps,
+            noise: 0,
+            duration_s: 8.0,
+            sample_rate_hz: 500.0,
+            seed: 1,
+            uncertain_viscous: false,
+            faults: Faults::default(),
+            wrong_stated: None,
+            position_only: false,
+            input: None,
+        }
+    }
+
+    pub(super) fn closed(&self) -> bool {
+        match &self.input {
+            Some(i) => i.closed_loop,
+            None => self.excitation.closed(),
+        }
+    }
+
+    /// The same rig and hidden truth playing `input` instead (the next test of a diagnosis).
+    /// `round` counts the tests played after the first recording (its noise is drawn anew).
+    pub fn playing(&self, name: &str, input: InputSignal, round: u64) -> Spec {
+        Spec {
+            name: name.to_string(),
+            duration_s: input.duration(),
+            seed: self.seed + 5000 * round,
+            faults: Faults::default(),
+            input: Some(input),
+            ..self.clone()
+        }
+    }
+
+    /// The values the recording's truth was generated with (effect parameter, value).
+    pub fn truths(&self) -> Vec<(usize, f64)> {
+        let mut p = Parameters::default();
+        let mut out = vec![];
+        for e in &self.effects {
+            match apply_truth(*e, self.magnitude, &mut p) {
+                Some(l) => out.push((param::FRICTION_COULOMB, l.coulomb)),
+                None => out.push((e.parameters()[0].index, p.get(e.parameters()[0].index))),
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,189 @@
+//! The suites of synthetic recordings the diagnosis is tested on.
+
+use super::spec::{Excitation, Faults, Spec};
+use crate::diagnose::effects::Effect;
+use crate::model::params::param;
+use crate::model::Parameters;
+
+/// The hidden-effect suite: every effect at two magnitudes and two noise levels, on excitations
+/// an engineer would choose for it, plus recordings with no effect.
+pub fn suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let mut specs = vec![];
+    let mut seed = 100;
+    let tests: [(Effect, [Excitation; 2]); 6] = [
+        (Effect::CoulombFriction, [OpenTriangle, ClosedMultisine]),
+        (Effect::ValveDeadTime, [OpenSteps, ClosedSteps]),
+        (Effect::SpoolOverlap, [OpenCentre, OpenTriangle]),
+        (Effect::InternalLeakage, [OpenSteps, ClosedSteps]),
+        (Effect::EntrainedAir, [OpenSteps, ClosedSteps]),
+        (Effect::SupplyPressureDroop, [OpenSteps, OpenTriangle]),
+    ];
+    for (effect, ex) in tests {
+        for magnitude in 0..2 {
+            for noise in 0..2 {
+                seed += 1;
+                specs.push(Spec {
+                    name: format!("{}_m{magnitude}_n{noise}", effect.name()),
+                    effects: vec![effect],
+                    magnitude,
+                    excitation: ex[(magnitude + noise) % 2],
+                    noise,
+                    duration_s,
+                    sample_rate_hz: if seed % 2 == 0 { 1000.0 } else { 500.0 },
+                    seed,
+                    uncertain_viscous: seed % 3 == 0,
+                    ..Spec::plain()
+                });
+            }
+        }
+    }
+    for (i, ex) in [OpenSteps, OpenTriangle, ClosedSteps, ClosedMultisine]
+        .into_iter()
+        .enumerate()
+    {
+        specs.push(Spec {
+            name: format!("none_{}", ex.name()),
+            effects: vec![],
+            magnitude: 0,
+            excitation: ex,
+            noise: i % 2,
+            duration_s,
+            sample_rate_hz: if i % 2 == 0 { 1000.0 } else { 500.0 },
+            seed: 900 + i as u64,
+            uncertain_viscous: i == 1,
+            ..Spec::plain()
+        });
+    }
+    specs
+}
+
+/// The trust suite beyond one effect at a time: two effects at once, data-acquisition faults,
+/// wrong stated values (load, PTO, supply, valve) and look-alikes in position-only closed loop.
+pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let base = |name: &str, seed: u64, excitation| Spec {
+        name: name.into(),
+        excitation,
+        duration_s,
+        seed,
+        ..Spec::plain()
+    };
+    let effect = |name: &str, seed, ex, e: Effect, m: usize| Spec {
+        effects: vec![e],
+        magnitude: m,
+        ..base(name, seed, ex)
+    };
+    let wrong = |name: &str, seed, ex, index: usize, stated: f64| Spec {
+        wrong_stated: Some((index, stated)),
+        ..base(name, seed, ex)
+    };
+    let faults = Faults {
+        spikes: 20,
+        dropouts: 40,
+        jitter_s: 0.0,
+    };
+    vec![
+        Spec {
+            effects: vec![Effect::ValveDeadTime, Effect::InternalLeakage],
+            ..effect(
+                "pair_dead_time_leakage",
+                1201,
+                OpenSteps,
+                Effect::ValveDeadTime,
+                1,
+            )
+        },
+        Spec {
+            effects: vec![Effect::SupplyPressureDroop, Effect::ValveDeadTime],
+            ..effect(
+                "pair_droop_dead_time",
+                1202,
+                OpenSteps,
+                Effect::SupplyPressureDroop,
+                1,
+            )
+        },
+        Spec {
+            faults: faults.clone(),
+            ..base("faults_none_open_steps", 1301, OpenSteps)
+        },
+        Spec {
+            faults: faults.clone(),
+            noise: 1,
+            ..base("faults_none_closed_multisine", 1302, ClosedMultisine)
+        },
+        Spec {
+            faults: Faults {
+                jitter_s: 0.3e-3,
+                ..Faults::default()
+            },
+            sample_rate_hz: 1000.0,
+            ..base("jitter_none_closed_steps", 1303, ClosedSteps)
+        },
+        Spec {
+            faults,
+            ..effect(
+                "faults_dead_time",
+                1304,
+                OpenSteps,
+                Effect::ValveDeadTime,
+                0,
+            )
+        },
+        wrong(
+            "wrong_pto_damping",
+            1401,
+            ClosedSteps,
+            param::PTO_DAMPING,
+            10000.0,
+        ),
+        wrong("wrong_load_mass", 1402, OpenSteps, param::LOAD_MASS, 60.0),
+        wrong(
+            "wrong_supply_pressure",
+            1403,
+            OpenTriangle,
+            param::SUPPLY_PRESSURE,
+            1.3e7,
+        ),
+        wrong(
+            "wrong_valve_gain",
+            1404,
+            OpenSteps,
+            param::VALVE_GAIN,
+            0.8 * Parameters::default().get(param::VALVE_GAIN),
+        ),
+        Spec {
+            wrong_stated: Some((param::PTO_DAMPING, 10000.0)),
+            ..effect(
+                "dead_time_and_wrong_pto_damping",
+                1405,
+                ClosedSteps,
+                Effect::ValveDeadTime,
+                1,
+            )
+        },
+        Spec {
+            position_only: true,
+            noise: 1,
+            ..effect(
+                "position_only_friction",
+                1501,
+                ClosedMultisine,
+                Effect::CoulombFriction,
+                1,
+            )
+        },
+        Spec {
+            position_only: true,
+            noise: 1,
+            ..effect(
+                "position_only_leakage",
+                1502,
+                ClosedMultisine,
+                Effect::InternalLeakage,
+                0,
+            )
+        },
+    ]
+}

@@ -1,0 +1,512 @@
+//! Correction terms: generic additions to the balance equations, off by default, that a
+//! diagnosis adds when the missing physics is in no vocabulary (docs/diagnosis.md, "Beyond the
+//! vocabulary"). Each balance has `SLOTS` slots; a slot holds a form of the library below, a
+//! coefficient in the balance's unit, and (periodic forms) a frequency and a phase:
+//!
+//! ```text
+//! spool:   dw_v/dt += omega_n^2 k_s c phi        c in V: the command the valve acts as if it got
+//! flow_a:  dp_A/dt += beta_e(p_A) / V_A c phi    c in m3/s: flow into chamber A
+//! flow_b:  dp_B/dt += beta_e(p_B) / V_B c phi    c in m3/s: flow into chamber B
+//! force:   m dv/dt += c phi                      c in N: force on the rod, + pushes to +y
+//! supply:  p_S     += c phi                      c in Pa: the pressure at the valve's P port
+//! ```
+//!
+//! A form phi is dimensionless: a shape of one model variable over its reference scale
+//! (`Scales`), that shape times the sign of a velocity (friction-like terms), a constant, a
+//! drift over `DRIFT_S`, or a sinusoid. Time-dependent forms use the time of the last
+//! controller sample, so that every interface sees the same right-hand side (docs/fmu.md).
+
+use super::params::{param, ModelError, Parameters};
+use super::state;
+use super::State;
+use super::N_STATES;
+
+/// Slots per balance.
+pub const SLOTS: usize = 2;
+/// The time over which a drift term changes by its coefficient, s.
+pub const DRIFT_S: f64 = 10.0;
+/// Velocity scale of the rod, m/s (about half what the valve can deliver).
+pub const VELOCITY_REF: f64 = 0.1;
+/// Smoothing of a shape at zero, in reference units.
+const SMOOTH: f64 = 1e-3;
+/// Width of the sign of a variable, in reference units.
+const SIGN_WIDTH: f64 = 1e-2;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Balance {
+    Spool,
+    FlowA,
+    FlowB,
+    Force,
+    Supply,
+}
+
+pub const BALANCES: [Balance; 5] = [
+    Balance::Spool,
+    Balance::FlowA,
+    Balance::FlowB,
+    Balance::Force,
+    Balance::Supply,
+];
+
+impl Balance {
+    /// The name in reports and in the `correction.*` parameters (measurement.md, "Version 3").
+    pub fn name(self) -> &'static str {
+        match self {
+            Balance::Spool => "spool",
+            Balance::FlowA => "flow_a",
+            Balance::FlowB => "flow_b",
+            Balance::Force => "force",
+            Balance::Supply => "supply",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Balance::Spool => "V",
+            Balance::FlowA | Balance::FlowB => "m3/s",
+            Balance::Force => "N",
+            Balance::Supply => "Pa",
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The index of `correction.<balance>_<slot>_form`; the coefficient, frequency and phase
+    /// follow it (the model description lists them in this order).
+    pub fn slot_parameter(self, slot: usize) -> usize {
+        param::CORRECTION_SPOOL_1_FORM + 4 * (SLOTS * self.index() + slot)
+    }
+}
+
+/// A model variable a form is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Var {
+    SpoolPosition,
+    SpoolVelocity,
+    Command,
+    PressureA,
+    PressureB,
+    LoadPressure,
+    SupplyPressure,
+    Position,
+    Velocity,
+}
+
+pub const VARS: [Var; 9] = [
+    Var::SpoolPosition,
+    Var::SpoolVelocity,
+    Var::Command,
+    Var::PressureA,
+    Var::PressureB,
+    Var::LoadPressure,
+    Var::SupplyPressure,
+    Var::Position,
+    Var::Velocity,
+];
+
+impl Var {
+    /// The variable over its reference scale, as the docs write it.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Var::SpoolPosition => "x_v / x_max (spool position over valve.max_stroke)",
+            Var::SpoolVelocity => "w_v / (omega_n x_max) (spool velocity)",
+            Var::Command => "u / u_max (valve command over valve.command_limit)",
+            Var::PressureA => "p_A / p_S0 (chamber A over supply.pressure)",
+            Var::PressureB => "p_B / p_S0 (chamber B)",
+            Var::LoadPressure => "(p_B - p_A) / p_S0 (load pressure)",
+            Var::SupplyPressure => "p_S / p_S0 (supply line)",
+            Var::Position => "y / (L/2) (rod position over half the stroke)",
+            Var::Velocity => "v / (0.1 m/s) (rod velocity)",
+        }
+    }
+}
+
+/// How a variable enters: its value, magnitude, signed square or root, sign, or one side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Shape {
+    Linear,
+    Abs,
+    SignedSquare,
+    SignedRoot,
+    Sign,
+    PositivePart,
+    NegativePart,
+}
+
+pub const SHAPES: [Shape; 7] = [
+    Shape::Linear,
+    Shape::Abs,
+    Shape::SignedSquare,
+    Shape::SignedRoot,
+    Shape::Sign,
+    Shape::PositivePart,
+    Shape::NegativePart,
+];
+
+/// The velocity whose sign a friction-like form takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Rate {
+    Velocity,
+    SpoolVelocity,
+}
+
+pub const RATES: [Rate; 2] = [Rate::Velocity, Rate::SpoolVelocity];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Form {
+    Constant,
+    /// t / DRIFT_S.
+    Drift,
+    /// sin(2 pi f t + phase).
+    Periodic,
+    Unary(Var, Shape),
+    /// shape(var) times the sign of the rate.
+    Signed(Var, Shape, Rate),
+}
+
+impl Form {
+    /// The integer of `correction.*_form`: 1 constant, 2 drift, 3 periodic, 100 + 10 var + shape,
+    /// 1000 + 100 rate + 10 var + shape (0 is off).
+    pub fn code(self) -> i64 {
+        let pos = |v: Var| VARS.iter().position(|&x| x == v).unwrap_or(0) as i64;
+        let sh = |s: Shape| SHAPES.iter().position(|&x| x == s).unwrap_or(0) as i64;
+        match self {
+            Form::Constant => 1,
+            Form::Drift => 2,
+            Form::Periodic => 3,
+            Form::Unary(v, s) => 100 + 10 * pos(v) + sh(s),
+            Form::Signed(v, s, r) => {
+                let r = RATES.iter().position(|&x| x == r).unwrap_or(0) as i64;
+                1000 + 100 * r + 10 * pos(v) + sh(s)
+            }
+        }
+    }
+
+    pub fn from_code(code: i64) -> Option<Form> {
+        let var = |i: i64| VARS.get(usize::try_from(i).ok()?).copied();
+        let shape = |i: i64| SHAPES.get(usize::try_from(i).ok()?).copied();
+        match code {
+            1 => Some(Form::Constant),
+            2 => Some(Form::Drift),
+            3 => Some(Form::Periodic),
+            100..=199 => Some(Form::Unary(var((code - 100) / 10)?, shape(code % 10)?)),
+            1000..=1199 => {
+                let rate = RATES
+                    .get(usize::try_from((code - 1000) / 100).ok()?)
+                    .copied()?;
+                Some(Form::Signed(
+                    var((code % 100) / 10)?,
+                    shape(code % 10)?,
+                    rate,
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    pub fn depends_on_time(self) -> bool {
+        matches!(self, Form::Drift | Form::Periodic)
+    }
+}
+
+/// The reference scale of each variable and the smoothing of the signs, from the parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scales {
+    pub spool_m: f64,
+    pub spool_velocity_m_s: f64,
+    pub command_v: f64,
+    pub pressure_pa: f64,
+    pub position_m: f64,
+    pub velocity_m_s: f64,
+    pub velocity_smoothing_m_s: f64,
+}
+
+impl Scales {
+    pub fn new(p: &Parameters) -> Self {
+        let stroke = p.get(param::VALVE_MAX_STROKE);
+        Scales {
+            spool_m: stroke,
+            spool_velocity_m_s: stroke * p.get(param::VALVE_OMEGA_N),
+            command_v: p.get(param::VALVE_COMMAND_LIMIT),
+            pressure_pa: p.get(param::SUPPLY_PRESSURE),
+            position_m: p.get(param::CYLINDER_STROKE) / 2.0,
+            velocity_m_s: VELOCITY_REF,
+            velocity_smoothing_m_s: p.get(param::FRICTION_SMOOTHING_VELOCITY),
+        }
+    }
+
+    /// The reference scale of `v`, in its unit.
+    pub fn of(&self, v: Var) -> f64 {
+        match v {
+            Var::SpoolPosition => self.spool_m,
+            Var::SpoolVelocity => self.spool_velocity_m_s,
+            Var::Command => self.command_v,
+            Var::PressureA | Var::PressureB | Var::LoadPressure | Var::SupplyPressure => {
+                self.pressure_pa
+            }
+            Var::Position => self.position_m,
+            Var::Velocity => self.velocity_m_s,
+        }
+    }
+}
+
+/// A variable over its scale, and the gradient of that over the states.
+fn variable(v: Var, x: &State, command_v: f64, sc: &Scales) -> (f64, State) {
+    use state::*;
+    let mut g = [0.0; N_STATES];
+    let s = sc.of(v);
+    let one = |g: &mut State, i: usize, sign: f64| g[i] = sign / s;
+    let value = match v {
+        Var::SpoolPosition => {
+            one(&mut g, SPOOL_POSITION, 1.0);
+            x[SPOOL_POSITION]
+        }
+        Var::SpoolVelocity => {
+            one(&mut g, SPOOL_VELOCITY, 1.0);
+            x[SPOOL_VELOCITY]
+        }
+        Var::Command => command_v,
+        Var::PressureA => {
+            one(&mut g, PRESSURE_A, 1.0);
+            x[PRESSURE_A]
+        }
+        Var::PressureB => {
+            one(&mut g, PRESSURE_B, 1.0);
+            x[PRESSURE_B]
+        }
+        Var::LoadPressure => {
+            one(&mut g, PRESSURE_B, 1.0);
+            one(&mut g, PRESSURE_A, -1.0);
+            x[PRESSURE_B] - x[PRESSURE_A]
+        }
+        Var::SupplyPressure => {
+            one(&mut g, SUPPLY_PRESSURE, 1.0);
+            x[SUPPLY_PRESSURE]
+        }
+        Var::Position => {
+            one(&mut g, POSITION, 1.0);
+            x[POSITION]
+        }
+        Var::Velocity => {
+            one(&mut g, VELOCITY, 1.0);
+            x[VELOCITY]
+        }
+    };
+    (value / s, g)
+}
+
+impl Shape {
+    /// The shape of z, as the docs write it.
+    pub fn formula(self) -> &'static str {
+        match self {
+            Shape::Linear => "z",
+            Shape::Abs => "|z|",
+            Shape::SignedSquare => "z |z|",
+            Shape::SignedRoot => "sign(z) sqrt|z|",
+            Shape::Sign => "sign(z) (tanh over 0.01)",
+            Shape::PositivePart => "max(z, 0)",
+            Shape::NegativePart => "min(z, 0)",
+        }
+    }
+
+    /// The shape at `s` and its slope.
+    pub fn at(self, s: f64) -> (f64, f64) {
+        let d = SMOOTH;
+        match self {
+            Shape::Linear => (s, 1.0),
+            Shape::Abs => {
+                let r = (s * s + d * d).sqrt();
+                (r, s / r)
+            }
+            Shape::SignedSquare => (s * s.abs(), 2.0 * s.abs()),
+            Shape::SignedRoot => {
+                // s / (s^2 + d^2)^(1/4): sign(s) sqrt|s| away from 0, linear through it.
+                let q = (s * s + d * d).powf(0.25);
+                (s / q, (0.5 * s * s + d * d) / (q * q * q * q * q))
+            }
+            Shape::Sign => {
+                let t = (s / SIGN_WIDTH).tanh();
+                (t, (1.0 - t * t) / SIGN_WIDTH)
+            }
+            Shape::PositivePart => {
+                let r = (s * s + d * d).sqrt();
+                (0.5 * (s + r), 0.5 * (1.0 + s / r))
+            }
+            Shape::NegativePart => {
+                let r = (s * s + d * d).sqrt();
+                (0.5 * (s - r), 0.5 * (1.0 - s / r))
+            }
+        }
+    }
+}
+
+/// The sign of a rate (tanh, as the friction law has it) and its gradient over the states.
+fn sign_of(rate: Rate, x: &State, sc: &Scales) -> (f64, State) {
+    let (i, eps) = match rate {
+        Rate::Velocity => (state::VELOCITY, sc.velocity_smoothing_m_s),
+        Rate::SpoolVelocity => (state::SPOOL_VELOCITY, SIGN_WIDTH * sc.spool_velocity_m_s),
+    };
+    let t = (x[i] / eps).tanh();
+    let mut g = [0.0; N_STATES];
+    g[i] = (1.0 - t * t) / eps;
+    (t, g)
+}
+
+/// One active correction term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Term {
+    pub balance: Balance,
+    pub form: Form,
+    pub coefficient: f64,
+    pub frequency_hz: f64,
+    pub phase_rad: f64,
+}
+
+impl Term {
+    /// phi at state `x`, command `command_v` and time `t_s`, and its gradient over the states.
+    pub fn form_value(&self, x: &State, command_v: f64, t_s: f64, sc: &Scales) -> (f64, State) {
+        let zero = [0.0; N_STATES];
+        match self.form {
+            Form::Constant => (1.0, zero),
+            Form::Drift => (t_s / DRIFT_S, zero),
+            Form::Periodic => (
+                (2.0 * std::f64::consts::PI * self.frequency_hz * t_s + self.phase_rad).sin(),
+                zero,
+            ),
+            Form::Unary(v, s) => {
+                let (z, gz) = variable(v, x, command_v, sc);
+                let (f, df) = s.at(z);
+                (f, gz.map(|g| g * df))
+            }
+            Form::Signed(v, s, r) => {
+                let (z, gz) = variable(v, x, command_v, sc);
+                let (f, df) = s.at(z);
+                let (t, gt) = sign_of(r, x, sc);
+                let g = std::array::from_fn(|i| df * gz[i] * t + f * gt[i]);
+                (f * t, g)
+            }
+        }
+    }
+}
+
+/// Every active correction of a rig.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Corrections {
+    pub terms: Vec<Term>,
+    pub scales: Scales,
+}
+
+/// The sum of the terms of each balance (in `Balance` order) and its gradient over the states.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Amounts {
+    pub value: [f64; 5],
+    pub gradient: [State; 5],
+}
+
+impl Amounts {
+    pub fn of(&self, b: Balance) -> f64 {
+        self.value[b.index()]
+    }
+
+    pub fn gradient_of(&self, b: Balance) -> &State {
+        &self.gradient[b.index()]
+    }
+}
+
+impl Corrections {
+    /// The active slots of `p` (form code not 0); an unknown form code is an error.
+    pub fn new(p: &Parameters) -> Result<Self, ModelError> {
+        let mut terms = vec![];
+        for b in BALANCES {
+            for slot in 0..SLOTS {
+                let i = b.slot_parameter(slot);
+                let code = p.get(i) as i64;
+                if code == 0 {
+                    continue;
+                }
+                let form = Form::from_code(code).ok_or_else(|| {
+                    ModelError::Inconsistent(format!(
+                        "{} = {code} is not a form of the correction library (docs/diagnosis.md lists the codes)",
+                        super::params::parameter_info(i).name
+                    ))
+                })?;
+                terms.push(Term {
+                    balance: b,
+                    form,
+                    coefficient: p.get(i + 1),
+                    frequency_hz: p.get(i + 2),
+                    phase_rad: p.get(i + 3),
+                });
+            }
+        }
+        Ok(Corrections {
+            terms,
+            scales: Scales::new(p),
+        })
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// Whether a term depends on time (then the drive must carry the sample time).
+    pub fn depend_on_time(&self) -> bool {
+        self.terms.iter().any(|t| t.form.depends_on_time())
+    }
+
+    /// What the terms add to each balance at `x`, command `command_v`, time `t_s`.
+    pub fn amounts(&self, x: &State, command_v: f64, t_s: f64) -> Amounts {
+        let mut a = Amounts::default();
+        for term in &self.terms {
+            let (f, g) = term.form_value(x, command_v, t_s, &self.scales);
+            let k = term.balance.index();
+            a.value[k] += term.coefficient * f;
+            for (acc, gi) in a.gradient[k].iter_mut().zip(g) {
+                *acc += term.coefficient * gi;
+            }
+        }
+        a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_form_code_reads_back_and_unknown_codes_do_not() {
+        let mut forms = vec![Form::Constant, Form::Drift, Form::Periodic];
+        for v in VARS {
+            for s in SHAPES {
+                forms.push(Form::Unary(v, s));
+                for r in RATES {
+                    forms.push(Form::Signed(v, s, r));
+                }
+            }
+        }
+        for f in &forms {
+            assert_eq!(Form::from_code(f.code()), Some(*f), "{f:?}");
+        }
+        for bad in [0, 4, 99, 190, 197, 999, 1090, 1200, -3] {
+            assert_eq!(Form::from_code(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn shape_slopes_match_their_values() {
+        for s in SHAPES {
+            for z in [-0.7, -0.02, -1e-4, 0.0, 3e-4, 0.05, 1.3] {
+                let h = 1e-7;
+                let numeric = (s.at(z + h).0 - s.at(z - h).0) / (2.0 * h);
+                let (_, slope) = s.at(z);
+                assert!(
+                    (numeric - slope).abs() < 1e-5 * (1.0 + slope.abs()),
+                    "{s:?} at {z}: {slope} against {numeric}"
+                );
+            }
+        }
+    }
+}
