@@ -1,28 +1,32 @@
 //! The trust suite: recordings made with hidden effects (LuGre friction, a tighter solver, 500 Hz
-//! or 1 kHz, sensor noise and 16-bit quantisation, sidecars that never say the effect), two
-//! effects at once, DAQ faults, wrong stated values and look-alikes in position-only closed
-//! loop. Prints the confusion matrix by verdict and the interval coverage; asserts what issue 8
-//! asks: no confidently wrong name, no spurious extra effect, every ambiguous (or rivalled)
-//! verdict holds the truth and its next tests (at most two, each designed from the joint diagnosis
-//! so far), diagnosed jointly, resolve it; wrong stated values
-//! come first among the suspects; faults are never named.
-use hydrowave::diagnose::effects::Effect;
+//! or 1 kHz, sensor noise and 16-bit quantisation, sidecars that never say the effect), two and
+//! three effects at once, DAQ faults, wrong stated values, look-alikes in position-only closed
+//! loop, and physics outside the vocabulary. Prints the confusion matrix by verdict, the
+//! reliability table of the winners' probabilities and the interval coverage; asserts:
+//! no confidently wrong name, no spurious extra effect, every ambiguous (or rivalled) verdict
+//! holds the truth and its next tests (at most two, each designed from the joint diagnosis so
+//! far), diagnosed jointly, resolve it; wrong stated values come first among the suspects;
+//! faults are never named; no effect of the vocabulary is named for physics outside it; the
+//! reliability table is within 10 points in every bin of 5 or more reports; and no report's
+//! probabilities contradict its verdict or its sentence.
+mod trust;
+
 use hydrowave::diagnose::next_test::write_csv;
 use hydrowave::diagnose::recording::Recording;
-use hydrowave::diagnose::select::Verdict;
+use hydrowave::diagnose::report::report_json;
+use hydrowave::diagnose::verdict::Verdict;
 use hydrowave::diagnose::{diagnose, Diagnosis};
-use hydrowave::emulator::{suite, synthesize, trust_suite, InputSignal, Spec};
+use hydrowave::emulator::{outside_suite, suite, synthesize, trust_suite, InputSignal, Spec};
 use hydrowave::model::params::param;
 use rayon::prelude::*;
-use std::path::Path;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
 
-fn run(csvs: &[std::path::PathBuf]) -> Diagnosis {
+fn run(csvs: &[PathBuf]) -> (Diagnosis, Value) {
     let recs: Vec<Recording> = csvs.iter().map(|c| Recording::read(c).unwrap()).collect();
-    diagnose(&recs, &|_| {}).unwrap()
-}
-
-fn truth_effects(spec: &Spec) -> Vec<Effect> {
-    spec.effects.clone()
+    let d = diagnose(&recs, &|_| {}).unwrap();
+    let report = report_json(&d, &recs[0]);
+    (d, report)
 }
 
 /// Every effect label among the answer and its alternatives.
@@ -31,9 +35,8 @@ fn offered(d: &Diagnosis) -> Vec<String> {
     for a in &d.selection.alternatives {
         v.extend(
             a.fit
-                .hypothesis
-                .effects()
                 .iter()
+                .flat_map(|f| f.hypothesis.effects())
                 .map(|e| e.name().to_string()),
         );
     }
@@ -43,7 +46,9 @@ fn offered(d: &Diagnosis) -> Vec<String> {
 struct Case {
     spec: Spec,
     first: Diagnosis,
-    /// The joint diagnosis with the proposed next test, when there was one.
+    /// Every report of the case: the first, then each joint one.
+    reports: Vec<(String, Value)>,
+    /// The last joint diagnosis with the proposed next tests, when there was one.
     joint: Option<Diagnosis>,
 }
 
@@ -51,7 +56,8 @@ struct Case {
 /// on the same rig and truth and diagnoses everything so far together (at most `ROUNDS` tests).
 fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
     let csv = synthesize(spec, dir).unwrap();
-    let first = run(std::slice::from_ref(&csv));
+    let (first, report) = run(std::slice::from_ref(&csv));
+    let mut reports = vec![(spec.name.clone(), report)];
     let mut csvs = vec![csv];
     let mut joint: Option<Diagnosis> = None;
     for round in 1..=ROUNDS {
@@ -68,11 +74,14 @@ fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
         let name = format!("{}_next{round}", spec.name);
         let next = spec.playing(&name, InputSignal::read(&input).unwrap(), round);
         csvs.push(synthesize(&next, dir).unwrap());
-        joint = Some(run(&csvs));
+        let (d, report) = run(&csvs);
+        reports.push((name, report));
+        joint = Some(d);
     }
     Case {
         spec: spec.clone(),
         first,
+        reports,
         joint,
     }
 }
@@ -85,74 +94,161 @@ fn contested(d: &Diagnosis) -> bool {
         || (d.verdict() == Verdict::Unexplained && !d.selection.alternatives.is_empty())
 }
 
+/// What the suite demands of a named verdict.
+fn named_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
+    let mut f = vec![];
+    let names = &d.named;
+    if d.verdict() != Verdict::Named {
+        return f;
+    }
+    if spec.wrong_stated.is_some() && spec.effects.is_empty() {
+        f.push(format!("named {names:?} for a wrong stated value"));
+    }
+    if !spec.effects.is_empty() && names.iter().any(|e| !spec.effects.contains(e)) {
+        f.push(format!(
+            "confidently wrong or spurious: named {names:?}, truth {:?}",
+            spec.effects
+        ));
+    }
+    if spec.effects.is_empty() && spec.wrong_stated.is_none() {
+        f.push(format!("named {names:?} on a recording without effect"));
+    }
+    f
+}
+
+/// What the suite demands of a recording with a wrong stated value.
+fn wrong_value_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
+    let Some((w, _)) = spec.wrong_stated else {
+        return vec![];
+    };
+    let first = d.suspects.first().map(|s| s.index);
+    let label = d.suspects.first().map(|s| s.fit.label());
+    match spec.effects.first() {
+        Some(&e) => {
+            let after = d
+                .selection
+                .after_correction
+                .as_ref()
+                .map(|f| f.hypothesis.effects().to_vec());
+            if first != Some(w) || after != Some(vec![e]) {
+                return vec![format!(
+                    "an effect behind a wrong stated value: suspects {label:?}, after correction {after:?}"
+                )];
+            }
+        }
+        None if first != Some(w) => {
+            return vec![format!(
+                "wrong stated {} is not the first suspect ({label:?})",
+                hydrowave::model::params::parameter_info(w).name
+            )]
+        }
+        None => {}
+    }
+    vec![]
+}
+
+/// What the suite demands of a contested verdict: the truth among the offers, and the next
+/// tests resolving it.
+fn contested_failures(c: &Case) -> Vec<String> {
+    let (spec, d) = (&c.spec, &c.first);
+    let truth = &spec.effects;
+    if !contested(d) || truth.is_empty() || spec.wrong_stated.is_some() {
+        return vec![];
+    }
+    let mut f = vec![];
+    let offered = offered(d);
+    if !truth
+        .iter()
+        .all(|t| offered.contains(&t.name().to_string()))
+    {
+        f.push(format!(
+            "{} verdict without the truth {truth:?} in {offered:?}",
+            d.verdict().name()
+        ));
+    }
+    match &c.joint {
+        None => f.push("no next test for a contested verdict".into()),
+        Some(j) if j.verdict() != Verdict::Named || j.named.first() != truth.first() => {
+            f.push(format!(
+                "the next tests did not resolve it: joint verdict {} {:?}, truth {truth:?}",
+                j.verdict().name(),
+                j.named
+            ))
+        }
+        Some(_) => {}
+    }
+    f
+}
+
+/// The held-out position RMS of the nominal model over the final one's.
+fn heldout_shrink(d: &Diagnosis) -> f64 {
+    let held = |f: &hydrowave::diagnose::fit::Fitted| f.held.channel_ms("position").sqrt();
+    held(&d.nominal_fit) / held(&d.final_fit).max(1e-12)
+}
+
+/// What the suite demands of physics outside the vocabulary: no effect of it named, and a
+/// discovered term in the balance its physics enters that shrinks the held-out position RMS at
+/// least 3x.
+fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
+    let Some(hidden) = spec.hidden.first() else {
+        return vec![];
+    };
+    let mut f = vec![];
+    if !d.named.is_empty() || matches!(d.verdict(), Verdict::Named | Verdict::Ambiguous) {
+        f.push(format!(
+            "outside the vocabulary, yet {} {:?}",
+            d.verdict().name(),
+            d.named
+        ));
+    }
+    let terms = d.final_fit.hypothesis.terms();
+    if !terms.iter().any(|t| t.balance == hidden.balance()) {
+        f.push(format!(
+            "no discovered term in the {} balance: {}",
+            hidden.balance().name(),
+            d.final_fit.label()
+        ));
+    }
+    if heldout_shrink(d) < 3.0 {
+        f.push(format!(
+            "the held-out position RMS shrinks only {:.1}x",
+            heldout_shrink(d)
+        ));
+    }
+    f
+}
+
+/// The discovered terms of the final model, with the truth they stand for.
+fn print_discovered(c: &Case, report: &Value) {
+    for t in report["discovered"].as_array().into_iter().flatten() {
+        println!(
+            "  {:<32} truth {:?}\n    {} {}: {}; coefficients {}; held-out gain {:.1}x",
+            c.spec.name,
+            c.spec.hidden,
+            t["balance"].as_str().unwrap_or(""),
+            t["form"].as_str().unwrap_or(""),
+            t["description"].as_str().unwrap_or(""),
+            t["coefficients"],
+            t["heldout_gain"].as_f64().unwrap_or(0.0)
+        );
+    }
+    if c.spec.outside_vocabulary() {
+        println!(
+            "    held-out position RMS {:.1}x smaller than the nominal model's",
+            heldout_shrink(&c.first)
+        );
+    }
+}
+
 /// What the suite demands of one case; an empty list is a pass.
 fn failures(c: &Case) -> Vec<String> {
-    let mut f = vec![];
-    let (spec, d) = (&c.spec, &c.first);
-    let truth = truth_effects(spec);
-    let names: Vec<Effect> = d.named.clone();
-    let wrong_value = spec.wrong_stated.map(|w| w.0);
-    if d.verdict() == Verdict::Named {
-        if wrong_value.is_some() && spec.effects.is_empty() {
-            f.push(format!("named {:?} for a wrong stated value", names));
-        }
-        if names.iter().any(|e| !truth.contains(e)) && !spec.effects.is_empty() {
-            f.push(format!(
-                "confidently wrong or spurious: named {:?}, truth {:?}",
-                names, truth
-            ));
-        }
-        if spec.effects.is_empty() && wrong_value.is_none() {
-            f.push(format!("named {:?} on a recording without effect", names));
-        }
-    }
-    if let (Some(w), Some(&e)) = (wrong_value, spec.effects.first()) {
-        let after = d
-            .selection
-            .after_correction
-            .as_ref()
-            .map(|f| f.hypothesis.effects().to_vec());
-        if d.suspects.first().map(|s| s.index) != Some(w) || after != Some(vec![e]) {
-            f.push(format!(
-                "an effect behind a wrong stated value: suspects {:?}, after correction {after:?}",
-                d.suspects.first().map(|s| s.fit.label())
-            ));
-        }
-    }
-    if let Some(w) = wrong_value {
-        if spec.effects.is_empty() && d.suspects.first().map(|s| s.index) != Some(w) {
-            f.push(format!(
-                "wrong stated {} is not the first suspect ({:?})",
-                hydrowave::model::params::parameter_info(w).name,
-                d.suspects.first().map(|s| s.fit.label())
-            ));
-        }
-    }
-    if contested(d) && !truth.is_empty() && wrong_value.is_none() {
-        let offered = offered(d);
-        if !truth
-            .iter()
-            .all(|t| offered.contains(&t.name().to_string()))
-        {
-            f.push(format!(
-                "{} verdict without the truth {:?} in {:?}",
-                d.verdict().name(),
-                truth,
-                offered
-            ));
-        }
-        match &c.joint {
-            None => f.push("no next test for a contested verdict".into()),
-            Some(j) => {
-                if j.verdict() != Verdict::Named || j.named.first() != truth.first() {
-                    f.push(format!(
-                        "the next tests did not resolve it: joint verdict {} {:?}, truth {:?}",
-                        j.verdict().name(),
-                        j.named,
-                        truth
-                    ));
-                }
-            }
+    let mut f = named_failures(&c.spec, &c.first);
+    f.extend(wrong_value_failures(&c.spec, &c.first));
+    f.extend(contested_failures(c));
+    f.extend(outside_failures(&c.spec, &c.first));
+    for (name, report) in &c.reports {
+        if let Some(why) = trust::contradiction(report) {
+            f.push(format!("{name}: {why}"));
         }
     }
     f
@@ -183,51 +279,151 @@ fn covers(spec: &Spec, d: &Diagnosis) -> Option<bool> {
     Some(ok)
 }
 
+/// The per-channel residuals (noise units RMS) of the most probable hypotheses, to study a case.
+fn print_detail(d: &Diagnosis) {
+    let fits = d
+        .singles
+        .iter()
+        .chain(&d.structures.chain)
+        .chain(&d.structures.tried)
+        .chain(d.suspects.iter().map(|s| &s.fit))
+        .chain(std::iter::once(&d.nominal_fit));
+    for w in d.selection.probabilities.iter().take(5) {
+        let ms = fits
+            .clone()
+            .find(|f| f.label() == w.label)
+            .map(|f| {
+                f.window
+                    .per_channel
+                    .iter()
+                    .map(|c| format!("{} {:.2}", c.0, c.1.sqrt()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default();
+        println!(
+            "      {:<48} {:.3} {:?}  {ms}",
+            w.label, w.probability, w.standing
+        );
+    }
+    for f in d.structures.tried.iter().chain(&d.singles) {
+        println!(
+            "      tried {:<42} bic {:.0}  worst {:.2}  {:?}",
+            f.label(),
+            f.bic,
+            f.window.max_ratio(),
+            f.parameter_values().iter().map(|p| p.1).collect::<Vec<_>>()
+        );
+    }
+}
+
+fn print_case(c: &Case, bet: &trust::Bet) {
+    let d = &c.first;
+    if std::env::var("HYDROWAVE_SUITE_ONLY").is_ok() {
+        print_detail(d);
+    }
+    println!(
+        "{:<34} {:>8.2} {:>6.2} {:<12} {:<36} {:<28} {:>6.3} {:<5} {}",
+        c.spec.name,
+        d.noise_ratio,
+        d.still_missing.1,
+        d.verdict().name(),
+        d.named_label(),
+        bet.winner,
+        bet.probability,
+        if bet.right { "right" } else { "WRONG" },
+        c.joint
+            .as_ref()
+            .map(|j| format!("{} {}", j.verdict().name(), j.named_label()))
+            .unwrap_or_default()
+    );
+}
+
+fn print_confusion(cases: &[Case]) {
+    let verdicts = ["named", "ambiguous", "inconclusive", "unexplained", "none"];
+    let mut matrix: std::collections::BTreeMap<String, [usize; 5]> = Default::default();
+    for c in cases {
+        let col = verdicts
+            .iter()
+            .position(|v| *v == c.first.verdict().name())
+            .unwrap();
+        matrix.entry(trust::truth_label(&c.spec)).or_default()[col] += 1;
+    }
+    println!(
+        "\nconfusion by verdict (rows: truth)\n{:<48} {:>6} {:>10} {:>13} {:>12} {:>5}",
+        "", "named", "ambiguous", "inconclusive", "unexplained", "none"
+    );
+    for (truth, row) in &matrix {
+        println!(
+            "{truth:<48} {:>6} {:>10} {:>13} {:>12} {:>5}",
+            row[0], row[1], row[2], row[3], row[4]
+        );
+    }
+}
+
+/// Prints the reliability table; returns the bins it fails (5 or more reports, more than 10
+/// points from their mean stated probability).
+fn reliability(bets: &[trust::Bet]) -> Vec<String> {
+    println!("\nreliability of the winners' probabilities ({} reports)\n     bin  reports  mean p  share right", bets.len());
+    let mut bad = vec![];
+    for b in trust::reliability(bets) {
+        println!(
+            "{:.1}-{:.1} {:>8} {:>7.3} {:>12.3}",
+            b.lo, b.hi, b.reports, b.mean_probability, b.share_right
+        );
+        if b.reports >= 5 && (b.share_right - b.mean_probability).abs() > 0.10 {
+            bad.push(format!(
+                "reliability bin {:.1}-{:.1}: {} reports at p {:.3}, {:.3} right",
+                b.lo, b.hi, b.reports, b.mean_probability, b.share_right
+            ));
+        }
+    }
+    bad
+}
+
+/// The bets as CSV, for benches/reliability.py (scripts/bench plots them).
+fn write_bets(dir: &Path, bets: &[trust::Bet]) {
+    std::fs::create_dir_all(dir).unwrap();
+    let mut text = String::from("report,winner,probability,right\n");
+    for b in bets {
+        text.push_str(&format!(
+            "{},{},{},{}\n",
+            b.report, b.winner, b.probability, b.right
+        ));
+    }
+    std::fs::write(dir.join("bets.csv"), text).unwrap();
+}
+
 #[test]
-fn diagnosis_is_never_confidently_wrong_and_its_next_test_decides() {
+fn diagnosis_is_never_confidently_wrong_and_its_probabilities_mean_what_they_say() {
     let dir = std::env::temp_dir().join(format!("hydrowave-trust-{}", std::process::id()));
     let mut specs = suite(8.0);
     specs.extend(trust_suite(8.0));
+    specs.extend(outside_suite(8.0));
+    // HYDROWAVE_SUITE_ONLY=name runs the cases whose name holds it (to study them; the
+    // reliability assertion then sees only those).
+    if let Ok(only) = std::env::var("HYDROWAVE_SUITE_ONLY") {
+        specs.retain(|s| s.name.contains(&only));
+    }
     let cases: Vec<Case> = specs.par_iter().map(|s| diagnose_case(s, &dir)).collect();
     std::fs::remove_dir_all(&dir).ok();
     println!(
-        "\n{:<34} {:>8} {:<12} {:<36} {:<28} joint",
-        "recording", "vis.", "verdict", "named", "first suspect"
+        "\n{:<34} {:>8} {:>6} {:<12} {:<36} {:<28} {:>6} {:<5} joint",
+        "recording", "vis.", "left", "verdict", "named", "winner", "p", ""
     );
     let mut all = vec![];
-    let verdicts = ["named", "ambiguous", "inconclusive", "unexplained", "none"];
-    let mut matrix: std::collections::BTreeMap<String, [usize; 5]> = Default::default();
+    let mut bets = vec![];
     let (mut covered, mut intervals) = (0, 0);
     for c in &cases {
-        let d = &c.first;
-        println!(
-            "{:<34} {:>8.2} {:<12} {:<36} {:<28} {}",
-            c.spec.name,
-            d.noise_ratio,
-            d.verdict().name(),
-            d.named_label(),
-            d.suspects
-                .first()
-                .map(|s| s.fit.label())
-                .unwrap_or_default(),
-            c.joint
-                .as_ref()
-                .map(|j| format!("{} {}", j.verdict().name(), j.named_label()))
-                .unwrap_or_default()
-        );
-        let names: Vec<&str> = c.spec.effects.iter().map(|e| e.name()).collect();
-        let truth = match (names.is_empty(), c.spec.wrong_stated) {
-            (false, Some(_)) => format!("{} + wrong value", names.join("+")),
-            (false, None) => names.join("+"),
-            (true, Some(_)) => "wrong stated value".into(),
-            (true, None) => "none".into(),
-        };
-        let col = verdicts
+        let truth = trust::truth_label(&c.spec);
+        let case_bets: Vec<trust::Bet> = c
+            .reports
             .iter()
-            .position(|v| *v == d.verdict().name())
-            .unwrap();
-        matrix.entry(truth).or_default()[col] += 1;
-        if let Some(ok) = covers(&c.spec, d) {
+            .map(|(name, r)| trust::bet(name, r, &truth))
+            .collect();
+        print_case(c, &case_bets[0]);
+        bets.extend(case_bets);
+        if let Some(ok) = covers(&c.spec, &c.first) {
             intervals += 1;
             covered += ok as usize;
         }
@@ -237,16 +433,15 @@ fn diagnosis_is_never_confidently_wrong_and_its_next_test_decides() {
                 .map(|f| format!("{}: {f}", c.spec.name)),
         );
     }
-    println!(
-        "\nconfusion by verdict (rows: truth)\n{:<40} {:>10} {:>10} {:>13} {:>12} {:>6}",
-        "", "named", "ambiguous", "inconclusive", "unexplained", "none"
-    );
-    for (truth, row) in &matrix {
-        println!(
-            "{truth:<40} {:>10} {:>10} {:>13} {:>12} {:>6}",
-            row[0], row[1], row[2], row[3], row[4]
-        );
+    if let Ok(dir) = std::env::var("HYDROWAVE_TRUST_OUT") {
+        write_bets(Path::new(&dir), &bets);
     }
+    print_confusion(&cases);
+    println!("\ndiscovered beyond the vocabulary");
+    for c in &cases {
+        print_discovered(c, &c.reports[0].1);
+    }
+    all.extend(reliability(&bets));
     println!("95 % intervals holding the true value: {covered} of {intervals}");
     // 95 % nominal: with n intervals, fewer than n - 3 covered is below the binomial 2.5 % tail
     // for the n of this suite (about 20).

@@ -110,6 +110,11 @@ enum Command {
         /// Also write the trust suite: two effects, DAQ faults, wrong stated values, look-alikes.
         #[arg(long)]
         trust: bool,
+        /// Also write the recordings of physics outside the vocabulary (valve hysteresis, a seal
+        /// dragging by position, turbulent leakage, a worn edge, an oscillating supply, a drifting
+        /// valve null, a weight on the rod).
+        #[arg(long)]
+        outside: bool,
         /// DAQ fault: this many outlier spikes per channel.
         #[arg(long, default_value_t = 0)]
         spikes: usize,
@@ -257,6 +262,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             only,
             rate,
             trust,
+            outside,
             spikes,
             dropouts,
             jitter,
@@ -275,6 +281,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let mut specs = hydrowave::emulator::suite(duration);
             if trust {
                 specs.extend(hydrowave::emulator::trust_suite(duration));
+            }
+            if outside {
+                specs.extend(hydrowave::emulator::outside_suite(duration));
             }
             for mut spec in specs {
                 if only
@@ -455,26 +464,16 @@ fn run_diagnose(
         d.recording,
         hydrowave::diagnose::html::headline(&d)
     );
+    let mm = |m: f64| hydrowave::diagnose::units::engineering(m, "m");
     println!(
-        "position RMS {:.4} mm -> {:.4} mm ({:.1}x), noise {:.4} mm; {} simulations in {secs:.1} s",
-        d.baseline.position_rms * 1e3,
-        d.final_metrics.position_rms * 1e3,
+        "position RMS {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
+        mm(d.baseline.position_rms),
+        mm(d.final_metrics.position_rms),
         d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),
-        d.position_noise * 1e3,
+        mm(d.position_noise),
         d.simulations
     );
-    for (i, v, (lo, hi)) in d.final_fit.parameter_values() {
-        let info = hydrowave::model::params::parameter_info(i);
-        println!(
-            "  {} = {v:.4e} {} (95 % [{lo:.3e}, {hi:.3e}])",
-            info.name, info.unit
-        );
-    }
-    for w in &d.selection.probabilities {
-        if w.probability >= 0.01 {
-            println!("  p({}) = {:.2}", w.label, w.probability);
-        }
-    }
+    print_final_model(&d);
     println!(
         "wrote {}/report.html, report.json, report.md{}, HydroWave.fmu{}",
         out.display(),
@@ -490,6 +489,41 @@ fn run_diagnose(
         }
     );
     Ok(())
+}
+
+/// The final model's values in engineering units with their intervals, the discovered terms in
+/// words, and the hypotheses that carry weight.
+fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
+    use hydrowave::diagnose::units::engineering;
+    let at_bound: Vec<usize> = d.bounds_reached().iter().map(|b| b.index).collect();
+    for (i, v, (lo, hi)) in d.final_fit.parameter_values() {
+        let info = hydrowave::model::params::parameter_info(i);
+        let ci = if at_bound.contains(&i) {
+            "at the bound of its range".to_string()
+        } else {
+            format!(
+                "95 %: {} to {}",
+                engineering(lo, info.unit),
+                engineering(hi, info.unit)
+            )
+        };
+        println!("  {} = {} ({ci})", info.name, engineering(v, info.unit));
+    }
+    if let Some(disc) = &d.discovery {
+        for (term, slot) in disc.fit.hypothesis.term_slots() {
+            let c = d.final_fit.params.get(slot + 1);
+            println!(
+                "  discovered ({}): {}",
+                term.balance.name(),
+                hydrowave::diagnose::discover::library::describe(&term, c)
+            );
+        }
+    }
+    for w in &d.selection.probabilities {
+        if w.probability >= 0.01 {
+            println!("  p({}) = {:.2}", w.label, w.probability);
+        }
+    }
 }
 
 fn envelope(

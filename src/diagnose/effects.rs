@@ -86,7 +86,7 @@ impl Effect {
     }
 
     /// The parameters fitted for this effect (model.md names), with their search ranges; the
-    /// first is the main one (the effect is absent at its low end).
+    /// first is the main one (the effect is absent at one end, `absent_at_high`).
     pub fn parameters(self) -> Vec<FitParameter> {
         let p = FitParameter::new;
         match self {
@@ -145,6 +145,12 @@ impl Effect {
                 &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
             )],
         }
+    }
+
+    /// Whether the effect is absent at the high end of its main parameter's range (a pump that
+    /// delivers its full flow has no droop); the others are absent at the low end.
+    pub fn absent_at_high(self) -> bool {
+        self == Effect::SupplyPressureDroop
     }
 
     /// Switches the effect's structure on (the pump model for droop) before its values are set.

@@ -44,6 +44,9 @@ const FD_STEP: f64 = 1e-2;
 /// Starts lie within tanh(2.5) = 0.987 of the range's middle-to-bound distance.
 const START_THETA: f64 = 2.5;
 
+/// How far beyond its residual's robust spread (and the noise) a sample is an outlier.
+const OUTLIER_SPREAD: f64 = 8.0;
+
 /// Block length of the autocorrelation estimate, s.
 const BLOCK_S: f64 = 0.25;
 
@@ -104,6 +107,14 @@ impl Score {
             .iter()
             .map(|c| c.1.sqrt())
             .fold(0.0, f64::max)
+    }
+
+    /// The channel with the largest RMS in noise units, and that RMS.
+    pub fn worst_channel(&self) -> (&'static str, f64) {
+        self.per_channel
+            .iter()
+            .map(|c| (c.0, c.1.sqrt()))
+            .fold(("position", 0.0), |a, b| if b.1 > a.1 { b } else { a })
     }
 
     pub fn channel_ms(&self, name: &str) -> f64 {
@@ -226,6 +237,67 @@ impl<'a> Dataset<'a> {
         DVector::from_vec(r)
     }
 
+    /// Rows of each part's window (per channel, in `parts` and `channels` order) where `pred`'s
+    /// residual is an outlier against the residual's own robust spread: beyond `OUTLIER_SPREAD`
+    /// robust standard deviations and the same many noise standard deviations. DAQ spikes the
+    /// screen missed look like that; a missing effect, spread over many rows, does not.
+    pub fn outliers(&self, pred: &Prediction) -> Vec<Vec<bool>> {
+        let mut mask = vec![];
+        for (p, tr) in self.parts.iter().zip(pred) {
+            for c in &p.channels {
+                let model = tr.channel(c.name).expect("fit channels are traced");
+                let r: Vec<f64> = (0..p.window)
+                    .map(|k| (c.measured[k] - model[k]) / c.noise)
+                    .collect();
+                let mut a: Vec<f64> = r
+                    .iter()
+                    .filter(|x| x.is_finite())
+                    .map(|x| x.abs())
+                    .collect();
+                a.sort_by(|x, y| x.total_cmp(y));
+                let spread = (1.4826 * a.get(a.len() / 2).copied().unwrap_or(1.0)).max(1.0);
+                mask.push(
+                    r.iter()
+                        .map(|x| x.abs() > OUTLIER_SPREAD * spread)
+                        .collect(),
+                );
+            }
+        }
+        mask
+    }
+
+    /// Per-channel mean squared residuals of `pred` over the windows, the rows of `mask` left
+    /// out (as `outliers` gives it).
+    pub fn masked_ms(&self, pred: &Prediction, mask: &[Vec<bool>]) -> Vec<(&'static str, f64)> {
+        let mut per: Vec<(&'static str, f64, usize)> = vec![];
+        let mut m = mask.iter();
+        for (p, tr) in self.parts.iter().zip(pred) {
+            for c in &p.channels {
+                let out = m.next().map(|v| v.as_slice()).unwrap_or(&[]);
+                let model = tr.channel(c.name).expect("fit channels are traced");
+                let (mut s, mut n) = (0.0, 0usize);
+                let rows = c.measured.iter().zip(model).take(p.window).enumerate();
+                for (k, (y, m)) in rows {
+                    let d = (y - m) / c.noise;
+                    if d.is_finite() && !out.get(k).copied().unwrap_or(false) {
+                        s += d * d;
+                        n += 1;
+                    }
+                }
+                match per.iter_mut().find(|x| x.0 == c.name) {
+                    Some(x) => {
+                        x.1 += s;
+                        x.2 += n;
+                    }
+                    None => per.push((c.name, s, n)),
+                }
+            }
+        }
+        per.into_iter()
+            .map(|(name, s, n)| (name, s / n.max(1) as f64))
+            .collect()
+    }
+
     /// The score of a prediction over `which` rows (missing samples left out).
     pub fn score(&self, pred: &Prediction, which: Rows) -> Score {
         let mut per: Vec<(&'static str, f64, usize)> = vec![];
@@ -299,6 +371,11 @@ impl<'a> Dataset<'a> {
             }
         }
         tau
+    }
+
+    /// Analysed rows (of all parts): what the probabilities are taken over.
+    pub fn window_rows(&self) -> usize {
+        self.parts.iter().map(|p| p.window).sum()
     }
 
     /// Training rows (of all parts), the count BIC is taken over.
@@ -498,23 +575,72 @@ pub struct Fitted {
     pub simulations: usize,
 }
 
+/// A fitted parameter that ended at the edge of its range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundReached {
+    pub index: usize,
+    pub lower: bool,
+    /// The range of the parameter's value.
+    pub range: (f64, f64),
+}
+
 impl Fitted {
     pub fn label(&self) -> String {
         self.hypothesis.label()
     }
 
     /// The effect's main parameter came out at the "absent" end of its range (within a factor 2
-    /// of a log range's low end or 2 % of a linear one): the fit switched it off.
+    /// of a log range's end or 2 % of a linear one): the fit switched it off.
     pub fn at_absent_bound(&self) -> bool {
         let Some(last) = self.hypothesis.effects().last() else {
             return false;
         };
         let main = last.parameters()[0];
         let v = self.params.get(main.index);
-        match main.scale {
-            Scale::Log => v < 2.0 * main.lo,
-            Scale::Linear => v < main.lo + 0.02 * (main.hi - main.lo),
+        match (main.scale, last.absent_at_high()) {
+            (Scale::Log, false) => v < 2.0 * main.lo,
+            (Scale::Log, true) => v > 0.5 * main.hi,
+            (Scale::Linear, false) => v < main.lo + 0.02 * (main.hi - main.lo),
+            (Scale::Linear, true) => v > main.hi - 0.02 * (main.hi - main.lo),
         }
+    }
+
+    /// The parameters that ended at a bound the data, not the physics, set: a declared
+    /// (`uncertain`) range or a suspect's search range at either end, an effect's range at the
+    /// end where the effect is strongest (its other end is the effect switched off, and a
+    /// ratio's lower end is a physical limit).
+    pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
+        let suspect = match self.hypothesis {
+            Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),
+            _ => None,
+        };
+        let effects = self.hypothesis.effects();
+        self.free
+            .iter()
+            .zip(&self.values)
+            .filter_map(|(p, &v)| {
+                let theta = to_theta(p, v);
+                if theta.abs() <= PINNED_THETA {
+                    return None;
+                }
+                let lower = theta < 0.0;
+                let either = uncertain.contains(&p.index) || suspect == Some(p.index);
+                let strong_end_is_low = effects
+                    .iter()
+                    .any(|e| e.absent_at_high() && e.parameters()[0].index == p.index);
+                let counts = either || lower == strong_end_is_low;
+                let scale = p.parameter_value(&self.params, 1.0);
+                let range = match p.ratio_to {
+                    Some(_) => (p.lo * scale, p.hi * scale),
+                    None => (p.lo, p.hi),
+                };
+                counts.then_some(BoundReached {
+                    index: p.index,
+                    lower,
+                    range,
+                })
+            })
+            .collect()
     }
 
     /// (parameter index, value, ci95 of the value) of every free parameter.

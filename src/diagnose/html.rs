@@ -1,7 +1,7 @@
 //! The human-readable reports: report.html (one self-contained page, plots embedded, read first
 //! by the engineer) and report.md, both drawn from the same report.json values.
 
-use super::select::Verdict;
+use super::verdict::Verdict;
 use super::Diagnosis;
 use crate::files::FileError;
 use base64::Engine as _;
@@ -16,7 +16,18 @@ fn line(s: &mut String, text: &str) {
 /// The verdict in one sentence, with what to do next.
 pub fn headline(d: &Diagnosis) -> String {
     let s = &d.selection;
+    let discovered = d
+        .discovery
+        .as_ref()
+        .is_some_and(|x| x.fit.hypothesis == d.final_fit.hypothesis);
+    let stated_leads = s
+        .probabilities
+        .first()
+        .is_some_and(|w| w.kind == super::rules::Kind::Stated);
     let todo = match s.verdict {
+        Verdict::Named if discovered => {
+            "The final model (HydroWave.fmu) carries the fitted effects and the discovered correction terms."
+        }
         Verdict::Named => "The final model (HydroWave.fmu) carries the fitted effect.",
         Verdict::Ambiguous => {
             "Run the next test (next_test.csv) on the rig and diagnose both recordings together."
@@ -24,8 +35,14 @@ pub fn headline(d: &Diagnosis) -> String {
         Verdict::Inconclusive => {
             "Run the stronger test (next_test.csv) and diagnose both recordings together."
         }
-        Verdict::Unexplained => {
+        Verdict::Unexplained if stated_leads => {
             "Check the suspect stated values first; the FMU is left at the nominal model."
+        }
+        Verdict::Unexplained if discovered => {
+            "The final model (HydroWave.fmu) carries the discovered correction terms; no effect of the vocabulary is named."
+        }
+        Verdict::Unexplained => {
+            "No term of the correction library explains it either; the FMU is left at the nominal model."
         }
         Verdict::None => "No change to the model: the FMU is the nominal one.",
     };
@@ -38,12 +55,15 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-fn num(v: &Value) -> String {
-    v.as_f64().map(|x| format!("{x:.4e}")).unwrap_or_default()
+/// A report value in engineering form with its unit.
+fn eng(v: &Value, unit: &str) -> String {
+    v.as_f64()
+        .map(|x| super::units::engineering(x, unit))
+        .unwrap_or_default()
 }
 
-/// Rows of (name, value, ci lo, ci hi, unit) of the final model's parameters.
-fn parameter_rows(report: &Value) -> Vec<[String; 4]> {
+/// Rows of (name, value, 95 % interval) of the final model's parameters, in engineering form.
+fn parameter_rows(report: &Value) -> Vec<[String; 3]> {
     let fitted = report["fitted_parameters"]
         .as_object()
         .cloned()
@@ -56,17 +76,13 @@ fn parameter_rows(report: &Value) -> Vec<[String; 4]> {
         .iter()
         .chain(calibrated.iter())
         .map(|(k, v)| {
+            let unit = crate::model::params::variable_by_name(k).map_or("", |v| v.unit);
             let u = &report["parameter_uncertainty"][k];
             let ci = match u["ci95"].as_array() {
-                Some(a) if a.len() == 2 => format!("[{}, {}]", num(&a[0]), num(&a[1])),
-                _ => "-".into(),
+                Some(a) if a.len() == 2 => format!("{} to {}", eng(&a[0], unit), eng(&a[1], unit)),
+                _ => "none: at the bound of its range".into(),
             };
-            [
-                k.clone(),
-                num(v),
-                ci,
-                u["unit"].as_str().unwrap_or("").to_string(),
-            ]
+            [k.clone(), eng(v, unit), ci]
         })
         .collect()
 }
@@ -113,7 +129,45 @@ fn probability_rows(report: &Value) -> Vec<Vec<String>> {
         .unwrap_or_default();
     p.sort_by(|a, b| b.1.total_cmp(&a.1));
     p.into_iter()
-        .map(|(k, v)| vec![k, format!("{:.3}", v)])
+        .map(|(k, v)| {
+            let note = report["probability_notes"][&k]
+                .as_str()
+                .unwrap_or("")
+                .to_string();
+            vec![k, format!("{v:.3}"), note]
+        })
+        .collect()
+}
+
+/// Rows of the discovered terms: balance, what it does, its coefficients, share, held-out gain.
+fn discovered_rows(report: &Value) -> Vec<Vec<String>> {
+    report["discovered"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|t| {
+            let coefficients: Vec<String> = t["coefficients"]
+                .as_object()
+                .into_iter()
+                .flatten()
+                .map(|(name, c)| {
+                    let unit = c["unit"].as_str().unwrap_or("");
+                    let ci = c["ci95"]
+                        .as_array()
+                        .filter(|a| a.len() == 2)
+                        .map(|a| format!(" (95 %: {} to {})", eng(&a[0], unit), eng(&a[1], unit)))
+                        .unwrap_or_default();
+                    format!("{name} = {}{ci}", eng(&c["value"], unit))
+                })
+                .collect();
+            vec![
+                t["balance"].as_str().unwrap_or("").into(),
+                t["description"].as_str().unwrap_or("").into(),
+                coefficients.join("; "),
+                format!("{:.0} %", t["explains_percent"].as_f64().unwrap_or(0.0)),
+                format!("{:.1} x", t["heldout_gain"].as_f64().unwrap_or(0.0)),
+            ]
+        })
         .collect()
 }
 
@@ -143,11 +197,11 @@ fn suspect_rows(report: &Value) -> Vec<Vec<String>> {
         .map(|a| {
             a.iter()
                 .map(|s| {
+                    let unit = s["unit"].as_str().unwrap_or("");
                     vec![
                         s["name"].as_str().unwrap_or("").to_string(),
-                        num(&s["stated"]),
-                        num(&s["would_be"]),
-                        s["unit"].as_str().unwrap_or("").to_string(),
+                        eng(&s["stated"], unit),
+                        eng(&s["would_be"], unit),
                         format!("{:.0}", s["explains_percent"].as_f64().unwrap_or(0.0)),
                     ]
                 })
@@ -162,31 +216,29 @@ h1{font-size:1.5em}.verdict{font-size:1.25em;padding:.8em;border-left:6px solid 
 td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}th{background:#eee}img{max-width:100%}\
 figure{margin:1em 0}figcaption{color:#555;font-size:.9em}";
 
-/// The self-contained page.
-pub fn html(
-    d: &Diagnosis,
-    report: &Value,
-    dir: &Path,
-    elapsed_s: f64,
-) -> Result<String, FileError> {
-    let mut s = String::new();
-    let warn = if d.verdict() == Verdict::Named || d.verdict() == Verdict::None {
-        ""
+/// The summary under the verdict: what the models leave, what remains.
+fn summary(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
+    let mm = |m: f64| super::units::engineering(m, "m");
+    let still = &report["still_missing"];
+    let left = if still["visible"].as_bool().unwrap_or(false) {
+        format!(
+            " The final model still leaves {:.1} x noise in {}.",
+            still["worst_over_noise"].as_f64().unwrap_or(0.0),
+            still["worst_channel"].as_str().unwrap_or("")
+        )
     } else {
-        " warn"
+        String::new()
     };
-    s.push_str(&format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.recording)));
-    s.push_str(&format!(
-        "<h1>Diagnosis of {}</h1><p class=\"verdict{warn}\">{}</p>",
-        esc(&d.recording),
-        esc(&headline(d))
-    ));
-    s.push_str(&format!("<p>Position RMS {:.4} mm (nominal) &rarr; {:.4} mm (final); position noise {:.4} mm; nominal residual {:.2} x noise (worst channel). {} rows, {} simulations, {:.1} s.</p>",
-        d.baseline.position_rms * 1e3, d.final_metrics.position_rms * 1e3, d.position_noise * 1e3, d.noise_ratio,
-        d.recordings[0].rows, d.simulations, elapsed_s));
-    s.push_str("<h2>How sure</h2>");
+    format!("<p>Position RMS {} (nominal) &rarr; {} (final); position noise {}; nominal residual {:.1} x noise (worst channel).{} {} rows, {} simulations, {:.1} s.</p>",
+        mm(d.baseline.position_rms), mm(d.final_metrics.position_rms), mm(d.position_noise), d.noise_ratio,
+        esc(&left), d.recordings[0].rows, d.simulations, elapsed_s)
+}
+
+/// How sure: the probability space with the notes on moved weight, and the alternatives.
+fn how_sure(report: &Value) -> String {
+    let mut s = String::from("<h2>How sure</h2>");
     s.push_str(&table(
-        &["hypothesis", "probability"],
+        &["hypothesis", "probability", "note"],
         &probability_rows(report),
     ));
     if let Some(alts) = report["alternatives"].as_array().filter(|a| !a.is_empty()) {
@@ -206,30 +258,59 @@ pub fn html(
             &rows,
         ));
     }
+    s
+}
+
+/// The model: discovered terms, fitted values with intervals, bounds reached, suspects.
+fn model_sections(report: &Value) -> String {
+    let mut s = String::new();
+    let found = discovered_rows(report);
+    if !found.is_empty() {
+        s.push_str("<h2>Found beyond the vocabulary</h2><p>Terms of the correction library that pass the evidence rules of an effect; the final model and HydroWave.fmu carry them as <code>correction.*</code> parameters.</p>");
+        s.push_str(&table(
+            &[
+                "balance",
+                "what it does",
+                "coefficients",
+                "share of the residual",
+                "held-out gain",
+            ],
+            &found,
+        ));
+    }
     let params: Vec<Vec<String>> = parameter_rows(report)
         .into_iter()
         .map(|r| r.to_vec())
         .collect();
     if !params.is_empty() {
         s.push_str("<h2>Fitted values (95 % intervals)</h2>");
-        s.push_str(&table(
-            &["parameter", "value", "95 % interval", "unit"],
-            &params,
-        ));
+        s.push_str(&table(&["parameter", "value", "95 % interval"], &params));
         s.push_str(&format!(
             "<p>Intervals: {}.</p>",
             esc(super::report::INTERVAL_METHOD)
+        ));
+    }
+    for b in report["bounds_reached"].as_array().into_iter().flatten() {
+        s.push_str(&format!(
+            "<p class=\"warn\">{} ended at the {} bound of its range: the range or the model is wrong.</p>",
+            esc(b["name"].as_str().unwrap_or("")),
+            esc(b["bound"].as_str().unwrap_or(""))
         ));
     }
     let suspects = suspect_rows(report);
     if !suspects.is_empty() {
         s.push_str("<h2>Stated values to check</h2>");
         s.push_str(&table(
-            &["parameter", "stated", "would be", "unit", "explains [%]"],
+            &["parameter", "stated", "would be", "explains [%]"],
             &suspects,
         ));
     }
-    s.push_str("<h2>Where the nominal model disagreed</h2>");
+    s
+}
+
+/// Where the nominal model disagreed, what to do next, and the data quality.
+fn where_and_next(d: &Diagnosis, report: &Value, dir: &Path) -> Result<String, FileError> {
+    let mut s = String::from("<h2>Where the nominal model disagreed</h2>");
     s.push_str(&table(
         &["regime", "rows", "nominal RMS [mm]", "final RMS [mm]"],
         &regime_rows(d),
@@ -255,16 +336,54 @@ pub fn html(
         )?);
     }
     let q = &report["data_quality"];
-    s.push_str(&format!("<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {:.2e} s), {} empty cells, {} outliers set aside, {} gaps.</p>",
-        q["rows"], q["rate_hz"].as_f64().unwrap_or(0.0), q["time_jitter_s"].as_f64().unwrap_or(0.0), q["missing"], q["outliers"],
+    s.push_str(&format!("<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {}), {} empty cells, {} outliers set aside, {} gaps.</p>",
+        q["rows"], q["rate_hz"].as_f64().unwrap_or(0.0), eng(&q["time_jitter_s"], "s"), q["missing"], q["outliers"],
         q["gaps"].as_array().map(|g| g.len()).unwrap_or(0)));
+    Ok(s)
+}
+
+/// The self-contained page.
+pub fn html(
+    d: &Diagnosis,
+    report: &Value,
+    dir: &Path,
+    elapsed_s: f64,
+) -> Result<String, FileError> {
+    let warn = if d.verdict() == Verdict::Named || d.verdict() == Verdict::None {
+        ""
+    } else {
+        " warn"
+    };
+    let mut s = format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.recording));
+    s.push_str(&format!(
+        "<h1>Diagnosis of {}</h1><p class=\"verdict{warn}\">{}</p>",
+        esc(&d.recording),
+        esc(&headline(d))
+    ));
+    s.push_str(&summary(d, report, elapsed_s));
+    s.push_str(&how_sure(report));
+    s.push_str(&model_sections(report));
+    s.push_str(&where_and_next(d, report, dir)?);
     s.push_str("</body></html>\n");
     Ok(s)
+}
+
+/// A Markdown table of `rows` under `head`.
+fn md_table(s: &mut String, head: &[&str], rows: &[Vec<String>]) {
+    if rows.is_empty() {
+        return;
+    }
+    line(s, &format!("\n| {} |", head.join(" | ")));
+    line(s, &format!("|{}", "---|".repeat(head.len())));
+    for r in rows {
+        line(s, &format!("| {} |", r.join(" | ").replace('\n', " ")));
+    }
 }
 
 /// The same content as Markdown, with the plots beside it.
 pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     let mut s = String::new();
+    let mm = |m: f64| super::units::engineering(m, "m");
     line(
         &mut s,
         &format!("# Diagnosis of {}\n\n**{}**\n", d.recording, headline(d)),
@@ -272,31 +391,35 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     line(
         &mut s,
         &format!(
-            "Position RMS {:.4} mm -> {:.4} mm; noise {:.4} mm; {} simulations, {:.1} s.\n",
-            d.baseline.position_rms * 1e3,
-            d.final_metrics.position_rms * 1e3,
-            d.position_noise * 1e3,
+            "Position RMS {} -> {}; noise {}; {} simulations, {:.1} s.",
+            mm(d.baseline.position_rms),
+            mm(d.final_metrics.position_rms),
+            mm(d.position_noise),
             d.simulations,
             elapsed_s
         ),
     );
-    line(&mut s, "| hypothesis | probability |\n|---|---|");
-    for r in probability_rows(report) {
-        line(&mut s, &format!("| {} | {} |", r[0], r[1]));
-    }
-    let params = parameter_rows(report);
-    if !params.is_empty() {
-        line(
-            &mut s,
-            "\n| parameter | value | 95 % interval | unit |\n|---|---|---|---|",
-        );
-        for r in params {
-            line(
-                &mut s,
-                &format!("| {} | {} | {} | {} |", r[0], r[1], r[2], r[3]),
-            );
-        }
-    }
+    md_table(
+        &mut s,
+        &["hypothesis", "probability", "note"],
+        &probability_rows(report),
+    );
+    md_table(
+        &mut s,
+        &[
+            "balance",
+            "what it does",
+            "coefficients",
+            "share of the residual",
+            "held-out gain",
+        ],
+        &discovered_rows(report),
+    );
+    let params: Vec<Vec<String>> = parameter_rows(report)
+        .into_iter()
+        .map(|r| r.to_vec())
+        .collect();
+    md_table(&mut s, &["parameter", "value", "95 % interval"], &params);
     for a in report["alternatives"].as_array().into_iter().flatten() {
         line(
             &mut s,
@@ -311,8 +434,8 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
         line(
             &mut s,
             &format!(
-                "\n- check stated `{}` = {} (would be {} {}, explains {} %)",
-                r[0], r[1], r[2], r[3], r[4]
+                "\n- check stated `{}` = {} (would be {}, explains {} %)",
+                r[0], r[1], r[2], r[3]
             ),
         );
     }

@@ -1,8 +1,11 @@
-//! A hypothesis is one explanation of a recording: the nominal model, one or two effects of the
-//! vocabulary added to it, or one stated (sidecar) parameter that is simply wrong. Each says which
-//! parameters a fit may move and how it changes the rig's parameters.
+//! A hypothesis is one explanation of a recording: the nominal model, effects of the vocabulary
+//! added to it, one stated (sidecar) parameter that is simply wrong, or terms of the correction
+//! library beyond the vocabulary. Each says which parameters a fit may move and how it changes
+//! the rig's parameters.
 
+use super::discover::library::{coefficient_limit, TermForm};
 use super::effects::{Effect, FitParameter, Scale};
+use crate::model::correction::{Form, SLOTS};
 use crate::model::params::{param, parameter_info};
 use crate::model::Parameters;
 
@@ -16,6 +19,8 @@ pub enum Hypothesis {
     Suspect(usize),
     /// A wrong stated parameter and, once it is corrected, effects on top.
     Corrected(usize, Vec<Effect>),
+    /// Effects of the vocabulary (possibly none) with terms of the correction library on top.
+    Discovered(Vec<Effect>, Vec<TermForm>),
 }
 
 /// Stated parameters a test log can get wrong, fitted one at a time as suspects. Left out: the
@@ -62,12 +67,44 @@ impl Hypothesis {
                 parameter_info(*i).name,
                 Hypothesis::Effects(e.clone()).label()
             ),
+            Hypothesis::Discovered(e, t) => {
+                let mut parts: Vec<String> = e.iter().map(|e| e.name().to_string()).collect();
+                parts.extend(t.iter().map(|t| {
+                    format!(
+                        "{}:{}",
+                        t.balance.name(),
+                        super::discover::library::form_name(t)
+                    )
+                }));
+                parts.join("+")
+            }
         }
     }
 
     pub fn effects(&self) -> &[Effect] {
         match self {
-            Hypothesis::Effects(e) | Hypothesis::Corrected(_, e) => e,
+            Hypothesis::Effects(e) | Hypothesis::Corrected(_, e) | Hypothesis::Discovered(e, _) => {
+                e
+            }
+            _ => &[],
+        }
+    }
+
+    /// Each correction term with the index of its slot's first parameter (`correction.*_form`;
+    /// the coefficient, frequency and phase follow).
+    pub fn term_slots(&self) -> Vec<(TermForm, usize)> {
+        let terms = self.terms();
+        terms
+            .iter()
+            .zip(term_slots(terms))
+            .map(|(t, slot)| (*t, t.balance.slot_parameter(slot.min(SLOTS - 1))))
+            .collect()
+    }
+
+    /// The correction terms a discovered hypothesis adds.
+    pub fn terms(&self) -> &[TermForm] {
+        match self {
+            Hypothesis::Discovered(_, t) => t,
             _ => &[],
         }
     }
@@ -83,13 +120,44 @@ impl Hypothesis {
                 free.extend(e.iter().flat_map(|e| e.parameters()));
                 free
             }
+            Hypothesis::Discovered(e, terms) => {
+                let mut free: Vec<FitParameter> = e.iter().flat_map(|e| e.parameters()).collect();
+                for (t, slot) in terms.iter().zip(term_slots(terms)) {
+                    let i = t.balance.slot_parameter(slot);
+                    let c = coefficient_limit(t.balance);
+                    free.push(FitParameter::new(i + 1, -c, c, Scale::Linear, &[]));
+                    if t.form == Form::Periodic {
+                        let pi = std::f64::consts::PI;
+                        let (f, span) = (t.frequency_hz(), super::discover::FREQUENCY_SPAN);
+                        free.push(FitParameter::new(
+                            i + 2,
+                            f * (1.0 - span),
+                            f * (1.0 + span),
+                            Scale::Linear,
+                            &[],
+                        ));
+                        free.push(FitParameter::new(i + 3, -pi, pi, Scale::Linear, &[]));
+                    }
+                }
+                free
+            }
         }
     }
 
-    /// Switches the structure on (the pump model for droop) before values are set.
+    /// Switches the structure on (the pump model for droop, the correction terms' forms) before
+    /// values are set.
     pub fn enable(&self, p: &mut Parameters) -> Option<()> {
         for e in self.effects() {
             e.enable(p).ok()?;
+        }
+        let terms = self.terms();
+        for (t, slot) in terms.iter().zip(term_slots(terms)) {
+            if slot >= SLOTS {
+                return None;
+            }
+            let i = t.balance.slot_parameter(slot);
+            p.set(i, t.form.code() as f64).ok()?;
+            p.set(i + 2, t.frequency_hz()).ok()?;
         }
         Some(())
     }
@@ -125,6 +193,22 @@ impl Hypothesis {
             }
         }
     }
+}
+
+/// The slot each term takes in its balance: the first free one, in order (at most `SLOTS` terms
+/// per balance: a further one gets `SLOTS`, and the hypothesis does not apply).
+fn term_slots(terms: &[TermForm]) -> Vec<usize> {
+    terms
+        .iter()
+        .enumerate()
+        .map(|(k, t)| {
+            terms[..k]
+                .iter()
+                .filter(|o| o.balance == t.balance)
+                .count()
+                .min(SLOTS)
+        })
+        .collect()
 }
 
 /// The search range of a stated value suspected wrong: a factor `SUSPECT_FACTOR` each way.

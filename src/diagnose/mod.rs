@@ -4,11 +4,13 @@
 //!
 //! The pipeline is a sequence of named stages, each a function with typed input and output:
 //! screen (data quality) -> calibrate (the nominal model) -> fit hypotheses (every effect) ->
-//! suspects (every stated parameter alone) -> pairs (a second effect on the best) -> decide
-//! (verdict, probabilities, alternatives) -> next test (when the data cannot decide) ->
-//! correct (the final model over every row) -> localise (regime windows). The decision rules
-//! are written once, in `rules.rs`.
+//! suspects (every stated parameter alone) -> structures (effects added one at a time, up to
+//! three) -> corrected (a suspect with an effect on top, when a stated value is in play) ->
+//! decide (the probability space, the verdict, alternatives) -> next test (when the data cannot
+//! decide) -> correct (the final model over every row) -> localise (regime windows). The
+//! decision rules are written once, in `rules.rs`.
 
+pub mod discover;
 pub mod effects;
 pub mod fit;
 pub mod html;
@@ -21,6 +23,8 @@ pub mod replay;
 pub mod report;
 pub mod rules;
 pub mod select;
+pub mod units;
+pub mod verdict;
 
 use effects::Effect;
 use fit::{fit, Dataset, Fitted};
@@ -29,9 +33,10 @@ use next_test::NextTest;
 use quality::DataQuality;
 use recording::Recording;
 use replay::{replay, Trace};
-use select::{Evidence, Selection, Suspect, Verdict};
+use select::{Structures, Suspect};
 use std::sync::Mutex;
 use std::time::Instant;
+use verdict::{Evidence, Selection, Verdict};
 
 pub use rules::{BIC_MARGIN, HELDOUT_GAIN, NONE_RATIO, SEPARATION, UNEXPLAINED_RATIO};
 
@@ -106,8 +111,13 @@ pub struct Diagnosis {
     /// The nominal model with the uncertain parameters calibrated.
     pub nominal_fit: Fitted,
     pub singles: Vec<Fitted>,
-    pub pairs: Vec<Fitted>,
+    /// The effects added one at a time (the accepted chain) and every combination tried.
+    pub structures: Structures,
     pub suspects: Vec<Suspect>,
+    /// The first suspect corrected with each effect on top, when a stated value was in play.
+    pub corrected_fits: Vec<Fitted>,
+    /// The discovery the final model is, when it is one.
+    pub discovery: Option<discover::Discovery>,
     pub selection: Selection,
     pub named: Vec<Effect>,
     /// The final model: the winner of a named or ambiguous verdict, else the nominal one.
@@ -117,6 +127,8 @@ pub struct Diagnosis {
     /// The nominal residual, worst channel, in noise units.
     pub noise_ratio: f64,
     pub unexplained: bool,
+    /// What the final model leaves: worst channel, noise units RMS.
+    pub still_missing: (&'static str, f64),
     pub windows: Vec<Standout>,
     pub regimes_before: Vec<(&'static str, f64, usize)>,
     pub regimes_after: Vec<(&'static str, f64, usize)>,
@@ -144,9 +156,21 @@ impl Diagnosis {
         self.selection.verdict
     }
 
-    /// Whether the corrected FMU differs from the nominal one.
+    /// The parameters the sidecar declared uncertain (calibrated in every hypothesis).
+    pub fn uncertain_indices(&self) -> Vec<usize> {
+        self.nominal_fit.free.iter().map(|p| p.index).collect()
+    }
+
+    /// The final model's parameters that ended at a bound (they get no interval).
+    pub fn bounds_reached(&self) -> Vec<fit::BoundReached> {
+        self.final_fit.bounds_reached(&self.uncertain_indices())
+    }
+
+    /// Whether the corrected FMU differs from the nominal one (effects, discovered terms or
+    /// calibrated values).
     pub fn changes_model(&self) -> bool {
-        !self.named.is_empty() || !self.nominal_fit.free.is_empty()
+        self.final_fit.hypothesis != self.nominal_fit.hypothesis
+            || !self.nominal_fit.free.is_empty()
     }
 }
 
@@ -158,12 +182,14 @@ pub struct Progress<'a> {
 }
 
 /// Expected share of the work of each stage (they add up to 100).
-const WORK: [(&str, f64); 8] = [
+const WORK: [(&str, f64); 10] = [
     ("screen", 1.0),
     ("calibrate", 3.0),
-    ("fit effects", 36.0),
-    ("suspects", 20.0),
-    ("pairs", 30.0),
+    ("fit effects", 32.0),
+    ("suspects", 16.0),
+    ("structures", 22.0),
+    ("corrected", 6.0),
+    ("discover", 10.0),
     ("next test", 2.0),
     ("correct", 6.0),
     ("localise", 2.0),
@@ -340,6 +366,92 @@ fn file_name(rec: &Recording) -> String {
         .unwrap_or_default()
 }
 
+/// Stage: a stated value in play (its fit is the most probable hypothesis tried, or close to it)
+/// corrected, with each effect on top.
+fn fit_corrected(data: &Dataset, ev: &Evidence) -> Vec<Fitted> {
+    let space = rules::probabilities(data, &verdict::candidates(ev));
+    let tried: Vec<&rules::Weight> = space
+        .iter()
+        .filter(|w| w.kind != rules::Kind::Other)
+        .collect();
+    let in_play = |label: &str| {
+        let lead = tried.first().map_or(0.0, |w| w.probability);
+        tried
+            .iter()
+            .find(|w| w.label == label)
+            .is_some_and(|w| w.probability * rules::CLOSE_ODDS >= lead)
+    };
+    match ev.suspects.iter().find(|s| s.moved()) {
+        Some(s) if in_play(&s.fit.label()) && rules::leaves_residual(&s.fit) => {
+            select::fit_corrected(data, s)
+        }
+        _ => vec![],
+    }
+}
+
+/// Stage: beyond the vocabulary, when `other` leads or the leading effects leave a residual
+/// (not while a stated value leads: that is checked on the rig first). Discovery runs from the
+/// nominal model (terms and effects compete from the start) and from the vocabulary's accepted
+/// structure (terms refine it); the space weighs both.
+fn discover_stage(
+    data: &Dataset,
+    ev: &Evidence,
+    sel: &Selection,
+    progress: &Progress,
+) -> Vec<discover::Discovery> {
+    let Some(lead) = sel.probabilities.first() else {
+        return vec![];
+    };
+    let missing = match lead.kind {
+        rules::Kind::Other => true,
+        rules::Kind::Effects => sel.winner.as_ref().is_some_and(rules::leaves_residual),
+        _ => false,
+    };
+    if !missing || !rules::visible(ev.nominal) {
+        progress.advance("discover", 1.0, "not needed");
+        return vec![];
+    }
+    let mut starts = vec![ev.nominal];
+    starts.extend(ev.structures.accepted());
+    let found: Vec<discover::Discovery> = starts
+        .into_iter()
+        .filter_map(|start| {
+            discover::discover(data, start, ev.nominal, &|what| {
+                progress.advance("discover", 0.1, what)
+            })
+        })
+        .collect();
+    progress.advance(
+        "discover",
+        0.0,
+        &format!("{} discovered model(s)", found.len()),
+    );
+    found
+}
+
+/// The final model: a discovered one when what it is evidence for leads (the lowest BIC of
+/// those), else the leading effects, else the nominal model.
+fn final_model(
+    sel: &Selection,
+    discoveries: &[discover::Discovery],
+    nominal: &Fitted,
+) -> (Fitted, Option<discover::Discovery>) {
+    let lead = sel.probabilities.first().map(|w| w.label.as_str());
+    let used = discoveries
+        .iter()
+        .filter(|d| lead == Some(verdict::refined_label(&d.fit).as_str()))
+        .min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
+    match used {
+        Some(d) => (d.fit.clone(), Some(d.clone())),
+        None => (sel.winner.clone().unwrap_or_else(|| nominal.clone()), None),
+    }
+}
+
+/// The simulations every stage ran.
+fn simulations(parts: &[&Fitted]) -> usize {
+    parts.iter().map(|f| f.simulations).sum()
+}
+
 /// Runs the whole workflow on one or more recordings of the same rig (fitted jointly).
 pub fn diagnose(
     recs: &[Recording],
@@ -374,30 +486,25 @@ pub fn diagnose(
         1.0,
         &format!("{} stated values fitted", suspects.len()),
     );
-    let first = select::first_effect(&data, &nominal, &singles);
-    let pairs = match first {
-        Some(f) if rules::leaves_residual(f) => select::fit_pairs(&data, f, &singles, &|name| {
-            progress.advance("pairs", 1.0 / select::PAIR_PARTNERS as f64, name)
-        }),
-        _ => {
-            progress.advance("pairs", 1.0, "no second effect needed");
-            vec![]
-        }
-    };
-    let mut selection = select::decide(&Evidence {
+    let structures = select::search_structure(&data, &nominal, &singles, &|name| {
+        progress.advance("structures", 0.1, name)
+    });
+    let mut evidence = Evidence {
         data: &data,
         nominal: &nominal,
         singles: &singles,
-        pairs: &pairs,
+        structures: &structures,
         suspects: &suspects,
-    });
-    selection.after_correction = select::after_correction(&data, &selection, &suspects);
-    if let Some(f) = &selection.after_correction {
-        selection.reason.push_str(&format!(
-            "; with it corrected, {} explains the rest",
-            Hypothesis::Effects(f.hypothesis.effects().to_vec()).label()
-        ));
-    }
+        corrected: &[],
+        discovered: vec![],
+    };
+    let corrected = fit_corrected(&data, &evidence);
+    progress.advance("corrected", 1.0, "stated values corrected");
+    evidence.corrected = &corrected;
+    let first_selection = verdict::decide(&evidence);
+    let discoveries = discover_stage(&data, &evidence, &first_selection, &progress);
+    evidence.discovered = discoveries.iter().map(|d| &d.fit).collect();
+    let selection = verdict::decide(&evidence);
     let next_test = selection
         .contest
         .as_ref()
@@ -411,19 +518,20 @@ pub fn diagnose(
             "not needed"
         },
     );
-    let final_fit = selection.winner.clone().unwrap_or_else(|| nominal.clone());
-    let (recordings, nominal_trace, corrected) = correct(&recs, quality, &nominal, &final_fit)?;
+    let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
+    let (recordings, nominal_trace, corrected_trace) =
+        correct(&recs, quality, &nominal, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");
     let v_cap = crate::model::Rig::new(recs[0].params.clone())
         .map(|r| r.velocity_capacity_m_s())
         .unwrap_or(0.2);
     let (windows, regimes_before, regimes_after) =
-        localise(&recs[0], &nominal_trace, &corrected, v_cap);
+        localise(&recs[0], &nominal_trace, &corrected_trace, v_cap);
     progress.advance("localise", 1.0, "regimes tagged");
-    let simulations = nominal.simulations
-        + singles.iter().map(|f| f.simulations).sum::<usize>()
-        + pairs.iter().map(|f| f.simulations).sum::<usize>()
-        + suspects.iter().map(|s| s.fit.simulations).sum::<usize>();
+    let mut fitted: Vec<&Fitted> = vec![&nominal];
+    fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
+    fitted.extend(discoveries.iter().map(|d| &d.fit));
+    fitted.extend(suspects.iter().map(|s| &s.fit));
     Ok(Diagnosis {
         recording: file_name(&recs[0]),
         train: data.parts[0].train.clone(),
@@ -433,20 +541,23 @@ pub fn diagnose(
         final_metrics: recordings[0].final_metrics,
         noise_ratio: nominal.window.max_ratio(),
         unexplained: visible && rules::leaves_residual(&final_fit),
+        still_missing: final_fit.window.worst_channel(),
         named: final_fit.hypothesis.effects().to_vec(),
+        simulations: simulations(&fitted),
         recordings,
         nominal_fit: nominal,
         singles,
-        pairs,
+        structures,
         suspects,
+        corrected_fits: corrected,
+        discovery,
         selection,
         final_fit,
         windows,
         regimes_before,
         regimes_after,
         nominal: nominal_trace,
-        corrected,
+        corrected: corrected_trace,
         next_test,
-        simulations,
     })
 }

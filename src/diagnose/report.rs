@@ -1,4 +1,4 @@
-//! What `hydrowave diagnose` leaves in OUT: report.json (format hydrowave-diagnosis/2),
+//! What `hydrowave diagnose` leaves in OUT: report.json (format hydrowave-diagnosis/3),
 //! report.html (self-contained, read first), report.md, the plots, next_test.csv when the data
 //! cannot decide, and HydroWave.fmu with the final model. Written to a scratch folder first and
 //! moved into place at the end, so that a failure leaves nothing half-written.
@@ -34,9 +34,16 @@ fn parameters_map(f: &Fitted, calibrated: bool, uncertain: &[usize]) -> Map<Stri
         .collect()
 }
 
-fn uncertainty(f: &Fitted) -> Map<String, Value> {
+/// 95 % intervals of the final model's parameters, but for those at a bound (they get none).
+fn uncertainty(f: &Fitted, uncertain: &[usize]) -> Map<String, Value> {
+    let at_bound: Vec<usize> = f
+        .bounds_reached(uncertain)
+        .iter()
+        .map(|b| b.index)
+        .collect();
     f.parameter_values()
         .into_iter()
+        .filter(|(i, _, _)| !at_bound.contains(i))
         .map(|(i, _, (lo, hi))| {
             let info = parameter_info(i);
             (
@@ -47,19 +54,122 @@ fn uncertainty(f: &Fitted) -> Map<String, Value> {
         .collect()
 }
 
-fn candidates(d: &Diagnosis, rec: &Recording, uncertain: &[usize]) -> Vec<Value> {
-    let pool = d
+/// Every hypothesis fitted, once each.
+fn fitted_pool(d: &Diagnosis) -> Vec<&Fitted> {
+    let mut pool: Vec<&Fitted> = vec![];
+    let all = d
         .singles
         .iter()
-        .chain(&d.pairs)
-        .chain(d.suspects.iter().map(|s| &s.fit));
-    pool.map(|c| {
-        let (rms, held_fit) = position_rms_of(c, d, rec);
-        json!({ "effect": c.label(), "parameters": parameters_map(c, false, uncertain),
-                "position_rms": rms, "score": c.bic, "heldout_fit_percent": held_fit,
-                "probability": rules::probability_of(&d.selection.probabilities, &c.label()), "simulations": c.simulations })
-    })
-    .collect()
+        .chain(&d.structures.chain)
+        .chain(&d.structures.tried)
+        .chain(d.suspects.iter().map(|s| &s.fit))
+        .chain(&d.corrected_fits);
+    for f in all {
+        if !pool.iter().any(|p| p.label() == f.label()) {
+            pool.push(f);
+        }
+    }
+    pool
+}
+
+fn candidates(d: &Diagnosis, rec: &Recording, uncertain: &[usize]) -> Vec<Value> {
+    fitted_pool(d)
+        .into_iter()
+        .map(|c| {
+            let (rms, held_fit) = position_rms_of(c, d, rec);
+            json!({ "effect": c.label(), "parameters": parameters_map(c, false, uncertain),
+                    "position_rms": rms, "score": c.bic, "heldout_fit_percent": held_fit,
+                    "probability": rules::probability_of(&d.selection.probabilities, &c.label()), "simulations": c.simulations })
+        })
+        .collect()
+}
+
+/// Why a hypothesis's weight counts elsewhere, for those whose does.
+fn standing_notes(d: &Diagnosis) -> Map<String, Value> {
+    d.selection
+        .probabilities
+        .iter()
+        .filter_map(|w| {
+            let note = match &w.standing {
+                rules::Standing::Supported => return None,
+                rules::Standing::Weak => "improves the fit without convincing".to_string(),
+                rules::Standing::CountsFor(l) => {
+                    format!("not supported by the evidence rules: counts for {l}")
+                }
+                rules::Standing::AtBound(n) => format!(
+                    "{n} ends at the bound of its range (the range or the model is wrong): counts for other"
+                ),
+                rules::Standing::Refines(l) => format!(
+                    "discovered beyond the vocabulary: evidence for {l}, less the search among the library's terms"
+                ),
+            };
+            Some((w.label.clone(), json!(note)))
+        })
+        .collect()
+}
+
+fn bounds_reached(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
+    d.final_fit
+        .bounds_reached(uncertain)
+        .iter()
+        .map(|b| {
+            json!({ "name": parameter_info(b.index).name, "bound": if b.lower { "lower" } else { "upper" },
+                    "range": [b.range.0, b.range.1], "unit": parameter_info(b.index).unit })
+        })
+        .collect()
+}
+
+/// The terms discovered beyond the vocabulary that the final model carries (measurement.md,
+/// "Version 3"): balance, form, what it does in words, coefficients with units and intervals,
+/// share of the nominal residual, held-out gain.
+fn discovered(d: &Diagnosis) -> Vec<Value> {
+    let Some(disc) = d
+        .discovery
+        .as_ref()
+        .filter(|x| x.fit.hypothesis == d.final_fit.hypothesis)
+    else {
+        return vec![];
+    };
+    let values = disc.fit.parameter_values();
+    let value_of = |i: usize| values.iter().find(|v| v.0 == i);
+    disc.fit
+        .hypothesis
+        .term_slots()
+        .into_iter()
+        .map(|(term, slot)| {
+            let mut coefficients = Map::new();
+            for i in [slot + 1, slot + 3] {
+                if let Some((_, v, (lo, hi))) = value_of(i) {
+                    let info = parameter_info(i);
+                    coefficients.insert(info.name.into(), json!({ "value": v, "ci95": [lo, hi], "unit": info.unit }));
+                }
+            }
+            if term.form == crate::model::correction::Form::Periodic {
+                let info = parameter_info(slot + 2);
+                coefficients.insert(info.name.into(), json!({ "value": term.frequency_hz(), "unit": info.unit }));
+            }
+            let c = value_of(slot + 1).map_or(0.0, |v| v.1);
+            let without = disc.without.iter().find(|w| w.0 == term).map(|w| &w.1);
+            let held = |f: &Fitted| f.held.channel_ms("position").sqrt();
+            json!({
+                "balance": term.balance.name(),
+                "form": super::discover::library::form_name(&term),
+                "form_code": term.form.code(),
+                "description": super::discover::library::describe(&term, c),
+                "coefficients": coefficients,
+                "explains_percent": without.map(|w| rules::explains_percent(&d.nominal_fit, &disc.fit)
+                    - rules::explains_percent(&d.nominal_fit, w)),
+                "heldout_gain": without.map(|w| held(w) / held(&disc.fit).max(1e-12)),
+            })
+        })
+        .collect()
+}
+
+fn still_missing(d: &Diagnosis) -> Value {
+    let (channel, ratio) = d.still_missing;
+    let position = d.final_fit.window.channel_ms("position").sqrt();
+    json!({ "position_rms_over_noise": position, "worst_channel": channel, "worst_over_noise": ratio,
+            "visible": ratio > rules::UNEXPLAINED_RATIO })
 }
 
 fn data_quality(d: &Diagnosis) -> Value {
@@ -108,7 +218,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
     let alternatives: Vec<Value> = sel
         .alternatives
         .iter()
-        .map(|a| json!({ "effect": a.fit.label(), "probability": rules::probability_of(&sel.probabilities, &a.fit.label()),
+        .map(|a| json!({ "effect": a.label, "probability": rules::probability_of(&sel.probabilities, &a.label),
                          "separated_by": a.separated_by }))
         .collect();
     let suspects: Vec<Value> = d
@@ -124,7 +234,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         .map(|w| json!({ "t_start": w.t_start, "t_end": w.t_end, "regime": w.regime, "position_rms": w.position_rms }))
         .collect();
     json!({
-        "format": "hydrowave-diagnosis/2",
+        "format": "hydrowave-diagnosis/3",
         "recording": d.recording,
         "recordings": d.recordings.iter().map(|r| json!({ "recording": r.name, "rows": r.rows,
             "baseline": { "position_rms": r.baseline.position_rms, "fit_percent": r.baseline.fit_percent },
@@ -134,7 +244,11 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "named_effects": d.named.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "fitted_parameters": fitted_parameters(d, &uncertain),
         "calibrated_parameters": parameters_map(&d.final_fit, true, &uncertain),
-        "parameter_uncertainty": uncertainty(&d.final_fit),
+        "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
+        "bounds_reached": bounds_reached(d, &uncertain),
+        "still_missing": still_missing(d),
+        "discovered": discovered(d),
+        "probability_notes": standing_notes(d),
         "parameter_uncertainty_method": INTERVAL_METHOD,
         "alternatives": alternatives,
         "probabilities": sel.probabilities.iter().map(|w| (w.label.clone(), json!(w.probability))).collect::<Map<_, _>>(),
@@ -154,7 +268,8 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "noise": { "position_std": d.position_noise, "nominal_residual_over_noise": d.noise_ratio },
         "thresholds": { "none_below_noise_ratio": rules::NONE_RATIO, "unexplained_above_noise_ratio": rules::UNEXPLAINED_RATIO,
                         "bic_margin": rules::BIC_MARGIN, "heldout_gain": rules::HELDOUT_GAIN,
-                        "separation_noise_ratio": rules::SEPARATION, "close_odds": rules::CLOSE_ODDS },
+                        "separation_noise_ratio": rules::SEPARATION, "close_odds": rules::CLOSE_ODDS,
+                        "other_floor_noise_ratio": rules::OTHER_FLOOR },
         "calibrated_fmu": "HydroWave.fmu",
         "fmu_changed": d.changes_model()
     })
@@ -239,6 +354,22 @@ fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<
             .map(|&k| (meas[k] - model[k]) * 1e3)
             .collect::<Vec<_>>()
     };
+    // A final model that is the nominal one is one line, labelled so.
+    if d.final_fit.hypothesis == d.nominal_fit.hypothesis {
+        return vec![
+            Panel {
+                y_label: "position [mm]",
+                series: vec![
+                    ("measured", pick(meas, 1e3), BLACK),
+                    ("nominal = final", pick(&d.nominal.position, 1e3), RED),
+                ],
+            },
+            Panel {
+                y_label: "residual [mm]",
+                series: vec![("nominal = final", res(&d.nominal.position), RED)],
+            },
+        ];
+    }
     vec![
         Panel {
             y_label: "position [mm]",

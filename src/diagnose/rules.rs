@@ -1,35 +1,64 @@
-//! The selection rules, all in this file, all relative to the measured noise (none of them knows
-//! the answer). Every hypothesis is compared with the one it would replace by the same test:
+//! The selection rules and the verdict, all in this file, all relative to the measured noise
+//! (none of them knows the answer).
 //!
-//! - **convincing** (challenger over incumbent): BIC on the training rows drops by more than
-//!   `BIC_MARGIN`, the noise-weighted residual of the held-out rows drops by at least
-//!   `HELDOUT_GAIN`, the challenger's prediction differs visibly from the incumbent's (by at least
-//!   `SEPARATION` noise standard deviations RMS in some channel), and an effect's main parameter
-//!   is not at the "absent" end of its range. The first effect must convince over the nominal
-//!   model; a second effect must convince over the first *and* over its own single-effect model
-//!   (drop-one: removing either member loses clearly).
-//! - **improves**: the BIC margin and some held-out gain, without the rest; such an effect makes
-//!   the verdict `inconclusive`, never `named`.
-//! - **probabilities**: weights exp(-K sum_ch ms_ch - k/2 ln n_eff) over `none`, every effect
-//!   hypothesis and `other`, where ms_ch is a channel's mean squared residual in noise units on
-//!   the training rows, k the free parameters and n_eff the training rows over the residuals'
-//!   autocorrelation time. K = min(n_eff / 2, ln(CLOSE_ODDS) / SEPARATION^2): the data's
-//!   information, capped so that two hypotheses whose predictions differ by `SEPARATION` noise
-//!   standard deviations are `CLOSE_ODDS`:1, not certainty (the models are never exact).
-//!   `other` (outside the vocabulary, including a wrong stated value) reaches the best
-//!   hypothesis's residual down to `OTHER_FLOOR` x noise per channel with `OTHER_EXTRA_K` more
-//!   parameters.
-//! - **close**: an alternative whose weight is within `CLOSE_ODDS` of the best, or that fits the
-//!   held-out rows better than the best, or whose prediction differs from the best's by less
-//!   than `SEPARATION`: then the verdict is `ambiguous`.
-//! - **visible**: the nominal residual exceeds `NONE_RATIO` x noise in some channel;
-//!   **unexplained** flag: the final model still leaves more than `UNEXPLAINED_RATIO` x noise.
-//! - **a wrong stated value**: when a single stated parameter, refitted alone and moved by at
-//!   least `WRONG_VALUE_CHANGE`, reaches the best effect's residual or is indistinguishable from
-//!   it, the verdict is `unexplained` with that suspect first.
+//! **Evidence** (which structures are accepted). Every hypothesis is compared with the one it
+//! would replace by the same test, *convincing*: BIC on the training rows drops by more than
+//! `BIC_MARGIN`, the noise-weighted residual of the held-out rows drops by at least
+//! `HELDOUT_GAIN`, the challenger's prediction differs visibly from the incumbent's (by at least
+//! `SEPARATION` noise standard deviations RMS in some channel), and an effect's main parameter is
+//! not at the "absent" end of its range. The first effect must convince over the nominal model;
+//! each further effect (up to `MAX_EFFECTS`) over the structure it extends *and* over every
+//! structure that lacks one of its members (drop-one). A single effect that only *improves*
+//! (the BIC margin and some held-out gain, without the rest) stays weak.
+//!
+//! **Probabilities** (one space over every hypothesis weighed: `none`, each effect and fitted
+//! combination, each suspect stated value `stated:NAME`, a stated value corrected with an effect
+//! on top, and `other`). A hypothesis h with per-channel mean squared residuals ms_h,c (noise
+//! units, over every analysed row: the fit's training rows and its held-out rows; samples that
+//! are outliers against the best hypothesis's own residual, spikes the screen missed, left out
+//! of every hypothesis alike) and k_h free parameters has the log-weight
+//!
+//! ```text
+//! L_h = -K sum_c ms_h,c - k_h PENALTY,      K = min(n_eff / 2, ln(CLOSE_ODDS) / SEPARATION^2)
+//! ```
+//!
+//! n_eff being the rows over the residuals' autocorrelation time. K caps the information of the
+//! data so that two hypotheses whose residuals differ by `SEPARATION` noise standard deviations
+//! are `CLOSE_ODDS`:1, not certainty (the models are never exact), and the penalty per parameter
+//! is a constant: neither grows with the length of the recording. Two hypotheses whose
+//! predictions differ by less than they could be told apart by are no further apart than that:
+//! a hypothesis predicting within D (noise units RMS, worst channel) of the best one keeps at
+//! least `L_best - ln(CLOSE_ODDS) (D / SEPARATION)^2`.
+//!
+//! `other` is what no hypothesis tried explains: a model that reaches the best one's residual
+//! down to the noise and the model-form tolerance (`OTHER_FLOOR` x noise RMS) in every channel,
+//! with `OTHER_EXTRA_K` more parameters. It grows only with what the best model leaves above
+//! that floor.
+//!
+//! Four standings move a hypothesis's weight: a single effect that does not even improve the fit
+//! (or that its fit switched off) counts for `none`; a combination that the evidence does not
+//! accept counts for its best sub-structure (the data do not support its extra effect); a
+//! hypothesis
+//! whose fit ends at the bound of a declared range counts for `other` (the range or the model is
+//! wrong); and a discovered model (terms of the correction library on top of the effects it
+//! keeps) is evidence for those effects, or for `other` when it keeps none: it raises that
+//! label's log-weight to its own, less `TERM_SEARCH_PENALTY` per term.
+//!
+//! **Verdict** (a function of the space alone, `verdict`): the most probable hypothesis leads;
+//! another is *close* when its probability is within `CLOSE_ODDS` of the leader's.
+//! `none` leads: `none` (or `inconclusive` if an effect is close). `other` or a `stated:` value
+//! leads: `unexplained`. Effects lead: `named`, unless another hypothesis is close (`ambiguous`;
+//! `inconclusive` when the close one is `none`) or the leader is a weak single effect
+//! (`inconclusive`).
+//!
+//! **Visible**: the nominal residual exceeds `NONE_RATIO` x noise in some channel; **still
+//! missing**: the final model leaves more than `UNEXPLAINED_RATIO` x noise.
+//!
+//! **A wrong stated value** is a hypothesis like any other; only a value refitted at least
+//! `WRONG_VALUE_CHANGE` away from the stated one enters the space (a few percent on a dimension
+//! is a tolerance, and it can mimic almost anything small).
 
 use super::fit::{Dataset, Fitted};
-use super::select::Suspect;
 
 pub const NONE_RATIO: f64 = 1.5;
 pub const UNEXPLAINED_RATIO: f64 = 1.5;
@@ -37,8 +66,17 @@ pub const BIC_MARGIN: f64 = 10.0;
 pub const HELDOUT_GAIN: f64 = 0.2;
 pub const SEPARATION: f64 = 0.5;
 pub const CLOSE_ODDS: f64 = 20.0;
-pub const OTHER_FLOOR: f64 = 1.2;
+/// What `other` reaches in each channel, noise units RMS: the noise and the model-form
+/// tolerance, the level at which a residual is called still missing.
+pub const OTHER_FLOOR: f64 = UNEXPLAINED_RATIO;
 pub const OTHER_EXTRA_K: usize = 4;
+/// Log-weight per free parameter.
+pub const PENALTY: f64 = 1.5;
+/// Log-weight per discovered term for the search among the library's terms: picking the best of
+/// some 600 is worth about ln 600 of chance fit.
+pub const TERM_SEARCH_PENALTY: f64 = 6.5;
+/// Effects a structure may hold.
+pub const MAX_EFFECTS: usize = 3;
 /// The smallest relative change of a stated value that makes it a suspected mistake.
 pub const WRONG_VALUE_CHANGE: f64 = 0.1;
 /// Suspects listed in the report: those explaining at least this share of the nominal excess.
@@ -90,69 +128,184 @@ pub fn explains_percent(nominal: &Fitted, f: &Fitted) -> f64 {
     (100.0 * (nominal.train.rss - f.train.rss) / excess).clamp(0.0, 100.0)
 }
 
-/// The weights of the hypotheses and of `other`, per the module doc: (label, probability,
-/// log-weight). Comparisons use the log-weights, which never underflow.
-pub fn probabilities(data: &Dataset, fits: &[&Fitted]) -> Vec<Weight> {
-    let Some(best) = fits.iter().min_by(|a, b| a.bic.total_cmp(&b.bic)) else {
-        return vec![];
-    };
-    let n_eff = (data.train_rows() as f64 / best.tau).max(2.0);
-    let k_sep = CLOSE_ODDS.ln() / (SEPARATION * SEPARATION);
-    let big_k = (0.5 * n_eff).min(k_sep);
-    let log_w = |ms_sum: f64, k: usize| -big_k * ms_sum - 0.5 * k as f64 * n_eff.ln();
-    let mut logs: Vec<(String, f64)> = fits
-        .iter()
-        .map(|f| {
-            let ms: f64 = f.train.per_channel.iter().map(|c| c.1).sum();
-            (f.label(), log_w(ms, f.k))
-        })
-        .collect();
-    let floor = OTHER_FLOOR * OTHER_FLOOR;
-    let ms_other: f64 = best.train.per_channel.iter().map(|c| c.1.min(floor)).sum();
-    logs.push(("other".into(), log_w(ms_other, best.k + OTHER_EXTRA_K)));
-    let top = logs.iter().map(|l| l.1).fold(f64::NEG_INFINITY, f64::max);
-    let total: f64 = logs.iter().map(|l| (l.1 - top).exp()).sum();
-    logs.into_iter()
-        .map(|(label, l)| Weight {
-            probability: (l - top).exp() / total,
-            log_weight: l,
-            label,
-        })
-        .collect()
+/// What kind of answer a hypothesis is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    None,
+    Effects,
+    Stated,
+    Other,
+}
+
+impl Kind {
+    /// The kind of a report label: "none", "other", "stated:..." or effect names.
+    pub fn of_label(label: &str) -> Kind {
+        match label {
+            "none" => Kind::None,
+            "other" => Kind::Other,
+            l if l.starts_with("stated:") => Kind::Stated,
+            _ => Kind::Effects,
+        }
+    }
+}
+
+/// Where the evidence puts a hypothesis (module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Standing {
+    /// Passes the evidence rules (or needs none: `none`, a stated value).
+    Supported,
+    /// A single effect that improves the fit without convincing.
+    Weak,
+    /// A combination the evidence does not accept: its weight counts for this label.
+    CountsFor(String),
+    /// Its fit ended at the bound of this parameter's range: its weight counts for `other`.
+    AtBound(String),
+    /// A discovered model (terms of the correction library on top): evidence for this label (the
+    /// effects it keeps, or `other`), whose weight it raises to its own if that is higher, less
+    /// `TERM_SEARCH_PENALTY` per term.
+    Refines(String),
+}
+
+/// A hypothesis offered to the space.
+pub struct Candidate<'a> {
+    pub fit: &'a Fitted,
+    pub standing: Standing,
 }
 
 /// A hypothesis's posterior weight.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Weight {
     pub label: String,
+    pub kind: Kind,
+    /// After the standings moved weight: what the report shows and the verdict reads.
     pub probability: f64,
+    /// Before: the hypothesis's own evidence.
     pub log_weight: f64,
+    pub standing: Standing,
 }
 
-fn find<'a>(w: &'a [Weight], label: &str) -> Option<&'a Weight> {
-    w.iter().find(|x| x.label == label)
+fn log_weight(big_k: f64, ms_sum: f64, k: usize) -> f64 {
+    -big_k * ms_sum - PENALTY * k as f64
+}
+
+/// The probability space over `candidates` and `other` (module doc), most probable first.
+pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
+    let raw = |f: &Fitted| -> f64 { f.window.per_channel.iter().map(|c| c.1).sum() };
+    let Some(best) = candidates
+        .iter()
+        .map(|c| c.fit)
+        .min_by(|a, b| raw(a).total_cmp(&raw(b)))
+    else {
+        return vec![];
+    };
+    // Spikes the screen missed weigh on every hypothesis alike: left out of all of them.
+    let mask = data.outliers(&best.prediction);
+    let ms = |f: &Fitted| data.masked_ms(&f.prediction, &mask);
+    let sum = |m: &[(&str, f64)]| m.iter().map(|c| c.1).sum::<f64>();
+    let n_eff = (data.window_rows() as f64 / best.tau).max(2.0);
+    let big_k = (0.5 * n_eff).min(CLOSE_ODDS.ln() / (SEPARATION * SEPARATION));
+    let ms_best = ms(best);
+    let l_best = log_weight(big_k, sum(&ms_best), best.k);
+    let mut weights: Vec<Weight> = candidates
+        .iter()
+        .map(|c| {
+            let own = log_weight(big_k, sum(&ms(c.fit)), c.fit.k);
+            let d = data.difference(&c.fit.prediction, &best.prediction) / SEPARATION;
+            Weight {
+                label: c.fit.label(),
+                kind: Kind::of_label(&c.fit.label()),
+                probability: 0.0,
+                log_weight: own.max(l_best - CLOSE_ODDS.ln() * d * d),
+                standing: c.standing.clone(),
+            }
+        })
+        .collect();
+    let floor = OTHER_FLOOR * OTHER_FLOOR;
+    let ms_other: f64 = ms_best.iter().map(|c| c.1.min(floor)).sum();
+    weights.push(Weight {
+        label: "other".into(),
+        kind: Kind::Other,
+        probability: 0.0,
+        log_weight: log_weight(big_k, ms_other, best.k + OTHER_EXTRA_K),
+        standing: Standing::Supported,
+    });
+    refine(&mut weights, candidates);
+    normalise(&mut weights);
+    weights
+}
+
+/// Raises each label a discovered model refines to the discovered model's weight (less the
+/// search), which itself keeps none.
+fn refine(weights: &mut [Weight], candidates: &[Candidate]) {
+    for (i, c) in candidates.iter().enumerate() {
+        let Standing::Refines(target) = &c.standing else {
+            continue;
+        };
+        let own =
+            weights[i].log_weight - TERM_SEARCH_PENALTY * c.fit.hypothesis.terms().len() as f64;
+        if let Some(t) = weights.iter_mut().find(|w| &w.label == target) {
+            t.log_weight = t.log_weight.max(own);
+        }
+        weights[i].log_weight = f64::NEG_INFINITY;
+    }
+}
+
+/// Probabilities from the log-weights, with the standings' weight moved, most probable first.
+fn normalise(w: &mut [Weight]) {
+    let top = w
+        .iter()
+        .map(|x| x.log_weight)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let own: Vec<f64> = w.iter().map(|x| (x.log_weight - top).exp()).collect();
+    let total: f64 = own.iter().sum();
+    for x in w.iter_mut() {
+        x.probability = 0.0;
+    }
+    for (i, p) in own.iter().enumerate() {
+        let to = match &w[i].standing {
+            Standing::CountsFor(label) => w.iter().position(|x| &x.label == label),
+            Standing::AtBound(_) => w.iter().position(|x| x.kind == Kind::Other),
+            _ => None,
+        }
+        .unwrap_or(i);
+        w[to].probability += p / total;
+    }
+    w.sort_by(|a, b| b.probability.total_cmp(&a.probability));
 }
 
 pub fn probability_of(w: &[Weight], label: &str) -> f64 {
-    find(w, label).map(|x| x.probability).unwrap_or(0.0)
+    w.iter()
+        .find(|x| x.label == label)
+        .map(|x| x.probability)
+        .unwrap_or(0.0)
 }
 
-/// Whether `alt` comes close to `best` on this data (per the module doc).
-pub fn close(data: &Dataset, w: &[Weight], alt: &Fitted, best: &Fitted) -> bool {
-    let la = find(w, &alt.label()).map(|x| x.log_weight);
-    let lb = find(w, &best.label()).map(|x| x.log_weight);
-    let by_weight = matches!((la, lb), (Some(a), Some(b)) if a + CLOSE_ODDS.ln() >= b);
-    // The held-out rows ranking the alternative first contradict the training rows' verdict.
-    let by_heldout = alt.held.rss < best.held.rss;
-    by_weight || by_heldout || data.difference(&alt.prediction, &best.prediction) < SEPARATION
+/// Whether `alt` is close to the leader of `space` (within `CLOSE_ODDS`).
+pub fn close_to_leader(space: &[Weight], alt: &Weight) -> bool {
+    space
+        .first()
+        .is_some_and(|lead| alt.probability * CLOSE_ODDS >= lead.probability)
 }
 
-/// Whether a suspect (a stated value refitted alone) explains the data as well as `best`. Only
-/// a value at least `WRONG_VALUE_CHANGE` away from the stated one counts as a mistake in the test
-/// log: a few percent on a dimension is a tolerance, and it can mimic almost anything small.
-pub fn suspect_rivals(data: &Dataset, suspect: &Suspect, best: &Fitted) -> bool {
-    let moved = (suspect.would_be / suspect.stated).ln().abs() >= WRONG_VALUE_CHANGE.ln_1p();
-    moved
-        && (suspect.fit.train.rss <= best.train.rss
-            || data.difference(&suspect.fit.prediction, &best.prediction) < SEPARATION)
+/// The verdict: a function of the space alone (module doc). `space` is most probable first.
+pub fn verdict(space: &[Weight]) -> super::verdict::Verdict {
+    use super::verdict::Verdict;
+    let Some(lead) = space.first() else {
+        return Verdict::None;
+    };
+    let close: Vec<&Weight> = space[1..]
+        .iter()
+        .filter(|w| close_to_leader(space, w))
+        .collect();
+    match lead.kind {
+        Kind::Other | Kind::Stated => Verdict::Unexplained,
+        Kind::None if close.iter().any(|w| w.kind == Kind::Effects) => Verdict::Inconclusive,
+        Kind::None => Verdict::None,
+        Kind::Effects if lead.standing == Standing::Weak => Verdict::Inconclusive,
+        Kind::Effects => match close.first() {
+            None => Verdict::Named,
+            Some(w) if w.kind == Kind::None => Verdict::Inconclusive,
+            Some(_) => Verdict::Ambiguous,
+        },
+    }
 }

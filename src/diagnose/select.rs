@@ -1,5 +1,6 @@
-//! The fitting and selection stages: every single effect, the stated parameters as suspects,
-//! pairs on top of the best effect, and the verdict, each by the rules of `rules.rs`.
+//! The fitting stages of the selection: every single effect, the stated parameters as suspects,
+//! the structure search (effects added one at a time, up to `rules::MAX_EFFECTS`), and a wrong
+//! stated value corrected with an effect on top; each by the rules of `rules.rs`.
 
 use super::effects::{Effect, ALL};
 use super::fit::{fit, Dataset, Fitted, Rows};
@@ -8,40 +9,10 @@ use super::recording::Mode;
 use super::rules::{self, Comparison};
 use rayon::prelude::*;
 
-/// How many second effects are tried on top of the first: the best of the single fits.
-pub const PAIR_PARTNERS: usize = 3;
 /// How many suspects, after a two-point screen, get a full fit.
 const SUSPECTS_FITTED: usize = 5;
 /// The screen's relative probe step.
 const SUSPECT_PROBE: f64 = 0.05;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Verdict {
-    Named,
-    Ambiguous,
-    Inconclusive,
-    Unexplained,
-    None,
-}
-
-impl Verdict {
-    pub fn name(self) -> &'static str {
-        match self {
-            Verdict::Named => "named",
-            Verdict::Ambiguous => "ambiguous",
-            Verdict::Inconclusive => "inconclusive",
-            Verdict::Unexplained => "unexplained",
-            Verdict::None => "none",
-        }
-    }
-}
-
-/// An alternative to the answer, with what would tell them apart.
-#[derive(Clone, Debug)]
-pub struct Alternative {
-    pub fit: Fitted,
-    pub separated_by: String,
-}
 
 /// A stated parameter that alone would explain part of the nominal residual.
 #[derive(Clone, Debug)]
@@ -53,19 +24,11 @@ pub struct Suspect {
     pub explains_percent: f64,
 }
 
-#[derive(Clone, Debug)]
-pub struct Selection {
-    pub verdict: Verdict,
-    /// The model the report's `final` is: the named effects (or, when ambiguous, the best).
-    pub winner: Option<Fitted>,
-    pub alternatives: Vec<Alternative>,
-    pub probabilities: Vec<rules::Weight>,
-    /// The two hypotheses the next test must separate, when the data cannot.
-    pub contest: Option<(Fitted, Fitted)>,
-    /// One sentence: why this verdict.
-    pub reason: String,
-    /// When a wrong stated value is the answer: what explains the rest once it is corrected.
-    pub after_correction: Option<Fitted>,
+impl Suspect {
+    /// Whether its value moved far enough from the stated one to be a mistake in the test log.
+    pub fn moved(&self) -> bool {
+        (self.would_be / self.stated).ln().abs() >= rules::WRONG_VALUE_CHANGE.ln_1p()
+    }
 }
 
 /// Fits every effect of the vocabulary alone, in parallel; `progress` hears of each.
@@ -135,49 +98,6 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
     out
 }
 
-/// Pairs of the first effect with the `PAIR_PARTNERS` next-best single effects (by BIC), started
-/// from the first's fitted values.
-pub fn fit_pairs(
-    data: &Dataset,
-    first: &Fitted,
-    singles: &[Fitted],
-    progress: &(dyn Fn(&str) + Sync),
-) -> Vec<Fitted> {
-    let Some(&lead) = first.hypothesis.effects().first() else {
-        return vec![];
-    };
-    let partners: Vec<Effect> = singles
-        .iter()
-        .filter_map(|f| f.hypothesis.effects().first().copied())
-        .filter(|&e| e != lead)
-        .take(PAIR_PARTNERS)
-        .collect();
-    partners
-        .par_iter()
-        .filter_map(|&e| {
-            let h = Hypothesis::Effects(vec![lead, e]);
-            let free = data.free(&h);
-            let n_lead = lead.parameters().len();
-            let start: Vec<f64> = free
-                .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    if i < n_lead {
-                        first.values[i]
-                    } else if let Some(u) = first.free.iter().position(|q| q.index == p.index) {
-                        first.values[u]
-                    } else {
-                        p.scan.get(p.scan.len() / 2).copied().unwrap_or(p.lo)
-                    }
-                })
-                .collect();
-            let f = fit(data, &h, &[start]);
-            progress(&h.label());
-            f
-        })
-        .collect()
-}
-
 /// The first effect: the best single effect (by BIC) that convinces over the nominal model.
 pub fn first_effect<'a>(
     data: &Dataset,
@@ -190,174 +110,151 @@ pub fn first_effect<'a>(
         .min_by(|a, b| a.bic.total_cmp(&b.bic))
 }
 
-/// The single effect fitted for `e`.
-fn single(singles: &[Fitted], e: Effect) -> Option<&Fitted> {
-    singles.iter().find(|f| f.hypothesis.effects() == [e])
-}
-
-/// The best pair that convinces over the first effect and over its other member alone.
-pub fn accepted_pair(
-    data: &Dataset,
-    first: &Fitted,
-    singles: &[Fitted],
-    pairs: &[Fitted],
-) -> Option<Fitted> {
-    pairs
+/// Fits `effects` starting from `from`'s fitted values (where it has the parameter) and the
+/// middle of each new parameter's scan.
+fn fit_from(data: &Dataset, effects: Vec<Effect>, from: &[&Fitted]) -> Option<Fitted> {
+    let h = Hypothesis::Effects(effects);
+    let free = data.free(&h);
+    let start: Vec<f64> = free
         .iter()
-        .filter(|p| Comparison::of(data, p, first).convincing())
-        .filter(|p| {
-            let other = p.hypothesis.effects()[1];
-            single(singles, other).is_some_and(|s| Comparison::of(data, p, s).convincing())
-        })
-        .min_by(|a, b| a.bic.total_cmp(&b.bic))
-        .cloned()
-}
-
-fn alternatives_to(
-    data: &Dataset,
-    probs: &[rules::Weight],
-    winner: &Fitted,
-    pool: &[&Fitted],
-) -> Vec<Alternative> {
-    let mut alts: Vec<Alternative> = pool
-        .iter()
-        .filter(|f| f.hypothesis != winner.hypothesis)
-        // Its own members were beaten by the drop-one test; pairs holding it failed the pair rule.
-        .filter(|f| {
-            !winner.hypothesis.contains(&f.hypothesis) && !f.hypothesis.contains(&winner.hypothesis)
-        })
-        .filter(|f| !f.at_absent_bound() && rules::close(data, probs, f, winner))
-        .map(|f| Alternative {
-            separated_by: winner.hypothesis.separated_from(&f.hypothesis),
-            fit: (*f).clone(),
-        })
-        .collect();
-    alts.sort_by(|a, b| {
-        rules::probability_of(probs, &b.fit.label())
-            .total_cmp(&rules::probability_of(probs, &a.fit.label()))
-    });
-    alts
-}
-
-/// Everything the verdict is decided from.
-pub struct Evidence<'a> {
-    pub data: &'a Dataset<'a>,
-    pub nominal: &'a Fitted,
-    pub singles: &'a [Fitted],
-    pub pairs: &'a [Fitted],
-    pub suspects: &'a [Suspect],
-}
-
-/// The verdict, by the rules of `rules.rs`.
-pub fn decide(ev: &Evidence) -> Selection {
-    let data = ev.data;
-    let mut pool: Vec<&Fitted> = vec![ev.nominal];
-    pool.extend(ev.singles.iter());
-    pool.extend(ev.pairs.iter());
-    let probabilities = rules::probabilities(data, &pool);
-    let visible = rules::visible(ev.nominal);
-    let best_single = first_effect(data, ev.nominal, ev.singles);
-    let improving: Vec<&Fitted> = ev
-        .singles
-        .iter()
-        .filter(|f| Comparison::of(data, f, ev.nominal).improves())
-        .collect();
-    let sel = |verdict, winner: Option<Fitted>, alternatives, contest, reason: String| Selection {
-        verdict,
-        winner,
-        alternatives,
-        probabilities: probabilities.clone(),
-        contest,
-        reason,
-        after_correction: None,
-    };
-    let Some(first) = best_single else {
-        let top_suspect = ev.suspects.first().filter(|s| s.explains_percent >= 50.0);
-        if let (true, Some(s)) = (visible, top_suspect) {
-            let contest = improving.first().map(|f| ((*f).clone(), s.fit.clone()));
-            return sel(Verdict::Unexplained, None, vec![], contest, format!(
-                "no effect of the vocabulary accounts for the residual; the stated value of {} would explain {:.0} % of it",
-                crate::model::params::parameter_info(s.index).name, s.explains_percent));
-        }
-        if let Some(&f) = improving.first() {
-            let alts = improving
-                .iter()
-                .map(|f| Alternative {
-                    separated_by: f.hypothesis.separated_from(&Hypothesis::Nominal),
-                    fit: (*f).clone(),
+        .map(|p| {
+            from.iter()
+                .find_map(|f| {
+                    f.free
+                        .iter()
+                        .position(|q| q.index == p.index)
+                        .map(|u| f.values[u])
                 })
-                .collect();
-            return sel(Verdict::Inconclusive, None, alts, Some((f.clone(), ev.nominal.clone())), format!(
-                "{} improves the fit, but too little against the noise or not on the held-out rows to name it",
-                f.label()));
-        }
-        return if visible {
-            sel(Verdict::Unexplained, None, vec![], None,
-                "the residual stands above the noise and no effect of the vocabulary accounts for it".into())
-        } else {
-            sel(
-                Verdict::None,
-                None,
-                vec![],
-                None,
-                "the nominal model agrees with the recording to within the noise".into(),
-            )
-        };
-    };
-    let winner = accepted_pair(data, first, ev.singles, ev.pairs).unwrap_or_else(|| first.clone());
-    let alternatives = alternatives_to(data, &probabilities, &winner, &pool[1..]);
-    if let Some(s) = ev
-        .suspects
-        .first()
-        .filter(|s| rules::suspect_rivals(data, s, &winner))
-    {
-        // The effects stay on the table, with what tells them apart; the next test separates the
-        // two best effects when there are two (a stated value is checked on the rig itself).
-        let contest = match alternatives.first() {
-            Some(a) => (winner.clone(), a.fit.clone()),
-            None => (winner.clone(), s.fit.clone()),
-        };
-        let mut alts = vec![Alternative {
-            separated_by: s.fit.hypothesis.separated_from(&winner.hypothesis),
-            fit: winner.clone(),
-        }];
-        alts.extend(alternatives);
-        let reason = format!(
-            "the stated value of {} alone explains the recording as well as {}: check it before adding an effect",
-            crate::model::params::parameter_info(s.index).name,
-            winner.label()
-        );
-        return sel(Verdict::Unexplained, None, alts, Some(contest), reason);
-    }
-    if let Some(a) = alternatives.first() {
-        let contest = Some((winner.clone(), a.fit.clone()));
-        let reason = format!(
-            "{} and {} explain this recording about equally well",
-            winner.label(),
-            a.fit.label()
-        );
-        return sel(
-            Verdict::Ambiguous,
-            Some(winner),
-            alternatives,
-            contest,
-            reason,
-        );
-    }
-    let reason = format!(
-        "{} explains the disagreement and no other hypothesis comes close",
-        winner.label()
-    );
-    sel(Verdict::Named, Some(winner), vec![], None, reason)
+                .unwrap_or_else(|| p.scan.get(p.scan.len() / 2).copied().unwrap_or(p.lo))
+        })
+        .collect();
+    fit(data, &h, &[start])
 }
 
-/// With the first suspect corrected, the effect that explains what is left (convincing over the
-/// suspect alone), if any: fitted only when the verdict blames a stated value.
-pub fn after_correction(data: &Dataset, sel: &Selection, suspects: &[Suspect]) -> Option<Fitted> {
-    let s = suspects.first()?;
-    if sel.verdict != Verdict::Unexplained || !rules::leaves_residual(&s.fit) {
-        return None;
+/// The structures the search fitted: the accepted chain (first effect, then each structure with
+/// one more), and every combination tried on the way.
+#[derive(Clone, Debug, Default)]
+pub struct Structures {
+    pub chain: Vec<Fitted>,
+    pub tried: Vec<Fitted>,
+}
+
+impl Structures {
+    /// The accepted structure with the most effects, if any.
+    pub fn accepted(&self) -> Option<&Fitted> {
+        self.chain.last()
     }
+
+    /// A fitted structure of exactly these effects (in any order).
+    pub fn find(&self, singles: &[Fitted], effects: &[Effect]) -> Option<Fitted> {
+        singles
+            .iter()
+            .chain(&self.chain)
+            .chain(&self.tried)
+            .find(|f| same_effects(f.hypothesis.effects(), effects))
+            .cloned()
+    }
+}
+
+fn same_effects(a: &[Effect], b: &[Effect]) -> bool {
+    a.len() == b.len() && a.iter().all(|e| b.contains(e))
+}
+
+/// Adds effects one at a time: each structure of one more effect must convince over the one it
+/// extends and over every structure that lacks one of its members (drop-one); up to
+/// `rules::MAX_EFFECTS`, while the current structure still leaves a residual.
+pub fn search_structure(
+    data: &Dataset,
+    nominal: &Fitted,
+    singles: &[Fitted],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Structures {
+    let mut s = Structures::default();
+    let Some(first) = first_effect(data, nominal, singles) else {
+        return s;
+    };
+    s.chain.push(first.clone());
+    while s.chain.len() < rules::MAX_EFFECTS {
+        let current = s.chain[s.chain.len() - 1].clone();
+        if !rules::leaves_residual(&current) {
+            break;
+        }
+        let tried = extend(data, &current, singles, progress);
+        s.tried.extend(tried.iter().cloned());
+        let mut accepted: Option<Fitted> = None;
+        for c in tried {
+            let better = accepted.as_ref().is_none_or(|a| c.bic < a.bic);
+            if better
+                && Comparison::of(data, &c, &current).convincing()
+                && survives_drop_one(data, &c, singles, &mut s)
+            {
+                accepted = Some(c);
+            }
+        }
+        match accepted {
+            Some(a) => s.chain.push(a),
+            None => break,
+        }
+    }
+    s
+}
+
+/// `current` with each single effect it lacks, fitted from `current`'s values and the single's
+/// (every one: a single effect's own BIC says little of what it adds on top of another).
+fn extend(
+    data: &Dataset,
+    current: &Fitted,
+    singles: &[Fitted],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Vec<Fitted> {
+    let have = current.hypothesis.effects().to_vec();
+    let partners: Vec<&Fitted> = singles
+        .iter()
+        .filter(|f| {
+            f.hypothesis
+                .effects()
+                .first()
+                .is_some_and(|e| !have.contains(e))
+        })
+        .collect();
+    partners
+        .par_iter()
+        .filter_map(|single| {
+            let mut effects = have.clone();
+            effects.extend(single.hypothesis.effects());
+            let f = fit_from(data, effects, &[current, single]);
+            if let Some(f) = &f {
+                progress(&f.label());
+            }
+            f
+        })
+        .collect()
+}
+
+/// Whether `candidate` convinces over every structure that lacks one of its members, fitting
+/// those not fitted yet (they join `s.tried`).
+fn survives_drop_one(
+    data: &Dataset,
+    candidate: &Fitted,
+    singles: &[Fitted],
+    s: &mut Structures,
+) -> bool {
+    let effects = candidate.hypothesis.effects();
+    effects.iter().all(|drop| {
+        let rest: Vec<Effect> = effects.iter().copied().filter(|e| e != drop).collect();
+        let fitted = s.find(singles, &rest).or_else(|| {
+            let f = fit_from(data, rest, &[candidate])?;
+            s.tried.push(f.clone());
+            Some(f)
+        });
+        fitted.is_some_and(|f| Comparison::of(data, candidate, &f).convincing())
+    })
+}
+
+/// With `suspect` corrected, each effect on top, fitted from where the suspect's own fit left
+/// it: the hypotheses "stated:NAME+effect".
+pub fn fit_corrected(data: &Dataset, suspect: &Suspect) -> Vec<Fitted> {
+    let s = suspect;
     ALL.par_iter()
         .filter_map(|&e| {
             let h = Hypothesis::Corrected(s.index, vec![e]);
@@ -382,6 +279,5 @@ pub fn after_correction(data: &Dataset, sel: &Selection, suspects: &[Suspect]) -
                 .collect();
             fit(data, &h, &extra)
         })
-        .filter(|f| Comparison::of(data, f, &s.fit).convincing())
-        .min_by(|a, b| a.bic.total_cmp(&b.bic))
+        .collect()
 }

@@ -21,6 +21,7 @@ pub mod suites;
 mod truth;
 
 pub use input::InputSignal;
+pub use physics::Hidden;
 pub use record::synthesize;
 pub use spec::{Excitation, Faults, Spec};
-pub use suites::{suite, trust_suite};
+pub use suites::{outside_suite, suite, trust_suite};

@@ -1,10 +1,12 @@
 //! Physics the emulated rig has and the workflow's model does not share exactly: LuGre (bristle)
-//! friction, integrated beside the rig's own equations through the simulator's interval hook, so
-//! that the controller timing, dead time and inputs stay the simulator's.
+//! friction, and physics outside the diagnosis's vocabulary (`Hidden`), integrated beside the
+//! rig's own equations through the simulator's interval hook, so that the controller timing,
+//! dead time and inputs stay the simulator's.
 
 use crate::model::{state, Drive, DrivenRig, Rig, State, N_STATES};
 use crate::simulator::IntervalIntegrator;
 use crate::solver::{OdeSystem, Rosenbrock23, SolverError, SolverStats};
+use std::f64::consts::PI;
 
 /// LuGre friction: bristle stiffness, micro-damping, and the Stribeck curve g(v) it settles to.
 #[derive(Clone, Copy, Debug)]
@@ -23,25 +25,121 @@ impl LuGre {
     }
 }
 
-/// Rig plus the LuGre bristle state (index 7), friction off in the rig itself.
-struct WithLuGre<'a> {
-    inner: DrivenRig<'a>,
-    lugre: LuGre,
+/// Physics outside the diagnosis's vocabulary, for the recordings that test what it cannot name.
+/// Each has a form of its own, not one of the correction library's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Hidden {
+    /// The solenoid's magnetic hysteresis: the spool follows the command through a play of this
+    /// width, V.
+    ValveHysteresis { width_v: f64 },
+    /// A seal that drags more the further the rod extends above mid-stroke: `extra_n` more at
+    /// `at_m`, growing as the 1.5 power of the extension.
+    PositionSeal { extra_n: f64, at_m: f64 },
+    /// Turbulent leakage out of chamber A past a worn rod seal, Q = c sqrt(p_A), m3/(s sqrt(Pa)).
+    TurbulentLeakA { coefficient: f64 },
+    /// The P->B metering edge passes this share less than its geometry says (worn).
+    WornEdgePb { loss: f64 },
+    /// A relief valve hunting: the pressure at the valve's P port oscillates, Pa and Hz.
+    SupplyOscillation {
+        amplitude_pa: f64,
+        frequency_hz: f64,
+    },
+    /// The valve's null drifting as it warms up, V/s.
+    NullDrift { v_per_s: f64 },
+    /// A cylinder mounted vertically: the load's weight pulls the rod towards -y, N.
+    Weight { force_n: f64 },
 }
 
-impl OdeSystem<8> for WithLuGre<'_> {
+impl Hidden {
+    /// Its name in a recording's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Hidden::ValveHysteresis { .. } => "valve_hysteresis",
+            Hidden::PositionSeal { .. } => "position_seal",
+            Hidden::TurbulentLeakA { .. } => "turbulent_leak_a",
+            Hidden::WornEdgePb { .. } => "worn_edge_pb",
+            Hidden::SupplyOscillation { .. } => "supply_oscillation",
+            Hidden::NullDrift { .. } => "null_drift",
+            Hidden::Weight { .. } => "vertical_weight",
+        }
+    }
+
+    /// The balance of model.md its physics enters (spec: measurement.md, "Version 3").
+    pub fn balance(self) -> crate::model::correction::Balance {
+        use crate::model::correction::Balance;
+        match self {
+            Hidden::ValveHysteresis { .. } | Hidden::NullDrift { .. } => Balance::Spool,
+            Hidden::PositionSeal { .. } | Hidden::Weight { .. } => Balance::Force,
+            Hidden::TurbulentLeakA { .. } => Balance::FlowA,
+            Hidden::WornEdgePb { .. } => Balance::FlowB,
+            Hidden::SupplyOscillation { .. } => Balance::Supply,
+        }
+    }
+
+    /// What it adds to the pressure at the valve's P port at time t (what the sensor reads).
+    pub fn supply_offset(self, t: f64) -> f64 {
+        match self {
+            Hidden::SupplyOscillation {
+                amplitude_pa,
+                frequency_hz,
+            } => amplitude_pa * (2.0 * PI * frequency_hz * t).sin(),
+            _ => 0.0,
+        }
+    }
+}
+
+/// Rig plus the LuGre bristle state (index 7, still without LuGre), friction off in the rig
+/// itself, and the hidden physics that enter the equations.
+struct WithHidden<'a> {
+    inner: DrivenRig<'a>,
+    lugre: Option<LuGre>,
+    hidden: &'a [Hidden],
+}
+
+impl WithHidden<'_> {
+    /// What the hidden physics add to dx/dt at `s`.
+    fn add_hidden(&self, s: &State, d: &mut State) {
+        let rig = self.inner.rig;
+        let ev = rig.evaluate(s, &self.inner.drive);
+        for h in self.hidden {
+            match *h {
+                Hidden::PositionSeal { extra_n, at_m } => {
+                    let up = (s[state::POSITION].max(0.0) / at_m).powf(1.5);
+                    let sign = (s[state::VELOCITY] / rig.rod.smoothing_velocity).tanh();
+                    d[state::VELOCITY] -= extra_n * up * sign / rig.rod.mass_kg;
+                }
+                Hidden::TurbulentLeakA { coefficient } => {
+                    let p = ev.p_a.max(0.0);
+                    let q = coefficient * p / (p * p + 1e8).powf(0.25);
+                    d[state::PRESSURE_A] -= ev.beta_a / ev.volume_a * q;
+                }
+                Hidden::WornEdgePb { loss } => {
+                    d[state::PRESSURE_B] -= ev.beta_b / ev.volume_b * loss * ev.flows.q_pb;
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+impl OdeSystem<8> for WithHidden<'_> {
     fn rhs(&self, x: &[f64; 8], dx: &mut [f64; 8]) {
         let mut s: State = [0.0; N_STATES];
         s.copy_from_slice(&x[..N_STATES]);
         let mut d = [0.0; N_STATES];
         self.inner.rhs(&s, &mut d);
-        let v = x[state::VELOCITY];
-        let l = &self.lugre;
-        let dz = v - l.sigma0 * v.abs() * x[7] / l.g(v);
-        let f = l.sigma0 * x[7] + l.sigma1 * dz;
-        d[state::VELOCITY] -= f / self.inner.rig.rod.mass_kg;
+        dx[7] = 0.0;
+        if let Some(l) = &self.lugre {
+            let v = x[state::VELOCITY];
+            let dz = v - l.sigma0 * v.abs() * x[7] / l.g(v);
+            let f = l.sigma0 * x[7] + l.sigma1 * dz;
+            d[state::VELOCITY] -= f / self.inner.rig.rod.mass_kg;
+            dx[7] = dz;
+        }
+        if !self.hidden.is_empty() {
+            self.add_hidden(&s, &mut d);
+        }
         dx[..N_STATES].copy_from_slice(&d);
-        dx[7] = dz;
     }
 
     fn project(&self, x: &mut [f64; 8]) -> bool {
@@ -53,14 +151,48 @@ impl OdeSystem<8> for WithLuGre<'_> {
     }
 }
 
-/// The simulator's intervals integrated with the LuGre bristle state beside the rig's: the
-/// controller timing, dead time and inputs stay the simulator's own.
-pub(super) struct LuGreIntervals {
-    pub(super) lugre: LuGre,
+/// The simulator's intervals integrated with the LuGre bristle state and the hidden physics
+/// beside the rig's: the controller timing, dead time and inputs stay the simulator's own.
+pub(super) struct HiddenIntervals {
+    pub(super) lugre: Option<LuGre>,
     pub(super) bristle: f64,
+    pub(super) hidden: Vec<Hidden>,
+    /// The output of the hysteresis play: the command the spool follows.
+    pub(super) played_v: Option<f64>,
 }
 
-impl IntervalIntegrator for LuGreIntervals {
+impl HiddenIntervals {
+    /// The drive after the hidden physics that act on it (hysteresis, drift, weight).
+    fn drive(&mut self, drive: Drive, t: f64) -> Drive {
+        let mut d = drive;
+        for h in &self.hidden {
+            match *h {
+                Hidden::ValveHysteresis { width_v } => {
+                    let half = 0.5 * width_v;
+                    let out = self.played_v.get_or_insert(d.command_v);
+                    *out = out.clamp(d.command_v - half, d.command_v + half);
+                    d.command_v = *out;
+                }
+                Hidden::NullDrift { v_per_s } => d.command_v += v_per_s * t,
+                Hidden::Weight { force_n } => d.pto_force_n += force_n,
+                _ => {}
+            }
+        }
+        d
+    }
+
+    /// The rig with the supply as the hidden physics leave it at time t.
+    fn rig_at(&self, rig: &Rig, t: f64) -> Option<Rig> {
+        let offset: f64 = self.hidden.iter().map(|h| h.supply_offset(t)).sum();
+        (offset != 0.0).then(|| {
+            let mut r = rig.clone();
+            r.supply.pressure_pa += offset;
+            r
+        })
+    }
+}
+
+impl IntervalIntegrator for HiddenIntervals {
     fn integrate(
         &mut self,
         rig: &Rig,
@@ -80,9 +212,15 @@ impl IntervalIntegrator for LuGreIntervals {
         let mut x8 = [0.0; 8];
         x8[..N_STATES].copy_from_slice(x);
         x8[7] = self.bristle;
-        let sys = WithLuGre {
-            inner: DrivenRig { rig, drive },
+        let drive = self.drive(drive, span.0);
+        let shifted = self.rig_at(rig, 0.5 * (span.0 + span.1));
+        let sys = WithHidden {
+            inner: DrivenRig {
+                rig: shifted.as_ref().unwrap_or(rig),
+                drive,
+            },
             lugre: self.lugre,
+            hidden: &self.hidden,
         };
         let stats = solver8.integrate(&sys, &mut x8, span.0, span.1, h)?;
         x.copy_from_slice(&x8[..N_STATES]);

@@ -2,7 +2,7 @@
 //! the recording's rows, sensor noise, 16-bit quantisation, spikes, dropouts and jittered times.
 
 use super::excitation::drive_signal;
-use super::physics::{LuGre, LuGreIntervals};
+use super::physics::{Hidden, HiddenIntervals, LuGre};
 use super::spec::Spec;
 use super::truth::truth;
 use crate::files::FileError;
@@ -16,13 +16,15 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 /// Clean trajectories (position, p_A, p_B, p_S) at the recording's rows, the inputs held from
-/// each row, through the simulator (with LuGre friction beside it when the truth has it).
+/// each row, through the simulator (with LuGre friction and the hidden physics beside it when
+/// the truth has them).
 fn simulate(
     p: &Parameters,
     closed: bool,
     times: &[f64],
     drive: &dyn Fn(f64) -> (f64, f64),
     lugre: Option<LuGre>,
+    hidden: &[Hidden],
 ) -> Result<Vec<[f64; 4]>, FileError> {
     const TOL: f64 = 1e-7;
     let row_inputs = |t: f64| {
@@ -39,14 +41,16 @@ fn simulate(
     let e =
         |e: crate::simulator::SimError| FileError::Content(format!("the synthetic run fails: {e}"));
     let mut sim = Simulator::new(p.clone(), row_inputs(times[0]), times[0], TOL).map_err(e)?;
-    let mut friction = lugre.map(|lugre| LuGreIntervals {
+    let mut extra = (lugre.is_some() || !hidden.is_empty()).then(|| HiddenIntervals {
         lugre,
         bristle: 0.0,
+        hidden: hidden.to_vec(),
+        played_v: None,
     });
     let mut out = Vec::with_capacity(times.len());
     for (k, &t) in times.iter().enumerate() {
         if k > 0 {
-            match friction.as_mut() {
+            match extra.as_mut() {
                 Some(f) => sim.step_to_with(t, f),
                 None => sim.step_to(t),
             }
@@ -57,11 +61,12 @@ fn simulate(
         }
         sim.latch_valve_command_now();
         let x = sim.state();
+        let supply_offset: f64 = hidden.iter().map(|h| h.supply_offset(t)).sum();
         out.push([
             x[state::POSITION],
             x[state::PRESSURE_A],
             x[state::PRESSURE_B],
-            sim.rig.supply_pressure(x),
+            sim.rig.supply_pressure(x) + supply_offset,
         ]);
     }
     Ok(out)
@@ -138,7 +143,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
         None => (drive_signal(spec.excitation, t, &levels, &phases), 0.0),
     };
     let times = sample_times(spec, &mut rng);
-    let clean = simulate(&p, closed, &times, &drive, lugre)?;
+    let clean = simulate(&p, closed, &times, &drive, lugre, &spec.hidden)?;
     let (pos_noise, p_noise) = if spec.noise == 0 {
         (1e-5, 2e3)
     } else {

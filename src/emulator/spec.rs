@@ -2,6 +2,7 @@
 //! hidden truth, the sensors and the faults of the data acquisition.
 
 use super::input::InputSignal;
+use super::physics::Hidden;
 use super::truth::apply_truth;
 use crate::diagnose::effects::Effect;
 use crate::model::params::param;
@@ -42,6 +43,8 @@ pub struct Spec {
     pub name: String,
     /// The hidden effects of the vocabulary, most important first (none, one, two or three).
     pub effects: Vec<Effect>,
+    /// Hidden physics outside the vocabulary.
+    pub hidden: Vec<Hidden>,
     /// 0 or 1: the smaller or the larger magnitude of the effects.
     pub magnitude: usize,
     pub excitation: Excitation,
@@ -79,6 +82,7 @@ impl Spec {
         Spec {
             name: "plain".into(),
             effects: vec![],
+            hidden: vec![],
             magnitude: 0,
             excitation: Excitation::OpenSteps,
             noise: 0,
@@ -98,6 +102,11 @@ impl Spec {
             Some(i) => i.closed_loop,
             None => self.excitation.closed(),
         }
+    }
+
+    /// Whether its truth holds physics outside the diagnosis's vocabulary.
+    pub fn outside_vocabulary(&self) -> bool {
+        !self.hidden.is_empty()
     }
 
     /// The same rig and hidden truth playing `input` instead (the next test of a diagnosis).

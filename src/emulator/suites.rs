@@ -1,5 +1,6 @@
 //! The suites of synthetic recordings the diagnosis is tested on.
 
+use super::physics::Hidden;
 use super::spec::{Excitation, Faults, Spec};
 use crate::diagnose::effects::Effect;
 use crate::model::params::param;
@@ -58,8 +59,9 @@ pub fn suite(duration_s: f64) -> Vec<Spec> {
     specs
 }
 
-/// The trust suite beyond one effect at a time: two effects at once, data-acquisition faults,
-/// wrong stated values (load, PTO, supply, valve) and look-alikes in position-only closed loop.
+/// The trust suite beyond one effect at a time: two and three effects at once, data-acquisition
+/// faults, wrong stated values (load, PTO, supply, valve) and look-alikes in position-only
+/// closed loop.
 pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
     use Excitation::*;
     let base = |name: &str, seed: u64, excitation| Spec {
@@ -103,6 +105,28 @@ pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
                 Effect::SupplyPressureDroop,
                 1,
             )
+        },
+        Spec {
+            effects: vec![Effect::EntrainedAir, Effect::InternalLeakage],
+            ..base("pair_air_leakage", 1203, ClosedSteps)
+        },
+        Spec {
+            effects: vec![
+                Effect::ValveDeadTime,
+                Effect::InternalLeakage,
+                Effect::EntrainedAir,
+            ],
+            magnitude: 1,
+            ..base("triple_dead_time_leakage_air", 1211, OpenSteps)
+        },
+        Spec {
+            effects: vec![
+                Effect::SupplyPressureDroop,
+                Effect::SpoolOverlap,
+                Effect::ValveDeadTime,
+            ],
+            magnitude: 1,
+            ..base("triple_droop_overlap_dead_time", 1212, OpenSteps)
         },
         Spec {
             faults: faults.clone(),
@@ -185,5 +209,46 @@ pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
                 0,
             )
         },
+    ]
+}
+
+/// Physics outside the vocabulary, one kind per recording, each visible in the position: what
+/// the diagnosis must characterise and add without naming an effect of the vocabulary.
+pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let case = |seed: u64, excitation, hidden: Hidden| Spec {
+        name: format!("outside_{}", hidden.name()),
+        excitation,
+        duration_s,
+        seed,
+        hidden: vec![hidden],
+        ..Spec::plain()
+    };
+    vec![
+        case(1601, OpenTriangle, Hidden::ValveHysteresis { width_v: 0.8 }),
+        case(
+            1602,
+            OpenSteps,
+            Hidden::PositionSeal {
+                extra_n: 600.0,
+                at_m: 0.03,
+            },
+        ),
+        case(
+            1603,
+            ClosedSteps,
+            Hidden::TurbulentLeakA { coefficient: 2e-9 },
+        ),
+        case(1604, OpenSteps, Hidden::WornEdgePb { loss: 0.15 }),
+        case(
+            1605,
+            OpenSteps,
+            Hidden::SupplyOscillation {
+                amplitude_pa: 8e5,
+                frequency_hz: 3.0,
+            },
+        ),
+        case(1606, OpenSteps, Hidden::NullDrift { v_per_s: 0.05 }),
+        case(1607, OpenSteps, Hidden::Weight { force_n: 300.0 }),
     ]
 }

@@ -29,8 +29,9 @@ pub const DRIFT_S: f64 = 10.0;
 pub const VELOCITY_REF: f64 = 0.1;
 /// Smoothing of a shape at zero, in reference units.
 const SMOOTH: f64 = 1e-3;
-/// Width of the sign of a variable, in reference units.
-const SIGN_WIDTH: f64 = 1e-2;
+/// Width of the sign of a variable, in reference units (0.1 % of its scale: 0.5 mm/s of spool
+/// velocity, 0.1 bar, 0.25 mm of rod travel).
+const SIGN_WIDTH: f64 = 1e-3;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Balance {
@@ -306,7 +307,7 @@ impl Shape {
             Shape::Abs => "|z|",
             Shape::SignedSquare => "z |z|",
             Shape::SignedRoot => "sign(z) sqrt|z|",
-            Shape::Sign => "sign(z) (tanh over 0.01)",
+            Shape::Sign => "sign(z) (tanh over 0.001)",
             Shape::PositivePart => "max(z, 0)",
             Shape::NegativePart => "min(z, 0)",
         }

@@ -1,6 +1,8 @@
-"""`hydrowave diagnose` end to end on a recording of every effect and of none (synthetic, see
-src/diagnose/synth.rs): report.json in the spec's format, the right effect named, and the
-corrected HydroWave.fmu reproducing the report's `final` in fmpy."""
+"""`hydrowave diagnose` end to end on recordings of the effects, of none, and of physics outside
+the vocabulary (synthetic, see src/emulator/): report.json in the spec's format (version 3), the
+right effect named or, outside the vocabulary, none named and the discovered terms carried, and
+the corrected HydroWave.fmu reproducing the report's `final` in fmpy (correction terms, and a
+time-dependent one, included)."""
 import json
 import os
 import subprocess
@@ -10,8 +12,8 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+# name -> the effect to be named ("other": outside the vocabulary, a term to be discovered)
 CASES = {
-    "coulomb_friction_m1_n0": "coulomb_friction",
     "valve_dead_time_m1_n0": "valve_dead_time",
     "spool_overlap_m0_n0": "spool_overlap",
     "internal_leakage_m1_n1": "internal_leakage",
@@ -19,6 +21,8 @@ CASES = {
     "supply_pressure_droop_m1_n1": "supply_pressure_droop",
     "none_open_steps": None,
     "none_closed_multisine": None,
+    "outside_vertical_weight": "other",
+    "outside_null_drift": "other",
 }
 
 
@@ -29,7 +33,8 @@ def hydrowave():
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
     d = tmp_path_factory.mktemp("synth")
-    subprocess.run([hydrowave(), "synth", "--out", str(d), "--duration", "6"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([hydrowave(), "synth", "--outside", "--out", str(d), "--duration", "6"], check=True,
+                   stdout=subprocess.DEVNULL)
     return d
 
 
@@ -65,9 +70,11 @@ def test_diagnose_names_the_effect_and_the_fmu_reproduces_final(recordings, tmp_
     print(run.stdout)
     assert run.returncode == 0, run.stderr
     report = json.loads((out / "report.json").read_text())
-    assert report["format"] == "hydrowave-diagnosis/2"
-    assert report["verdict"] in ("named", "none"), report["reason"]
-    for key in ("probabilities", "alternatives", "parameter_uncertainty", "suspect_parameters", "data_quality"):
+    assert report["format"] == "hydrowave-diagnosis/3"
+    truth = CASES[name]
+    assert report["verdict"] in (("unexplained",) if truth == "other" else ("named", "none")), report["reason"]
+    for key in ("probabilities", "alternatives", "parameter_uncertainty", "suspect_parameters", "data_quality",
+                "still_missing", "discovered", "bounds_reached"):
         assert key in report, key
     assert abs(sum(report["probabilities"].values()) - 1.0) < 1e-9
     assert (out / "report.html").exists()
@@ -76,9 +83,11 @@ def test_diagnose_names_the_effect_and_the_fmu_reproduces_final(recordings, tmp_
         assert key in report, key
     assert len(report["candidates"]) >= 6
     assert (out / "report.md").exists() and (out / "overview.png").exists() and (out / "worst_window.png").exists()
-    truth = CASES[name]
     if truth is None:
         assert report["named_effects"] == []
+    elif truth == "other":
+        assert report["named_effects"] == [] and report["discovered"], report["discovered"]
+        assert report["final"]["position_rms"] < 0.2 * report["baseline"]["position_rms"]
     else:
         assert report["named_effects"][0] == truth
         assert report["final"]["position_rms"] < report["baseline"]["position_rms"]

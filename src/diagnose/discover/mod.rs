@@ -1,0 +1,290 @@
+//! Beyond the vocabulary: when neither an effect nor a stated value explains the residual, find
+//! the form of what is missing among the terms of the correction library (`library.rs`), fit it
+//! by simulation error over every measured channel (as an effect is fitted, never by
+//! differentiating noisy signals), and keep the terms that pass an effect's evidence rules
+//! (`rules.rs`). Forward selection from the nominal model over the library's terms and the
+//! vocabulary's effects alike, one member at a time, each convincing over the model it extends;
+//! then drop-one over every member.
+//!
+//! spectrum (the frequencies the current model's residual shows) -> screen (one simulation per
+//! library term: the Gauss-Newton drop of the training residual) -> fit (the most promising
+//! terms, and every effect not yet in, Levenberg-Marquardt over every channel) -> accept the one
+//! with the lowest BIC that convinces -> again, up to `MAX_TERMS` terms -> drop-one.
+
+pub mod library;
+mod spectrum;
+
+pub use spectrum::FREQUENCY_SPAN;
+
+use super::effects::ALL;
+use super::fit::{fit, Dataset, Fitted, Rows};
+use super::hypothesis::Hypothesis;
+use super::rules::{self, Comparison};
+use crate::model::correction::Balance;
+use library::{coefficient_limit, TermForm};
+use rayon::prelude::*;
+
+/// Terms a discovery adds at most.
+pub const MAX_TERMS: usize = 3;
+/// Screened terms that get a full fit.
+const FITTED: usize = 6;
+/// The screen's probe, a share of the term's coefficient limit.
+const PROBE: f64 = 0.02;
+
+/// What discovery found: the final model (the vocabulary's effects that survive, with the
+/// accepted terms), and the model each accepted term extended.
+#[derive(Clone, Debug)]
+pub struct Discovery {
+    pub fit: Fitted,
+    /// For each term of `fit`, `fit` without it (its share and held-out gain are taken against).
+    pub without: Vec<(TermForm, Fitted)>,
+}
+
+/// The hypothesis `base` with `extra` terms on top.
+fn extended(base: &Hypothesis, extra: &[TermForm]) -> Hypothesis {
+    let mut terms = base.terms().to_vec();
+    terms.extend_from_slice(extra);
+    Hypothesis::Discovered(base.effects().to_vec(), terms)
+}
+
+/// Values for `h`'s free parameters: `base`'s where it has the parameter, `extra`'s where given
+/// (parameter index, value), 0 otherwise.
+fn values_for(data: &Dataset, h: &Hypothesis, base: &Fitted, extra: &[(usize, f64)]) -> Vec<f64> {
+    data.free(h)
+        .iter()
+        .map(|p| {
+            base.free
+                .iter()
+                .position(|q| q.index == p.index)
+                .map(|u| base.values[u])
+                .or_else(|| extra.iter().find(|e| e.0 == p.index).map(|e| e.1))
+                .unwrap_or(0.0)
+        })
+        .collect()
+}
+
+/// A screened term: the predicted drop of the training residual and the start it suggests.
+struct Screened {
+    gain: f64,
+    term: TermForm,
+    start: Vec<f64>,
+}
+
+/// The coefficient's (and a sinusoid's phase's) parameter index of the last term of `h`.
+fn last_term_parameters(data: &Dataset, h: &Hypothesis, base: &Fitted) -> Vec<usize> {
+    data.free(h)
+        .iter()
+        .map(|p| p.index)
+        .filter(|i| !base.free.iter().any(|q| q.index == *i))
+        .collect()
+}
+
+/// One Gauss-Newton step from coefficient 0 for `term` on top of `base` (a sinusoid: its sine and
+/// cosine parts, for amplitude and phase): one or two simulations of the training rows.
+fn screen_one(
+    data: &Dataset,
+    base: &Fitted,
+    r0: &nalgebra::DVector<f64>,
+    term: TermForm,
+) -> Option<Screened> {
+    let h = extended(&base.hypothesis, &[term]);
+    let new = last_term_parameters(data, &h, base);
+    // A sinusoid's frequency starts at its peak (`enable` set it) and its phase is screened.
+    let (coef, phase) = (*new.first()?, new.get(2).copied());
+    let frequency = new.get(1).map(|&i| (i, term.frequency_hz()));
+    let probe = PROBE * coefficient_limit(term.balance);
+    let jac = |ph: f64| -> Option<nalgebra::DVector<f64>> {
+        let mut extra = vec![(coef, probe)];
+        extra.extend(frequency);
+        if let Some(i) = phase {
+            extra.push((i, ph));
+        }
+        let v = values_for(data, &h, base, &extra);
+        let pred = data.predict_rows(&h, &data.free(&h), &v, Rows::Train)?;
+        Some((data.residuals(Some(&pred), Rows::Train) - r0) / probe)
+    };
+    let j = jac(0.0)?;
+    let (a, gain_s) = step(&j, r0);
+    let (c, ph) = match phase {
+        None => (a, None),
+        Some(_) => {
+            let jc = jac(0.5 * std::f64::consts::PI)?;
+            let (b, _) = step(&jc, r0);
+            ((a * a + b * b).sqrt(), Some(b.atan2(a)))
+        }
+    };
+    let limit = 0.9 * coefficient_limit(term.balance);
+    let mut extra = vec![(coef, c.clamp(-limit, limit))];
+    extra.extend(frequency);
+    if let (Some(i), Some(p)) = (phase, ph) {
+        extra.push((i, p));
+    }
+    let gain = gain_s.max(0.0);
+    (gain.is_finite() && gain > 0.0).then(|| Screened {
+        gain,
+        term,
+        start: values_for(data, &h, base, &extra),
+    })
+}
+
+/// The Gauss-Newton coefficient and the residual drop it predicts along `j`.
+fn step(j: &nalgebra::DVector<f64>, r0: &nalgebra::DVector<f64>) -> (f64, f64) {
+    let (jr, jj) = (j.dot(r0), j.norm_squared());
+    if jj.is_nan() || jj <= 0.0 {
+        return (0.0, 0.0);
+    }
+    (-jr / jj, jr * jr / jj)
+}
+
+/// Every library term not yet in `base` whose balance has a free slot.
+fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
+    let rec = data.parts[0].rec;
+    let supply_varies = rec.params.get(crate::model::param::SUPPLY_MODEL) != 0.0;
+    let freqs = spectrum::peaks(data, base);
+    let have = base.hypothesis.terms();
+    library::library(supply_varies, &freqs)
+        .into_iter()
+        .filter(|t| !have.contains(t))
+        .filter(|t| {
+            have.iter().filter(|h| h.balance == t.balance).count() < crate::model::correction::SLOTS
+        })
+        .collect()
+}
+
+/// The best member to add to `base`: the library's terms screened, the most promising fitted,
+/// and every effect of the vocabulary not yet in; the one with the lowest BIC among those that
+/// convince over `base`.
+fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) -> Option<Fitted> {
+    let r0 = data.residuals(Some(&base.prediction), Rows::Train);
+    let mut screened: Vec<Screened> = if base.hypothesis.terms().len() < MAX_TERMS {
+        open_terms(data, base)
+            .par_iter()
+            .filter_map(|&t| screen_one(data, base, &r0, t))
+            .collect()
+    } else {
+        vec![]
+    };
+    progress(&format!("{} library terms screened", screened.len()));
+    screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+    screened.truncate(FITTED);
+    let mut tries: Vec<(Hypothesis, Vec<f64>)> = screened
+        .into_iter()
+        .map(|s| (extended(&base.hypothesis, &[s.term]), s.start))
+        .collect();
+    let have = base.hypothesis.effects();
+    if have.len() < rules::MAX_EFFECTS {
+        for e in ALL.iter().filter(|e| !have.contains(e)) {
+            let mut effects = have.to_vec();
+            effects.push(*e);
+            let h = Hypothesis::Discovered(effects, base.hypothesis.terms().to_vec());
+            let start = values_for(data, &h, base, &[]);
+            tries.push((h, start));
+        }
+    }
+    tries
+        .par_iter()
+        .filter_map(|(h, start)| fit(data, h, std::slice::from_ref(start)))
+        .filter(|f| Comparison::of(data, f, base).convincing())
+        .min_by(|a, b| a.bic.total_cmp(&b.bic))
+}
+
+/// `f` without its member `drop` (an effect or a term), refitted from `f`'s values.
+fn without(data: &Dataset, f: &Fitted, drop: Member) -> Option<Fitted> {
+    let h = match drop {
+        Member::Effect(e) => Hypothesis::Discovered(
+            f.hypothesis
+                .effects()
+                .iter()
+                .copied()
+                .filter(|x| *x != e)
+                .collect(),
+            f.hypothesis.terms().to_vec(),
+        ),
+        Member::Term(t) => Hypothesis::Discovered(
+            f.hypothesis.effects().to_vec(),
+            f.hypothesis
+                .terms()
+                .iter()
+                .copied()
+                .filter(|x| *x != t)
+                .collect(),
+        ),
+    };
+    if h.terms().is_empty() && h.effects().is_empty() {
+        return None;
+    }
+    let start = values_for(data, &h, f, &[]);
+    fit(data, &h, &[start])
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Member {
+    Effect(super::effects::Effect),
+    Term(TermForm),
+}
+
+fn members(f: &Fitted) -> Vec<Member> {
+    let mut m: Vec<Member> = f
+        .hypothesis
+        .effects()
+        .iter()
+        .map(|&e| Member::Effect(e))
+        .collect();
+    m.extend(f.hypothesis.terms().iter().map(|&t| Member::Term(t)));
+    m
+}
+
+/// Drops, one at a time, a member the rest of the model does as well without: `f` must convince
+/// over the model lacking it.
+fn drop_one(data: &Dataset, mut f: Fitted) -> Fitted {
+    loop {
+        let weak = members(&f).into_iter().find_map(|m| {
+            let rest = without(data, &f, m)?;
+            (!Comparison::of(data, &f, &rest).convincing()).then_some(rest)
+        });
+        match weak {
+            Some(rest) if !rest.hypothesis.terms().is_empty() => f = rest,
+            _ => return f,
+        }
+    }
+}
+
+/// Discovery from `start` (the nominal model, or the vocabulary's accepted structure), while a
+/// residual remains: None when no term of the library passes the evidence rules.
+pub fn discover(
+    data: &Dataset,
+    start: &Fitted,
+    nominal: &Fitted,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Option<Discovery> {
+    let base = nominal;
+    let mut current = start.clone();
+    while rules::leaves_residual(&current) {
+        match next_member(data, &current, progress) {
+            Some(f) => {
+                progress(&f.label());
+                current = f;
+            }
+            None => break,
+        }
+    }
+    if current.hypothesis.terms().is_empty() {
+        return None;
+    }
+    let fit = drop_one(data, current);
+    let without: Vec<(TermForm, Fitted)> = fit
+        .hypothesis
+        .terms()
+        .iter()
+        .map(|&t| {
+            let rest = without(data, &fit, Member::Term(t)).unwrap_or_else(|| base.clone());
+            (t, rest)
+        })
+        .collect();
+    Some(Discovery { fit, without })
+}
+
+/// The balance's name of every term of a discovery, for messages.
+pub fn balances(d: &Discovery) -> Vec<Balance> {
+    d.fit.hypothesis.terms().iter().map(|t| t.balance).collect()
+}
