@@ -50,11 +50,14 @@ struct Case {
     reports: Vec<(String, Value)>,
     /// The last joint diagnosis with the proposed next tests, when there was one.
     joint: Option<Diagnosis>,
+    /// Wall-clock seconds of the case, every round (to see where the suite's time goes).
+    seconds: f64,
 }
 
 /// Diagnoses the recording, then, while the verdict is contested, plays the proposed next test
 /// on the same rig and truth and diagnoses everything so far together (at most `ROUNDS` tests).
 fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
+    let started = std::time::Instant::now();
     let csv = synthesize(spec, dir).unwrap();
     let (first, report) = run(std::slice::from_ref(&csv));
     let mut reports = vec![(spec.name.clone(), report)];
@@ -83,6 +86,7 @@ fn diagnose_case(spec: &Spec, dir: &Path) -> Case {
         first,
         reports,
         joint,
+        seconds: started.elapsed().as_secs_f64(),
     }
 }
 
@@ -201,11 +205,14 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
             d.named
         ));
     }
+    let Some(balance) = hidden.balance() else {
+        return f;
+    };
     let terms = d.final_fit.hypothesis.terms();
-    if !terms.iter().any(|t| t.balance == hidden.balance()) {
+    if !terms.iter().any(|t| t.balance == balance) {
         f.push(format!(
             "no discovered term in the {} balance: {}",
-            hidden.balance().name(),
+            balance.name(),
             d.final_fit.label()
         ));
     }
@@ -323,8 +330,9 @@ fn print_case(c: &Case, bet: &trust::Bet) {
         print_detail(d);
     }
     println!(
-        "{:<34} {:>8.2} {:>6.2} {:<12} {:<36} {:<28} {:>6.3} {:<5} {}",
+        "{:<34} {:>5.0} {:>8.2} {:>6.2} {:<12} {:<36} {:<28} {:>6.3} {:<5} {}",
         c.spec.name,
+        c.seconds,
         d.noise_ratio,
         d.still_missing.1,
         d.verdict().name(),
@@ -408,8 +416,8 @@ fn diagnosis_is_never_confidently_wrong_and_its_probabilities_mean_what_they_say
     let cases: Vec<Case> = specs.par_iter().map(|s| diagnose_case(s, &dir)).collect();
     std::fs::remove_dir_all(&dir).ok();
     println!(
-        "\n{:<34} {:>8} {:>6} {:<12} {:<36} {:<28} {:>6} {:<5} joint",
-        "recording", "vis.", "left", "verdict", "named", "winner", "p", ""
+        "\n{:<34} {:>5} {:>8} {:>6} {:<12} {:<36} {:<28} {:>6} {:<5} joint",
+        "recording", "s", "vis.", "left", "verdict", "named", "winner", "p", ""
     );
     let mut all = vec![];
     let mut bets = vec![];

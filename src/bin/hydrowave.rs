@@ -509,14 +509,9 @@ fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
         };
         println!("  {} = {} ({ci})", info.name, engineering(v, info.unit));
     }
-    if let Some(disc) = &d.discovery {
-        for (term, slot) in disc.fit.hypothesis.term_slots() {
-            let c = d.final_fit.params.get(slot + 1);
-            println!(
-                "  discovered ({}): {}",
-                term.balance.name(),
-                hydrowave::diagnose::discover::library::describe(&term, c)
-            );
+    if let Some(disc) = d.carried_discovery() {
+        for (term, _, words) in disc.described() {
+            println!("  discovered ({}): {words}", term.balance.name());
         }
     }
     for w in &d.selection.probabilities {

@@ -16,17 +16,19 @@ fn line(s: &mut String, text: &str) {
 /// The verdict in one sentence, with what to do next.
 pub fn headline(d: &Diagnosis) -> String {
     let s = &d.selection;
-    let discovered = d
-        .discovery
-        .as_ref()
-        .is_some_and(|x| x.fit.hypothesis == d.final_fit.hypothesis);
+    let found: Vec<String> = d
+        .carried_discovery()
+        .map(|x| x.described().into_iter().map(|t| t.2).collect())
+        .unwrap_or_default();
+    let discovered = !found.is_empty();
     let stated_leads = s
         .probabilities
         .first()
         .is_some_and(|w| w.kind == super::rules::Kind::Stated);
+    let found = found.join("; ");
     let todo = match s.verdict {
         Verdict::Named if discovered => {
-            "The final model (HydroWave.fmu) carries the fitted effects and the discovered correction terms."
+            &format!("The final model (HydroWave.fmu) carries the fitted effects and, found beyond the vocabulary: {found}.")
         }
         Verdict::Named => "The final model (HydroWave.fmu) carries the fitted effect.",
         Verdict::Ambiguous => {
@@ -38,9 +40,9 @@ pub fn headline(d: &Diagnosis) -> String {
         Verdict::Unexplained if stated_leads => {
             "Check the suspect stated values first; the FMU is left at the nominal model."
         }
-        Verdict::Unexplained if discovered => {
-            "The final model (HydroWave.fmu) carries the discovered correction terms; no effect of the vocabulary is named."
-        }
+        Verdict::Unexplained if discovered => &format!(
+            "Found beyond the vocabulary and carried by the final model (HydroWave.fmu): {found}. No effect of the vocabulary is named."
+        ),
         Verdict::Unexplained => {
             "No term of the correction library explains it either; the FMU is left at the nominal model."
         }
@@ -118,25 +120,52 @@ fn image(dir: &Path, file: &str, alt: &str) -> Result<String, FileError> {
     ))
 }
 
+/// Below this a hypothesis is not worth a row of its own: the rest share one.
+const SMALL_PROBABILITY: f64 = 0.001;
+
+/// The probability space as rows, most probable first. A discovered model refines `other` (its
+/// weight is other's), so it is said there; the hypotheses below `SMALL_PROBABILITY` share a row.
 fn probability_rows(report: &Value) -> Vec<Vec<String>> {
+    let note = |k: &str| {
+        report["probability_notes"][k]
+            .as_str()
+            .unwrap_or("")
+            .to_string()
+    };
+    let discovered = report["discovered"]
+        .as_array()
+        .is_some_and(|a| !a.is_empty());
     let mut p: Vec<(String, f64)> = report["probabilities"]
         .as_object()
-        .map(|o| {
-            o.iter()
-                .map(|(k, v)| (k.clone(), v.as_f64().unwrap_or(0.0)))
-                .collect()
-        })
-        .unwrap_or_default();
+        .into_iter()
+        .flatten()
+        .map(|(k, v)| (k.clone(), v.as_f64().unwrap_or(0.0)))
+        .filter(|(k, _)| !note(k).starts_with("discovered"))
+        .collect();
     p.sort_by(|a, b| b.1.total_cmp(&a.1));
-    p.into_iter()
+    let (big, small): (Vec<_>, Vec<_>) = p.into_iter().partition(|x| x.1 >= SMALL_PROBABILITY);
+    let mut rows: Vec<Vec<String>> = big
+        .into_iter()
         .map(|(k, v)| {
-            let note = report["probability_notes"][&k]
-                .as_str()
-                .unwrap_or("")
-                .to_string();
-            vec![k, format!("{v:.3}"), note]
+            let mut n = note(&k);
+            if k == "other" && discovered {
+                n = "outside the vocabulary: its form, found in the correction library, is under \"Found beyond the vocabulary\"".into();
+            }
+            vec![super::hypothesis::readable_label(&k), format!("{v:.3}"), n]
         })
-        .collect()
+        .collect();
+    if !small.is_empty() {
+        let names: Vec<String> = small
+            .iter()
+            .map(|x| super::hypothesis::readable_label(&x.0))
+            .collect();
+        rows.push(vec![
+            format!("{} more: {}", small.len(), names.join(", ")),
+            format!("< {SMALL_PROBABILITY}"),
+            "each; report.json has every value and why its weight counts elsewhere".into(),
+        ]);
+    }
+    rows
 }
 
 /// Rows of the discovered terms: balance, what it does, its coefficients, share, held-out gain.

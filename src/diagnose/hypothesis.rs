@@ -54,6 +54,19 @@ pub const SUSPECTS: [usize; 22] = [
 /// How far from its stated value a suspect is searched: a factor each way.
 pub const SUSPECT_FACTOR: f64 = 4.0;
 
+/// A label as a sentence reads it: a stated value corrected said so ("stated:valve.radial_clearance+
+/// entrained_air" is "valve.radial_clearance corrected + entrained_air").
+pub fn readable_label(label: &str) -> String {
+    label
+        .split('+')
+        .map(|part| match part.strip_prefix("stated:") {
+            Some(name) => format!("{name} corrected"),
+            None => part.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
 impl Hypothesis {
     /// The name used in reports and probabilities: effect names joined by '+', "none", or
     /// "stated:<parameter>".

@@ -139,6 +139,13 @@ pub struct Diagnosis {
 }
 
 impl Diagnosis {
+    /// The discovery, when the final model is the one it found (its terms are in the FMU).
+    pub fn carried_discovery(&self) -> Option<&discover::Discovery> {
+        self.discovery
+            .as_ref()
+            .filter(|x| x.fit.hypothesis == self.final_fit.hypothesis)
+    }
+
     /// The named effects, most important first, or "none".
     pub fn named_label(&self) -> String {
         if self.named.is_empty() {

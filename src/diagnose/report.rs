@@ -123,39 +123,28 @@ fn bounds_reached(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
 /// "Version 3"): balance, form, what it does in words, coefficients with units and intervals,
 /// share of the nominal residual, held-out gain.
 fn discovered(d: &Diagnosis) -> Vec<Value> {
-    let Some(disc) = d
-        .discovery
-        .as_ref()
-        .filter(|x| x.fit.hypothesis == d.final_fit.hypothesis)
-    else {
+    let Some(disc) = d.carried_discovery() else {
         return vec![];
     };
     let values = disc.fit.parameter_values();
     let value_of = |i: usize| values.iter().find(|v| v.0 == i);
-    disc.fit
-        .hypothesis
-        .term_slots()
+    disc.described()
         .into_iter()
-        .map(|(term, slot)| {
+        .map(|(term, slot, description)| {
             let mut coefficients = Map::new();
-            for i in [slot + 1, slot + 3] {
+            for i in [slot + 1, slot + 2, slot + 3] {
                 if let Some((_, v, (lo, hi))) = value_of(i) {
                     let info = parameter_info(i);
                     coefficients.insert(info.name.into(), json!({ "value": v, "ci95": [lo, hi], "unit": info.unit }));
                 }
             }
-            if term.form == crate::model::correction::Form::Periodic {
-                let info = parameter_info(slot + 2);
-                coefficients.insert(info.name.into(), json!({ "value": term.frequency_hz(), "unit": info.unit }));
-            }
-            let c = value_of(slot + 1).map_or(0.0, |v| v.1);
             let without = disc.without.iter().find(|w| w.0 == term).map(|w| &w.1);
             let held = |f: &Fitted| f.held.channel_ms("position").sqrt();
             json!({
                 "balance": term.balance.name(),
                 "form": super::discover::library::form_name(&term),
                 "form_code": term.form.code(),
-                "description": super::discover::library::describe(&term, c),
+                "description": description,
                 "coefficients": coefficients,
                 "explains_percent": without.map(|w| rules::explains_percent(&d.nominal_fit, &disc.fit)
                     - rules::explains_percent(&d.nominal_fit, w)),

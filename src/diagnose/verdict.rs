@@ -278,6 +278,7 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
         .max_by(|a, b| a.log_weight.total_cmp(&b.log_weight))
         .map(|w| w.label.clone())
         .unwrap_or_else(|| "none".into());
+    let said = super::hypothesis::readable_label(&best);
     let bound = space.iter().find_map(|w| match &w.standing {
         Standing::AtBound(name) if w.label == best => Some(name.clone()),
         _ => None,
@@ -292,7 +293,7 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
         .find(|f| f.label() == best)
         .map(|f| {
             let (c, r) = f.window.worst_channel();
-            format!(", leaves {r:.1} x noise in {c}")
+            format!(", still leaves {r:.1} x noise in {c}")
         })
         .unwrap_or_default();
     let why = match bound {
@@ -302,7 +303,7 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
         None => String::new(),
     };
     format!(
-        "no hypothesis of the vocabulary accounts for the residual (other p = {:.2}): the best one, {best}{leaves}{why}",
+        "no hypothesis of the vocabulary accounts for the residual (other p = {:.2}): the closest, {said}{leaves}{why}",
         rules::probability_of(space, "other")
     )
 }

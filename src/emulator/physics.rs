@@ -48,6 +48,9 @@ pub enum Hidden {
     NullDrift { v_per_s: f64 },
     /// A cylinder mounted vertically: the load's weight pulls the rod towards -y, N.
     Weight { force_n: f64 },
+    /// The chamber-A pressure transducer reads this factor high (its calibration is off): the
+    /// rig is the nominal one, only what the recording says of p_A is wrong.
+    PressureSensorGain { gain: f64 },
 }
 
 impl Hidden {
@@ -61,18 +64,29 @@ impl Hidden {
             Hidden::SupplyOscillation { .. } => "supply_oscillation",
             Hidden::NullDrift { .. } => "null_drift",
             Hidden::Weight { .. } => "vertical_weight",
+            Hidden::PressureSensorGain { .. } => "pressure_a_sensor_gain",
         }
     }
 
-    /// The balance of model.md its physics enters (spec: measurement.md, "Version 3").
-    pub fn balance(self) -> crate::model::correction::Balance {
+    /// The balance of model.md its physics enters (spec: measurement.md, "Version 3"); none
+    /// for a sensor's error, which is in no balance of the rig.
+    pub fn balance(self) -> Option<crate::model::correction::Balance> {
         use crate::model::correction::Balance;
         match self {
-            Hidden::ValveHysteresis { .. } | Hidden::NullDrift { .. } => Balance::Spool,
-            Hidden::PositionSeal { .. } | Hidden::Weight { .. } => Balance::Force,
-            Hidden::TurbulentLeakA { .. } => Balance::FlowA,
-            Hidden::WornEdgePb { .. } => Balance::FlowB,
-            Hidden::SupplyOscillation { .. } => Balance::Supply,
+            Hidden::ValveHysteresis { .. } | Hidden::NullDrift { .. } => Some(Balance::Spool),
+            Hidden::PositionSeal { .. } | Hidden::Weight { .. } => Some(Balance::Force),
+            Hidden::TurbulentLeakA { .. } => Some(Balance::FlowA),
+            Hidden::WornEdgePb { .. } => Some(Balance::FlowB),
+            Hidden::SupplyOscillation { .. } => Some(Balance::Supply),
+            Hidden::PressureSensorGain { .. } => None,
+        }
+    }
+
+    /// The factor by which the chamber-A transducer reads the true pressure.
+    pub fn pressure_a_gain(self) -> f64 {
+        match self {
+            Hidden::PressureSensorGain { gain } => gain,
+            _ => 1.0,
         }
     }
 

@@ -62,9 +62,10 @@ fn simulate(
         sim.latch_valve_command_now();
         let x = sim.state();
         let supply_offset: f64 = hidden.iter().map(|h| h.supply_offset(t)).sum();
+        let gain_a: f64 = hidden.iter().map(|h| h.pressure_a_gain()).product();
         out.push([
             x[state::POSITION],
-            x[state::PRESSURE_A],
+            gain_a * x[state::PRESSURE_A],
             x[state::PRESSURE_B],
             sim.rig.supply_pressure(x) + supply_offset,
         ]);

@@ -250,5 +250,6 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
         ),
         case(1606, OpenSteps, Hidden::NullDrift { v_per_s: 0.05 }),
         case(1607, OpenSteps, Hidden::Weight { force_n: 300.0 }),
+        case(1608, OpenSteps, Hidden::PressureSensorGain { gain: 1.03 }),
     ]
 }

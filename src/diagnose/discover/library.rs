@@ -139,9 +139,7 @@ fn form_words(t: &TermForm) -> String {
         ),
     };
     match t.form {
-        Form::Constant => "at all times, by the same amount".into(),
-        Form::Drift => "growing steadily in time, by that much every 10 s (a drift)".into(),
-        Form::Periodic => format!("oscillating at {:.2} Hz", t.frequency_hz()),
+        Form::Constant | Form::Drift | Form::Periodic => String::new(),
         Form::Unary(v, s) => shape(s, v),
         Form::Signed(v, s, r) => format!(
             "{}, and in the direction of {} (a friction-like term)",
@@ -154,37 +152,37 @@ fn form_words(t: &TermForm) -> String {
     }
 }
 
-/// What a fitted term does, in a hydraulic engineer's words: the balance, the size at the
-/// form's reference scale (`coefficient`, in the balance's unit), and how it varies.
-pub fn describe(t: &TermForm, coefficient: f64) -> String {
-    let c = coefficient;
-    let what = match t.balance {
-        Balance::Spool => format!(
-            "the valve moves as if its command were {} higher",
-            super::super::units::engineering(c, "V")
+/// What a term acts on, in words, and its coefficient in engineering units (signed).
+fn subject(balance: Balance, c: f64) -> (&'static str, String) {
+    use super::super::units::engineering;
+    match balance {
+        Balance::Spool => ("the valve's effective command", engineering(c, "V")),
+        Balance::FlowA => ("the flow into chamber A", engineering(c * 60e3, "L/min")),
+        Balance::FlowB => ("the flow into chamber B", engineering(c * 60e3, "L/min")),
+        Balance::Force => ("the force on the rod (towards +y)", engineering(c, "N")),
+        Balance::Supply => ("the pressure at the valve's P port", engineering(c, "Pa")),
+    }
+}
+
+/// What a fitted term does, in a hydraulic engineer's words: what it acts on, by how much
+/// (`coefficient` in the balance's unit, at the form's reference scale), and how it varies
+/// (`frequency_hz`, the fitted one, for a sinusoid).
+pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64) -> String {
+    let (what, amount) = subject(t.balance, coefficient);
+    let (_, size) = subject(t.balance, coefficient.abs());
+    match t.form {
+        Form::Constant => format!("{what} is offset by {amount}, at all times"),
+        Form::Drift => format!("{what} drifts by {amount} every 10 s"),
+        Form::Periodic => format!("{what} oscillates by \u{b1}{size} at {frequency_hz:.2} Hz"),
+        Form::Signed(_, _, Rate::Velocity) if t.balance == Balance::Force && coefficient < 0.0 => {
+            format!(
+                "the rod is dragged by {size} more at full scale, {}",
+                form_words(t)
+            )
+        }
+        _ => format!(
+            "{what} is offset by {amount} at full scale, {}",
+            form_words(t)
         ),
-        Balance::FlowA => format!(
-            "{} more oil flows into chamber A",
-            super::super::units::engineering(c * 60e3, "L/min")
-        ),
-        Balance::FlowB => format!(
-            "{} more oil flows into chamber B",
-            super::super::units::engineering(c * 60e3, "L/min")
-        ),
-        Balance::Force => match t.form {
-            Form::Signed(_, _, Rate::Velocity) if c < 0.0 => format!(
-                "the rod is dragged by {} more (a drag opposing its motion)",
-                super::super::units::engineering(-c, "N")
-            ),
-            _ => format!(
-                "a force of {} pushes the rod towards +y",
-                super::super::units::engineering(c, "N")
-            ),
-        },
-        Balance::Supply => format!(
-            "the pressure at the valve's P port is {} higher",
-            super::super::units::engineering(c, "Pa")
-        ),
-    };
-    format!("{what} at full scale, {}", form_words(t))
+    }
 }

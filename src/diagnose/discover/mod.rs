@@ -40,6 +40,26 @@ pub struct Discovery {
     pub without: Vec<(TermForm, Fitted)>,
 }
 
+impl Discovery {
+    /// Each term with its slot's first parameter and what it does in words, from the fitted
+    /// coefficient and frequency.
+    pub fn described(&self) -> Vec<(TermForm, usize, String)> {
+        let p = &self.fit.params;
+        self.fit
+            .hypothesis
+            .term_slots()
+            .into_iter()
+            .map(|(t, slot)| {
+                (
+                    t,
+                    slot,
+                    library::describe(&t, p.get(slot + 1), p.get(slot + 2)),
+                )
+            })
+            .collect()
+    }
+}
+
 /// The hypothesis `base` with `extra` terms on top.
 fn extended(base: &Hypothesis, extra: &[TermForm]) -> Hypothesis {
     let mut terms = base.terms().to_vec();
