@@ -31,6 +31,14 @@ build_fmu() {
   export HYDROWAVE_BIN="$ROOT/target/release/hydrowave"
 }
 
+# The Python package (pyproject.toml: maturin builds bindings/python) into .venv, as a user's
+# `pip install .` installs it; maturin and the package's dependencies come pinned from the venv.
+install_package() {
+  echo "== installing the Python package hydrowave (pip install .)"
+  PYO3_PYTHON="$ROOT/.venv/bin/python" .venv/bin/python -m pip install --quiet --disable-pip-version-check \
+    --no-deps --no-build-isolation --force-reinstall "$ROOT"
+}
+
 # Debian's chromium renders report.html in the tests (a real browser, headless).
 ensure_chromium() {
   ensure_debian /usr/bin/chromium chromium

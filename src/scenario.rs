@@ -107,6 +107,9 @@ pub enum ScenarioError {
     Sim(#[from] SimError),
     #[error("{0}")]
     Input(String),
+    /// The caller asked the run to stop (a notebook's KeyboardInterrupt).
+    #[error("the run was stopped at {0} s of model time")]
+    Cancelled(f64),
     /// A problem with one entry of the file: file, line (1-based, 0 if unknown), message.
     #[error("{path}: {line}{2}", path = .0.display(), line = line_prefix(*.1))]
     At(PathBuf, usize, String),
@@ -232,6 +235,47 @@ impl InputTable {
             }
         }
         Ok(t)
+    }
+
+    /// A table from columns in memory (a notebook's arrays): `time` strictly increasing, each
+    /// column an input by name, as long as `time`, every value finite.
+    pub fn from_columns(
+        time: Vec<f64>,
+        columns: Vec<(String, Vec<f64>)>,
+    ) -> Result<Self, ScenarioError> {
+        let bad = |m: String| Err(ScenarioError::Input(m));
+        if let Some(k) = time
+            .windows(2)
+            .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
+            return bad(format!(
+                "input times must increase: time[{}] = {} follows time[{k}] = {}",
+                k + 1,
+                time[k + 1],
+                time[k]
+            ));
+        }
+        let mut table = InputTable {
+            time,
+            columns: vec![],
+        };
+        for (name, values) in columns {
+            let Some(index) = input_index(&name) else {
+                return bad(format!("unknown input '{name}'; inputs are valve_command, position_reference, pto_force"));
+            };
+            if values.len() != table.time.len() {
+                return bad(format!(
+                    "input '{name}' has {} values for {} times",
+                    values.len(),
+                    table.time.len()
+                ));
+            }
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return bad(format!("input '{name}': value {k} is not a finite number"));
+            }
+            table.columns.push((index, values));
+        }
+        Ok(table)
     }
 
     /// The inputs at `t`: a position reference interpolated linearly between rows (a
@@ -409,6 +453,24 @@ impl Scenario {
 
     /// Runs the scenario; `progress` is told the simulated time now and then.
     pub fn run(&self, mut progress: impl FnMut(f64)) -> Result<Run, ScenarioError> {
+        let table = match &self.input_csv {
+            Some(p) => Some(InputTable::read(p)?),
+            None => None,
+        };
+        self.run_with(table.as_ref(), |t| {
+            progress(t);
+            true
+        })
+    }
+
+    /// Runs the scenario with `table` as its input table (read from `input_csv`, or built in
+    /// memory); `progress` is told the simulated time now and then and stops the run by
+    /// answering false.
+    pub fn run_with(
+        &self,
+        table: Option<&InputTable>,
+        mut progress: impl FnMut(f64) -> bool,
+    ) -> Result<Run, ScenarioError> {
         if !(self.stop_time > 0.0 && self.stop_time <= MAX_STOP_TIME_S) {
             return Err(self.at("stop_time", format!(
                 "stop_time = {} s must be positive and at most {MAX_STOP_TIME_S} s (a day of model time); split longer campaigns into runs",
@@ -422,14 +484,10 @@ impl Scenario {
             )));
         }
         let params = self.parameters()?;
-        let table = match &self.input_csv {
-            Some(p) => Some(InputTable::read(p)?),
-            None => None,
-        };
-        self.check_inputs(table.as_ref())?;
+        self.check_inputs(table)?;
         let mut sim = Simulator::new(
             params,
-            self.inputs_at(0.0, table.as_ref())?,
+            self.inputs_at(0.0, table)?,
             0.0,
             self.tolerance.unwrap_or(DEFAULT_TOLERANCE),
         )
@@ -449,7 +507,7 @@ impl Scenario {
         let mut rows = Vec::with_capacity(n + 1);
         for k in 0..=n {
             let t = k as f64 * self.output_interval;
-            let u = self.inputs_at(t, table.as_ref())?;
+            let u = self.inputs_at(t, table)?;
             for (i, &v) in u.iter().enumerate() {
                 sim.set_input(i, v).map_err(ScenarioError::Sim)?;
             }
@@ -468,15 +526,15 @@ impl Scenario {
                     let tj = t0 + (t1 - t0) * j as f64 / sub as f64;
                     sim.step_to(tj).map_err(ScenarioError::Sim)?;
                     if j < sub {
-                        let u = self.inputs_at(tj, table.as_ref())?;
+                        let u = self.inputs_at(tj, table)?;
                         for (i, &v) in u.iter().enumerate() {
                             sim.set_input(i, v).map_err(ScenarioError::Sim)?;
                         }
                     }
                 }
             }
-            if k % 1000 == 0 {
-                progress(t);
+            if k % 1000 == 0 && !progress(t) {
+                return Err(ScenarioError::Cancelled(t));
             }
         }
         Ok(Run {

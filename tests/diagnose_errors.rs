@@ -65,6 +65,16 @@ fn bad_recordings_are_refused_with_file_line_and_column() {
             vec!["line 6", "column 2", "beyond the stroke"],
         ),
         (
+            "bar",
+            rows.replace(
+                "time,position,valve_command",
+                "time,position,valve_command,pressure_a",
+            )
+            .replace(",1\n", ",1,50.0\n"),
+            SIDECAR.into(),
+            vec!["column 'pressure_a'", "in bar", "pascals"],
+        ),
+        (
             "unknown_parameter",
             rows.clone(),
             SIDECAR.replace("supply.pressure", "supply.presure"),
@@ -105,4 +115,28 @@ fn bad_recordings_are_refused_with_file_line_and_column() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A recording in memory (as a notebook passes it) goes through the same checks; a diagnosis
+/// whose cancel flag is set stops with `Cancelled` instead of a verdict.
+#[test]
+fn recordings_from_memory_are_checked_and_a_set_cancel_flag_stops_the_diagnosis() {
+    use hydrowave::diagnose::{diagnose_with, recording::Recording, DiagnoseError};
+    let time: Vec<f64> = (0..400).map(|k| k as f64 * 1e-3).collect();
+    let command: Vec<f64> = time.iter().map(|t| (20.0 * t).sin()).collect();
+    let position = vec![0.0; time.len()];
+    let columns = |p: Vec<f64>| {
+        vec![
+            ("time".to_string(), time.clone()),
+            ("position".to_string(), p),
+            ("valve_command".to_string(), command.clone()),
+        ]
+    };
+    let far = vec![0.9; time.len()];
+    let e = Recording::from_columns("frame", SIDECAR, columns(far)).unwrap_err();
+    assert!(e.to_string().contains("'position'"), "{e}");
+    let rec = Recording::from_columns("frame", SIDECAR, columns(position)).unwrap();
+    let flag = std::sync::atomic::AtomicBool::new(true);
+    let r = diagnose_with(&[rec], &|_| {}, Some(&flag));
+    assert!(matches!(r, Err(DiagnoseError::Cancelled)), "{:?}", r.err());
 }

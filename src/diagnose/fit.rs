@@ -15,6 +15,7 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use std::cell::RefCell;
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Channels compared with the model, when the recording has them.
 pub const FIT_CHANNELS: [&str; 5] = [
@@ -78,6 +79,9 @@ pub struct Dataset<'a> {
     /// Where every fit starts the uncertain parameters: the middle of their ranges (a start at the
     /// nominal calibration would carry its bias, often a bound, into every hypothesis).
     pub uncertain_start: Vec<f64>,
+    /// Set from another thread to stop: every later simulation is refused, so the stages run
+    /// out quickly and the caller reports the cancellation.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// Which rows a score is taken over.
@@ -170,7 +174,13 @@ impl<'a> Dataset<'a> {
             parts,
             uncertain,
             uncertain_start,
+            cancel: None,
         }
+    }
+
+    /// Whether the caller asked to stop.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
     }
 
     /// Indices of the uncertain parameters.
@@ -205,6 +215,9 @@ impl<'a> Dataset<'a> {
         values: &[f64],
         which: Rows,
     ) -> Option<Prediction> {
+        if self.cancelled() {
+            return None;
+        }
         self.parts
             .iter()
             .map(|p| {

@@ -79,6 +79,9 @@ pub enum DiagnoseError {
     Model(String),
     #[error(transparent)]
     File(#[from] crate::files::FileError),
+    /// The caller set the cancel flag; nothing was concluded.
+    #[error("diagnosis cancelled")]
+    Cancelled,
 }
 
 /// A window where the nominal model stands out.
@@ -235,6 +238,12 @@ impl<'a> Progress<'a> {
             "diagnose: {stage}: {what} ({done:.0} % after {spent:.1} s, about {left:.0} s left)"
         ));
     }
+}
+
+/// The share done, %, that a line of `Progress` states (for a caller that draws its own bar).
+pub fn progress_percent(line: &str) -> Option<f64> {
+    let (_, tail) = line.rsplit_once(" (")?;
+    tail.split_once(" % after")?.0.parse().ok()
 }
 
 /// Stage 1: data quality of every recording, outliers set aside: the position's on the raw
@@ -464,6 +473,29 @@ pub fn diagnose(
     recs: &[Recording],
     sink: &(dyn Fn(&str) + Sync),
 ) -> Result<Diagnosis, DiagnoseError> {
+    diagnose_with(recs, sink, None)
+}
+
+/// As `diagnose`, stopping with `DiagnoseError::Cancelled` soon after `cancel` is set (a
+/// notebook's KeyboardInterrupt): the fits then refuse every simulation and run out.
+pub fn diagnose_with(
+    recs: &[Recording],
+    sink: &(dyn Fn(&str) + Sync),
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<Diagnosis, DiagnoseError> {
+    let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+    let result = diagnose_stages(recs, sink, cancel);
+    if cancelled() {
+        return Err(DiagnoseError::Cancelled);
+    }
+    result
+}
+
+fn diagnose_stages(
+    recs: &[Recording],
+    sink: &(dyn Fn(&str) + Sync),
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<Diagnosis, DiagnoseError> {
     let progress = Progress::new(sink);
     let mut recs = recs.to_vec();
     if recs.is_empty() {
@@ -475,7 +507,8 @@ pub fn diagnose(
         1.0,
         &format!("{} recording(s) screened", recs.len()),
     );
-    let data = Dataset::new(&recs);
+    let mut data = Dataset::new(&recs);
+    data.cancel = cancel;
     let nominal = calibrate(&data)?;
     progress.advance("calibrate", 1.0, "nominal model replayed");
     let n_effects = effects::ALL.len() as f64;

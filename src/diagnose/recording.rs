@@ -113,6 +113,7 @@ impl Recording {
         (mad / 6f64.sqrt()).max(quant)
     }
 
+    /// Reads `NAME.csv` and its sidecar `NAME.json`.
     pub fn read(csv: &Path) -> Result<Recording, RecordingError> {
         let sidecar_path = csv.with_extension("json");
         let text = std::fs::read_to_string(&sidecar_path).map_err(|e| {
@@ -121,18 +122,205 @@ impl Recording {
                 sidecar_path.display()
             ))
         })?;
-        let side: SidecarFile = serde_json::from_str(&text).map_err(|e| {
+        let side = Sidecar::parse(&text, &sidecar_path.display().to_string())?;
+        let (headers, columns) = read_columns(csv)?;
+        let origin = Origin {
+            name: csv.display().to_string(),
+            headers: headers.clone(),
+        };
+        Recording::assemble(csv, side, &origin, &headers, columns)
+    }
+
+    /// A recording from columns already in memory (a notebook's DataFrame), in SI units, with the
+    /// sidecar's JSON text: the same checks as a file's, rows counted from 0. `name` stands for
+    /// the file in messages and in the report.
+    pub fn from_columns(
+        name: &str,
+        sidecar_json: &str,
+        columns: Vec<(String, Vec<f64>)>,
+    ) -> Result<Recording, RecordingError> {
+        let side = Sidecar::parse(sidecar_json, &format!("{name}: the sidecar"))?;
+        let headers: Vec<String> = columns.iter().map(|c| c.0.clone()).collect();
+        let columns: Vec<Vec<f64>> = columns.into_iter().map(|c| c.1).collect();
+        if let Some(k) = columns.iter().position(|c| c.len() != columns[0].len()) {
+            return err(format!(
+                "{name}: column '{}' has {} rows, '{}' has {}",
+                headers[k],
+                columns[k].len(),
+                headers[0],
+                columns[0].len()
+            ));
+        }
+        let origin = Origin {
+            name: name.to_string(),
+            headers: vec![],
+        };
+        Recording::assemble(Path::new(name), side, &origin, &headers, columns)
+    }
+
+    /// The checked recording from its sidecar and its columns (as the file's header names them).
+    fn assemble(
+        csv: &Path,
+        side: Sidecar,
+        origin: &Origin,
+        headers: &[String],
+        columns: Vec<Vec<f64>>,
+    ) -> Result<Recording, RecordingError> {
+        let col = |name: &str| headers.iter().position(|h| h == name);
+        let mode_name = match side.mode {
+            Mode::OpenLoop => "open_loop",
+            Mode::ClosedLoop => "closed_loop",
+        };
+        let required = match side.mode {
+            Mode::OpenLoop => ["time", "position", "valve_command"],
+            Mode::ClosedLoop => ["time", "position", "position_reference"],
+        };
+        for r in required {
+            if col(r).is_none() {
+                return err(format!(
+                    "{}required column '{r}' is missing ({mode_name} recording); columns: {}{}",
+                    origin.header(),
+                    headers.join(", "),
+                    crate::model::params::separator_hint(headers)
+                ));
+            }
+        }
+        let mut channels: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        for (i, values) in columns.into_iter().enumerate() {
+            if CHANNELS.contains(&headers[i].as_str()) && !channels.contains_key(&headers[i]) {
+                channels.insert(headers[i].clone(), values);
+            }
+        }
+        check_units(origin, &side.params, &channels)?;
+        let time = channels.remove("time").unwrap_or_default();
+        if time.len() < 10 {
+            return err(format!(
+                "{}: {} data rows; a recording needs at least 10",
+                origin.name,
+                time.len()
+            ));
+        }
+        Ok(Recording {
+            csv: csv.to_path_buf(),
+            description: side.description,
+            mode: side.mode,
+            params: side.params,
+            uncertain: side.uncertain,
+            sensors: side.sensors,
+            time,
+            channels,
+        })
+    }
+}
+
+/// Where the rows of a recording come from, for messages: a file's lines and numbered columns,
+/// or a frame's rows and named columns.
+struct Origin {
+    name: String,
+    /// The file's header (its columns are numbered from 1 in messages); empty for a frame.
+    headers: Vec<String>,
+}
+
+impl Origin {
+    fn at(&self, row: usize, column: &str) -> String {
+        match self.headers.iter().position(|h| h == column) {
+            Some(i) => format!(
+                "{}: line {}, column {} ('{column}')",
+                self.name,
+                row + 2,
+                i + 1
+            ),
+            None => format!("{}: row {row}, column '{column}'", self.name),
+        }
+    }
+
+    /// Where a problem with the columns themselves is: the file's first line.
+    fn header(&self) -> String {
+        if self.headers.is_empty() {
+            format!("{}: ", self.name)
+        } else {
+            format!("{}: line 1: ", self.name)
+        }
+    }
+}
+
+/// Below this, a supply or chamber pressure column is not in pascals: 0.1 bar would be no rig.
+const LEAST_PRESSURE_PA: f64 = 1e4;
+
+/// The checks of the values whatever their source: time present and increasing, positions within
+/// the stroke (metres from mid-stroke), pressures in pascals.
+fn check_units(
+    origin: &Origin,
+    params: &Parameters,
+    channels: &BTreeMap<String, Vec<f64>>,
+) -> Result<(), RecordingError> {
+    let time = &channels["time"];
+    for (k, w) in time.windows(2).enumerate() {
+        if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
+            return err(format!(
+                "{}: {} s does not increase (previous {} s)",
+                origin.at(k + 1, "time"),
+                w[1],
+                w[0]
+            ));
+        }
+    }
+    if let Some(k) = time.iter().position(|t| !t.is_finite()) {
+        return err(format!("{}: empty or not a number", origin.at(k, "time")));
+    }
+    let half = params.get(param::CYLINDER_STROKE) / 2.0;
+    for name in ["position", "position_reference"] {
+        let Some(values) = channels.get(name) else {
+            continue;
+        };
+        if let Some(k) = values.iter().position(|v| v.abs() > half * 1.05) {
+            return err(format!(
+                "{}: {} m is beyond the stroke +-{half} m: positions must be in metres from mid-stroke",
+                origin.at(k, name),
+                values[k]
+            ));
+        }
+    }
+    for name in ["pressure_a", "pressure_b", "supply_pressure"] {
+        let Some(values) = channels.get(name) else {
+            continue;
+        };
+        let largest = values
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        if largest > 0.0 && largest < LEAST_PRESSURE_PA {
+            return err(format!(
+                "{}: column '{name}': its largest value is {largest}, a pressure in bar (or MPa), not in Pa: pressures must be in pascals (bar x 1e5)",
+                origin.name
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The sidecar, read and checked: the rig's parameters, what is uncertain, the sensors.
+struct Sidecar {
+    description: String,
+    mode: Mode,
+    params: Parameters,
+    uncertain: Vec<(String, f64, f64)>,
+    sensors: BTreeMap<String, Sensor>,
+}
+
+impl Sidecar {
+    /// `origin` names the sidecar in messages (its path, or what stands for it).
+    fn parse(text: &str, origin: &str) -> Result<Sidecar, RecordingError> {
+        let side: SidecarFile = serde_json::from_str(text).map_err(|e| {
             RecordingError::Recording(format!(
-                "{}: line {}, column {}: {e}",
-                sidecar_path.display(),
+                "{origin}: line {}, column {}: {e}",
                 e.line(),
                 e.column()
             ))
         })?;
         if side.format != "hydrowave-recording/1" {
             return err(format!(
-                "{}: format is '{}', expected 'hydrowave-recording/1'",
-                sidecar_path.display(),
+                "{origin}: format is '{}', expected 'hydrowave-recording/1'",
                 side.format
             ));
         }
@@ -141,178 +329,149 @@ impl Recording {
             "closed_loop" => Mode::ClosedLoop,
             m => {
                 return err(format!(
-                    "{}: mode '{m}' is neither open_loop nor closed_loop",
-                    sidecar_path.display()
+                    "{origin}: mode '{m}' is neither open_loop nor closed_loop"
                 ))
             }
         };
-        let side_err =
-            |e: ModelError| RecordingError::Recording(format!("{}: {e}", sidecar_path.display()));
         let line_of = |key: &str| {
             text.lines()
                 .position(|l| l.contains(&format!("\"{key}\"")))
                 .map(|i| format!("line {}: ", i + 1))
                 .unwrap_or_default()
         };
-        let mut params = Parameters::default();
-        for (k, &v) in &side.parameters {
-            params.set_by_name(k, v).map_err(|e| {
-                RecordingError::Recording(format!("{}: {}{e}", sidecar_path.display(), line_of(k)))
-            })?;
-        }
-        for (k, &v) in &side.initial {
-            let name = format!("initial.{k}");
-            if variable_by_name(&name).is_none() {
-                return err(format!(
-                    "{}: unknown initial value '{k}' (known: position, pressure_a, pressure_b)",
-                    sidecar_path.display()
-                ));
-            }
-            params.set_by_name(&name, v).map_err(side_err)?;
-        }
-        params
-            .set(
-                param::CONTROLLER_MODE,
-                if mode == Mode::ClosedLoop { 1.0 } else { 0.0 },
-            )
-            .map_err(side_err)?;
-        if mode == Mode::ClosedLoop {
-            params.set(param::REFERENCE_KIND, 0.0).map_err(side_err)?;
-        }
-        params.check_consistency().map_err(side_err)?;
-        let mut uncertain = vec![];
-        for (k, &[lo, hi]) in &side.uncertain {
-            match variable_by_name(k) {
-                Some(v) if v.causality == Causality::Parameter => {
-                    if !(lo <= hi && lo >= v.min && hi <= v.max) {
-                        return err(format!(
-                            "{}: uncertain range [{lo}, {hi}] of '{k}' is empty or outside [{}, {}]",
-                            sidecar_path.display(),
-                            v.min,
-                            v.max
-                        ));
-                    }
-                    uncertain.push((k.clone(), lo, hi));
-                }
-                _ => {
-                    return err(format!(
-                        "{}: {}unknown parameter '{k}' in 'uncertain'{}",
-                        sidecar_path.display(),
-                        line_of(k),
-                        crate::model::params::did_you_mean(k, Causality::Parameter)
-                            .map(|s| format!(" (did you mean '{s}'?)"))
-                            .unwrap_or_default()
-                    ))
-                }
-            }
-        }
+        let params = sidecar_parameters(&side, mode, origin, &line_of)?;
+        let uncertain = uncertain_ranges(&side, origin, &line_of)?;
         for k in side.sensors.keys() {
             if !CHANNELS.contains(&k.as_str()) {
-                return err(format!("{}: unknown sensor '{k}'", sidecar_path.display()));
+                return err(format!("{origin}: unknown sensor '{k}'"));
             }
         }
-
-        let file = csv.display();
-        let mut rdr = csv::ReaderBuilder::new()
-            .flexible(false)
-            .from_path(csv)
-            .map_err(|e| RecordingError::Recording(format!("{file}: cannot read: {e}")))?;
-        let headers: Vec<String> = rdr
-            .headers()
-            .map_err(|e| RecordingError::Recording(format!("{file}: line 1: {e}")))?
-            .iter()
-            .map(|h| h.trim().to_string())
-            .collect();
-        if headers.iter().all(|h| h.is_empty()) {
-            return err(format!("{file}: the file is empty (no header line)"));
-        }
-        let col = |name: &str| headers.iter().position(|h| h == name);
-        let mut required = vec!["time", "position"];
-        required.push(if mode == Mode::OpenLoop {
-            "valve_command"
-        } else {
-            "position_reference"
-        });
-        for r in &required {
-            if col(r).is_none() {
-                return err(format!(
-                    "{file}: line 1: required column '{r}' is missing ({} recording); columns: {}{}",
-                    side.mode,
-                    headers.join(", "),
-                    crate::model::params::separator_hint(&headers)
-                ));
-            }
-        }
-        let present: Vec<(usize, &str)> = CHANNELS
-            .iter()
-            .filter_map(|c| col(c).map(|i| (i, *c)))
-            .collect();
-        let mut channels: BTreeMap<String, Vec<f64>> = present
-            .iter()
-            .map(|(_, c)| (c.to_string(), vec![]))
-            .collect();
-        let half = params.get(param::CYLINDER_STROKE) / 2.0;
-        for (row, rec) in rdr.records().enumerate() {
-            let line = row + 2;
-            let rec =
-                rec.map_err(|e| RecordingError::Recording(format!("{file}: line {line}: {e}")))?;
-            for &(i, name) in &present {
-                let cell = rec.get(i).unwrap_or("").trim();
-                let value = if cell.is_empty() {
-                    if name == "time" {
-                        return err(format!(
-                            "{file}: line {line}, column {} ('time'): empty time",
-                            i + 1
-                        ));
-                    }
-                    f64::NAN
-                } else {
-                    match cell.parse::<f64>() {
-                        Ok(v) if v.is_finite() => v,
-                        _ => {
-                            return err(format!(
-                                "{file}: line {line}, column {} ('{name}'): '{cell}' is not a finite number",
-                                i + 1
-                            ))
-                        }
-                    }
-                };
-                if name == "time" {
-                    if let Some(&last) = channels["time"].last() {
-                        if value <= last {
-                            return err(format!(
-                                "{file}: line {line}, column {} ('time'): {value} s does not increase (previous {last} s)",
-                                i + 1
-                            ));
-                        }
-                    }
-                }
-                if (name == "position" || name == "position_reference") && value.abs() > half * 1.05
-                {
-                    return err(format!(
-                        "{file}: line {line}, column {} ('{name}'): {value} m is beyond the stroke +-{half} m: positions must be in metres from mid-stroke",
-                        i + 1
-                    ));
-                }
-                channels.get_mut(name).expect("channel present").push(value);
-            }
-        }
-        let time = channels.remove("time").unwrap_or_default();
-        if time.len() < 10 {
-            return err(format!(
-                "{file}: {} data rows; a recording needs at least 10",
-                time.len()
-            ));
-        }
-        Ok(Recording {
-            csv: csv.to_path_buf(),
+        Ok(Sidecar {
             description: side.description,
             mode,
             params,
             uncertain,
             sensors: side.sensors,
-            time,
-            channels,
         })
     }
+}
+
+/// The model's defaults overridden by the sidecar's parameters and initial values, the mode set.
+fn sidecar_parameters(
+    side: &SidecarFile,
+    mode: Mode,
+    origin: &str,
+    line_of: &dyn Fn(&str) -> String,
+) -> Result<Parameters, RecordingError> {
+    let side_err = |e: ModelError| RecordingError::Recording(format!("{origin}: {e}"));
+    let mut params = Parameters::default();
+    for (k, &v) in &side.parameters {
+        params
+            .set_by_name(k, v)
+            .map_err(|e| RecordingError::Recording(format!("{origin}: {}{e}", line_of(k))))?;
+    }
+    for (k, &v) in &side.initial {
+        let name = format!("initial.{k}");
+        if variable_by_name(&name).is_none() {
+            return err(format!(
+                "{origin}: unknown initial value '{k}' (known: position, pressure_a, pressure_b)"
+            ));
+        }
+        params.set_by_name(&name, v).map_err(side_err)?;
+    }
+    let closed = mode == Mode::ClosedLoop;
+    params
+        .set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })
+        .map_err(side_err)?;
+    if closed {
+        params.set(param::REFERENCE_KIND, 0.0).map_err(side_err)?;
+    }
+    params.check_consistency().map_err(side_err)?;
+    Ok(params)
+}
+
+/// The sidecar's uncertain ranges, each a parameter's and inside its declared range.
+fn uncertain_ranges(
+    side: &SidecarFile,
+    origin: &str,
+    line_of: &dyn Fn(&str) -> String,
+) -> Result<Vec<(String, f64, f64)>, RecordingError> {
+    let mut uncertain = vec![];
+    for (k, &[lo, hi]) in &side.uncertain {
+        match variable_by_name(k) {
+            Some(v) if v.causality == Causality::Parameter => {
+                if !(lo <= hi && lo >= v.min && hi <= v.max) {
+                    return err(format!(
+                        "{origin}: uncertain range [{lo}, {hi}] of '{k}' is empty or outside [{}, {}]",
+                        v.min, v.max
+                    ));
+                }
+                uncertain.push((k.clone(), lo, hi));
+            }
+            _ => {
+                return err(format!(
+                    "{origin}: {}unknown parameter '{k}' in 'uncertain'{}",
+                    line_of(k),
+                    crate::model::params::did_you_mean(k, Causality::Parameter)
+                        .map(|s| format!(" (did you mean '{s}'?)"))
+                        .unwrap_or_default()
+                ))
+            }
+        }
+    }
+    Ok(uncertain)
+}
+
+/// The CSV's header and its columns of interest (others empty), every cell a finite number or
+/// empty (NaN: a missing sample), with the line and column of the first that is not.
+fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), RecordingError> {
+    let file = csv.display();
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_path(csv)
+        .map_err(|e| RecordingError::Recording(format!("{file}: cannot read: {e}")))?;
+    let headers: Vec<String> = rdr
+        .headers()
+        .map_err(|e| RecordingError::Recording(format!("{file}: line 1: {e}")))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect();
+    if headers.iter().all(|h| h.is_empty()) {
+        return err(format!("{file}: the file is empty (no header line)"));
+    }
+    let wanted: Vec<bool> = headers
+        .iter()
+        .map(|h| CHANNELS.contains(&h.as_str()))
+        .collect();
+    let mut columns: Vec<Vec<f64>> = vec![vec![]; headers.len()];
+    for (row, rec) in rdr.records().enumerate() {
+        let line = row + 2;
+        let rec =
+            rec.map_err(|e| RecordingError::Recording(format!("{file}: line {line}: {e}")))?;
+        for (i, column) in columns.iter_mut().enumerate().filter(|(i, _)| wanted[*i]) {
+            let cell = rec.get(i).unwrap_or("").trim();
+            let name = &headers[i];
+            let value = if cell.is_empty() {
+                if name == "time" {
+                    return err(format!(
+                        "{file}: line {line}, column {} ('time'): empty time",
+                        i + 1
+                    ));
+                }
+                f64::NAN
+            } else {
+                match cell.parse::<f64>() {
+                    Ok(v) if v.is_finite() => v,
+                    _ => {
+                        return err(format!(
+                            "{file}: line {line}, column {} ('{name}'): '{cell}' is not a finite number",
+                            i + 1
+                        ))
+                    }
+                }
+            };
+            column.push(value);
+        }
+    }
+    Ok((headers, columns))
 }

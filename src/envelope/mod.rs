@@ -16,7 +16,7 @@ mod maps;
 mod runner;
 mod table;
 pub use maps::{analytic_limit_hs, maps, plot, Map, Overlay, MAX_WAVE_OVER_HS, REPRODUCED_SHARE};
-pub use runner::{finish, plan, run_campaign, run_one, Outcome, Plan};
+pub use runner::{finish, plan, run_campaign, run_in_memory, run_one, Outcome, Plan};
 
 /// A list of values, or an even grid `{ from, to, n }`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -109,15 +109,24 @@ pub struct Figures {
 impl Campaign {
     pub fn from_file(path: &Path) -> Result<Campaign, FileError> {
         let text = std::fs::read_to_string(path).map_err(FileError::io(path))?;
-        let c: Campaign = toml::from_str(&text)
-            .map_err(|e| FileError::Content(format!("{}: {e}", path.display())))?;
+        Campaign::from_text(&text, &path.display().to_string(), false)
+    }
+
+    /// A campaign from TOML text (or JSON when `json`, as a notebook's dict arrives), checked as
+    /// a file is; `origin` stands for the file in messages.
+    pub fn from_text(text: &str, origin: &str, json: bool) -> Result<Campaign, FileError> {
+        let parsed = if json {
+            serde_json::from_str(text).map_err(|e| e.to_string())
+        } else {
+            toml::from_str(text).map_err(|e| e.to_string())
+        };
+        let c: Campaign = parsed.map_err(|e| FileError::Content(format!("{origin}: {e}")))?;
         for name in c.settings.keys() {
             match variable_by_name(name) {
                 Some(v) if v.causality == Causality::Parameter => {}
                 _ => {
                     return Err(FileError::Content(format!(
-                        "{}: [settings]: {}",
-                        path.display(),
+                        "{origin}: [settings]: {}",
                         crate::model::ModelError::UnknownParameter(name.clone())
                     )))
                 }
@@ -125,8 +134,7 @@ impl Campaign {
         }
         if !(c.duration > 0.0 && c.duration <= crate::scenario::MAX_STOP_TIME_S) {
             return Err(FileError::Content(format!(
-                "{}: duration = {} s must be positive and at most a day",
-                path.display(),
+                "{origin}: duration = {} s must be positive and at most a day",
                 c.duration
             )));
         }

@@ -8,6 +8,7 @@ use crate::files::FileError;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -73,6 +74,32 @@ pub fn run_one(c: &Campaign, index: usize) -> Result<(String, f64), FileError> {
         .into_inner()
         .map_err(|e| FileError::Content(e.to_string()))?;
     Ok((String::from_utf8_lossy(&bytes).into_owned(), seconds))
+}
+
+/// Every run of the campaign in parallel, kept in memory (a notebook's call): the header and the
+/// rows as results.csv holds them, in run order. `progress` hears of each finished run; once
+/// `cancel` is set no new run starts and the call ends with `None`.
+pub fn run_in_memory(
+    c: &Campaign,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: &AtomicBool,
+) -> Option<(Vec<String>, Vec<Vec<String>>)> {
+    let runs = c.runs();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let rows: Vec<Option<Vec<String>>> = runs
+        .par_iter()
+        .map(|r| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let row = c.row(r, &c.run(r));
+            let k = finished.fetch_add(1, Ordering::Relaxed);
+            progress(k + 1, runs.len());
+            Some(row)
+        })
+        .collect();
+    let rows: Option<Vec<Vec<String>>> = rows.into_iter().collect();
+    Some((c.header(), rows?)).filter(|_| !cancel.load(Ordering::Relaxed))
 }
 
 /// Sorts the rows by run into results.csv, writes results.parquet, merges the wall times.

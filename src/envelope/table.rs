@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 impl Campaign {
-    pub(super) fn header(&self) -> Vec<String> {
+    pub fn header(&self) -> Vec<String> {
         let mut h: Vec<String> = [
             "run", "status", "sea", "hs_m", "tp_s", "gamma", "seed", "scale",
         ]

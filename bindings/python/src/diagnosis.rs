@@ -1,0 +1,92 @@
+//! The diagnosis of recordings (files or arrays), written as `hydrowave diagnose` writes it.
+
+use crate::errors::{DiagnosisError, RecordingError};
+use crate::{fmu, interrupt};
+use hydrowave::diagnose::recording::Recording;
+use hydrowave::diagnose::{diagnose_with, DiagnoseError};
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use std::path::{Path, PathBuf};
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(diagnose, m)?)?;
+    m.add_function(wrap_pyfunction!(check_recording, m)?)?;
+    m.add_function(wrap_pyfunction!(recording_channels, m)?)?;
+    Ok(())
+}
+
+/// A recording in memory: its name, the sidecar's JSON and its columns in SI units.
+type Frame<'py> = (String, String, Vec<(String, PyReadonlyArray1<'py, f64>)>);
+
+fn read(item: &Bound<'_, PyAny>) -> PyResult<Recording> {
+    let rec = if let Ok(path) = item.extract::<PathBuf>() {
+        Recording::read(&path)
+    } else {
+        let (name, sidecar, columns): Frame = item.extract()?;
+        let columns = columns
+            .into_iter()
+            .map(|(n, a)| (n, a.as_array().to_vec()))
+            .collect();
+        Recording::from_columns(&name, &sidecar, columns)
+    };
+    rec.map_err(|e| RecordingError::new_err(e.to_string()))
+}
+
+/// The channels a recording may have (other columns are ignored).
+#[pyfunction]
+fn recording_channels() -> Vec<&'static str> {
+    hydrowave::diagnose::recording::CHANNELS.to_vec()
+}
+
+/// Reads and checks one recording (a path, or (name, sidecar_json, columns)); returns its rows.
+#[pyfunction]
+fn check_recording(item: &Bound<'_, PyAny>) -> PyResult<usize> {
+    Ok(read(item)?.len())
+}
+
+fn diagnosis_error(e: DiagnoseError) -> PyErr {
+    match e {
+        DiagnoseError::Recording(m) => RecordingError::new_err(m),
+        DiagnoseError::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err("cancelled"),
+        other => DiagnosisError::new_err(other.to_string()),
+    }
+}
+
+/// Diagnoses `recordings` (each a path or (name, sidecar_json, columns)) and writes report.json,
+/// report.html, report.md, the plots, next_test.csv and the calibrated HydroWave.fmu into `out`.
+/// `progress(percent, 100, line)` hears of each stage. Returns the headline the CLI prints and
+/// the wall time, s.
+#[pyfunction]
+#[pyo3(signature = (recordings, out, progress=None))]
+fn diagnose(
+    py: Python<'_>,
+    recordings: Vec<Bound<'_, PyAny>>,
+    out: PathBuf,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(String, f64)> {
+    let recs = recordings.iter().map(read).collect::<PyResult<Vec<_>>>()?;
+    let library = fmu::library(py)?;
+    let wall = std::time::Instant::now();
+    let d = interrupt::run(py, progress.as_ref(), |w| {
+        let sink = |line: &str| {
+            let done = hydrowave::diagnose::progress_percent(line).unwrap_or(0.0);
+            w.tick(done, 100.0, line)
+        };
+        diagnose_with(&recs, &sink, Some(w.cancel))
+    })?
+    .map_err(diagnosis_error)?;
+    let secs = wall.elapsed().as_secs_f64();
+    write(&recs[0], &d, &out, &library, secs)?;
+    Ok((hydrowave::diagnose::html::headline(&d), secs))
+}
+
+fn write(
+    rec: &Recording,
+    d: &hydrowave::diagnose::Diagnosis,
+    out: &Path,
+    library: &Path,
+    secs: f64,
+) -> PyResult<()> {
+    hydrowave::diagnose::report::write(rec, d, out, library, secs)
+        .map_err(|e| DiagnosisError::new_err(e.to_string()))
+}

@@ -1,0 +1,35 @@
+"""The package's examples run as a user runs them, and every public name has a docstring."""
+import inspect
+import runpy
+from pathlib import Path
+
+import hydrowave as hw
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def test_tdms_example_reads_a_labview_log_and_diagnoses_it(tmp_path):
+    example = runpy.run_path(str(ROOT / "examples" / "tdms_recording.py"))
+    report = example["main"](tmp_path)
+    assert report.verdict == "named" and report.named_effects == ["valve_dead_time"]
+    rec = example["read_log"](tmp_path / "rig_log.tdms", report_sidecar(tmp_path))
+    # mm and bar in the log, SI in the recording.
+    assert abs(rec.columns["position"]).max() < 0.25 and rec.columns["pressure_a"].max() > 1e5
+
+
+def report_sidecar(folder):
+    import json
+
+    return json.loads(next((folder / "synth").glob("*.json")).read_text())
+
+
+def test_every_public_name_is_documented_and_the_stub_is_installed():
+    for name in hw.__all__:
+        obj = getattr(hw, name)
+        if inspect.isclass(obj) or inspect.isfunction(obj):
+            assert inspect.getdoc(obj), name
+    for method in [hw.Rig.simulate, hw.Report.to_html, hw.Report.next_test_inputs, hw.Recording.from_frame]:
+        assert inspect.getdoc(method)
+    package = Path(hw.__file__).parent
+    assert (package / "_core.pyi").exists() and (package / "py.typed").exists()
+    assert "units" in inspect.getdoc(hw.Rig.simulate)
