@@ -127,7 +127,8 @@ fn line_prefix(line: usize) -> String {
 #[derive(Clone, Debug, Default)]
 pub struct Run {
     pub columns: Vec<&'static str>,
-    pub rows: Vec<Vec<f64>>,
+    /// One vector per column, in `columns` order (a column is what every reader takes whole).
+    pub values: Vec<Vec<f64>>,
     /// What the reference asked of the rig, and how often it asked too much.
     pub events: EventCounts,
     pub demand: Demand,
@@ -141,10 +142,21 @@ impl Run {
     }
 
     pub fn series(&self, name: &str) -> Vec<f64> {
-        match self.col(name) {
-            Some(c) => self.rows.iter().map(|r| r[c]).collect(),
-            None => vec![],
-        }
+        self.column(name).to_vec()
+    }
+
+    /// Column `name`; empty when the run has none.
+    pub fn column(&self, name: &str) -> &[f64] {
+        self.col(name).map_or(&[], |c| &self.values[c])
+    }
+
+    /// Output rows.
+    pub fn len(&self) -> usize {
+        self.values.first().map_or(0, Vec::len)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     pub fn write_csv(&self, path: &Path) -> Result<(), crate::files::FileError> {
@@ -152,8 +164,8 @@ impl Run {
         let mut w = csv::Writer::from_path(path).map_err(FileError::csv(path))?;
         w.write_record(&self.columns)
             .map_err(FileError::csv(path))?;
-        for r in &self.rows {
-            w.write_record(r.iter().map(|v| format!("{v:.12e}")))
+        for k in 0..self.len() {
+            w.write_record(self.values.iter().map(|c| format!("{:.12e}", c[k])))
                 .map_err(FileError::csv(path))?;
         }
         w.flush().map_err(FileError::io(path))
@@ -504,7 +516,7 @@ impl Scenario {
         columns.extend(inputs.iter().map(|v| v.name));
         columns.extend(outputs.iter().map(|v| v.name));
         let n = (self.stop_time / self.output_interval).round() as usize;
-        let mut rows = Vec::with_capacity(n + 1);
+        let mut values = vec![Vec::with_capacity(n + 1); columns.len()];
         for k in 0..=n {
             let t = k as f64 * self.output_interval;
             let u = self.inputs_at(t, table)?;
@@ -512,11 +524,12 @@ impl Scenario {
                 sim.set_input(i, v).map_err(ScenarioError::Sim)?;
             }
             let o = sim.outputs();
-            let mut row = Vec::with_capacity(columns.len());
-            row.push(t);
-            row.extend(inputs.iter().map(|v| u[v.index]));
-            row.extend(outputs.iter().map(|v| o[v.index]));
-            rows.push(row);
+            let row = std::iter::once(t)
+                .chain(inputs.iter().map(|v| u[v.index]))
+                .chain(outputs.iter().map(|v| o[v.index]));
+            for (column, v) in values.iter_mut().zip(row) {
+                column.push(v);
+            }
             if k < n {
                 // Inputs are set at every controller sample, whatever the output interval: a
                 // coarser grid would hold an interpolated reference as a staircase.
@@ -539,7 +552,7 @@ impl Scenario {
         }
         Ok(Run {
             columns,
-            rows,
+            values,
             events: sim.s.events,
             demand: sim.s.demand,
             velocity_capacity_m_s: sim.rig.velocity_capacity_m_s(),

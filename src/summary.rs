@@ -47,11 +47,11 @@ pub fn figures_from(params: &Parameters, stop_time: f64) -> f64 {
 
 /// Summarises `run` (made with `params`).
 pub fn summarize(run: &Run, params: &Parameters) -> Summary {
-    let t = run.series("time");
+    let t = run.column("time");
     let duration = t.last().copied().unwrap_or(0.0);
     let from = figures_from(params, duration);
     let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= from - 1e-12).collect();
-    let get = |name: &str| run.series(name);
+    let get = |name: &str| run.column(name);
     let (e, r, pto, hyd, cmd) = (
         get("tracking_error"),
         get("reference"),
@@ -69,8 +69,8 @@ pub fn summarize(run: &Run, params: &Parameters) -> Summary {
         .windows(2)
         .filter(|w| cmd[w[0]].signum() != cmd[w[1]].signum())
         .count();
-    let pressures = get("pressure_a").into_iter().chain(get("pressure_b"));
-    let (lo, hi) = pressures.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+    let pressures = get("pressure_a").iter().chain(get("pressure_b"));
+    let (lo, hi) = pressures.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &p| {
         (a.min(p), b.max(p))
     });
     Summary {
@@ -80,8 +80,8 @@ pub fn summarize(run: &Run, params: &Parameters) -> Summary {
         tracking_rms_m: (idx.iter().map(|&i| e[i] * e[i]).sum::<f64>() / n).sqrt(),
         tracking_max_m: idx.iter().map(|&i| e[i].abs()).fold(0.0, f64::max),
         reference_amplitude_m: idx.iter().map(|&i| r[i].abs()).fold(0.0, f64::max),
-        pto_mean_power_w: mean(&pto),
-        hydraulic_mean_power_w: mean(&hyd),
+        pto_mean_power_w: mean(pto),
+        hydraulic_mean_power_w: mean(hyd),
         peak_command_v: cmd.iter().map(|v| v.abs()).fold(0.0, f64::max),
         saturated_share: saturated.len() as f64 / cmd.len().max(1) as f64,
         saturated_flips_per_s: flips as f64 / duration.max(1e-9),

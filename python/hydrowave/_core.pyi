@@ -34,9 +34,9 @@ def simulate(
     table_time: Optional[npt.NDArray[np.float64]] = None,
     table_columns: Sequence[Tuple[str, npt.NDArray[np.float64]]] = (),
     progress: Progress = None,
-) -> Tuple[list[str], npt.NDArray[np.float64], list[str], list[str]]:
+) -> Tuple[list[str], list[npt.NDArray[np.float64]], list[str], list[str]]:
     """Runs a scenario (a scenario file's fields as JSON) with an optional input table; returns
-    (columns, rows x columns, summary lines, warnings). progress(done_s, stop_s, what)."""
+    (columns, one array per column, summary lines, warnings). progress(done_s, stop_s, what)."""
 
 def recording_channels() -> list[str]:
     """The channels a recording may have."""

@@ -23,17 +23,26 @@ def bar(show, total: float, unit: str, desc: str):
     with tqdm(total=total, unit=unit, desc=desc, leave=False) as b:
 
         def tick(done, _total, what):
-            b.n = min(done, total)
             if what and unit == "%":
-                b.set_postfix_str(what.split(": ", 2)[-1][:40], refresh=False)
-            b.refresh()
+                b.set_postfix_str(what.split(": ", 2)[-1].split(" (")[0][:40], refresh=False)
+            # update() redraws at most every mininterval: a notebook's output stays short.
+            b.update(max(0.0, min(done, total) - b.n))
 
         yield tick
 
 
 def _tqdm():
+    """tqdm's notebook widget when ipywidgets can draw it, its text bar otherwise."""
     try:
-        from tqdm.auto import tqdm
+        from tqdm.std import tqdm
     except ImportError:
         return None
+    try:
+        import ipywidgets  # noqa: F401
+        from IPython import get_ipython
+
+        if get_ipython() is not None and "IPKernelApp" in get_ipython().config:
+            from tqdm.notebook import tqdm
+    except (ImportError, AttributeError):
+        pass
     return tqdm

@@ -97,7 +97,8 @@ class Rig:
         time, columns = table
         with bar(progress, float(stop_time), "s", "simulate") as tick:
             names, data, lines, warns = _core.simulate(json.dumps(scenario), time, columns, tick)
-        df = pd.DataFrame(data, columns=names).set_index("time")
+        # One array per column, each a block of the frame as it is (not copied).
+        df = pd.DataFrame(dict(zip(names, data)), copy=False).set_index("time")
         df.attrs["units"] = dict(zip(names, _core.units(names)))
         df.attrs["summary"] = lines
         df.attrs["warnings"] = warns

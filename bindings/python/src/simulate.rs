@@ -4,7 +4,7 @@ use crate::errors::{ParameterError, ScenarioError};
 use crate::interrupt;
 use hydrowave::model::params::{Causality, Parameters, VARIABLES};
 use hydrowave::scenario::{InputTable, Scenario, ScenarioError as CoreError};
-use numpy::{PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::BTreeMap;
@@ -84,7 +84,7 @@ fn scenario_error(e: CoreError) -> PyErr {
 }
 
 /// Runs the scenario given as JSON (the fields of a scenario file) with an optional input table
-/// (`time` and named input columns); returns (column names, rows x columns array, summary
+/// (`time` and named input columns); returns (column names, one array per column, summary
 /// lines, warnings). `progress(done_s, stop_s, name)` hears of the simulated time.
 #[pyfunction]
 #[pyo3(signature = (scenario_json, table_time=None, table_columns=vec![], progress=None))]
@@ -97,7 +97,7 @@ fn simulate<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(
     Vec<String>,
-    Bound<'py, PyArray2<f64>>,
+    Vec<Bound<'py, PyArray1<f64>>>,
     Vec<String>,
     Vec<String>,
 )> {
@@ -131,7 +131,11 @@ fn simulate<'py>(
     let lines = hydrowave::summary::lines(&s, &run, &params);
     let warnings = hydrowave::summary::warnings(&s, &run, &params);
     let columns = run.columns.iter().map(|c| c.to_string()).collect();
-    let data = PyArray2::from_vec2(py, &run.rows)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    Ok((columns, data, lines, warnings))
+    // Each column's buffer moves into its array: no copy, no fresh pages to fault in.
+    let arrays = run
+        .values
+        .into_iter()
+        .map(|v| PyArray1::from_vec(py, v))
+        .collect();
+    Ok((columns, arrays, lines, warnings))
 }
