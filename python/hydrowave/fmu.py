@@ -25,7 +25,10 @@ def fmu(path: Union[str, Path], start: Optional[Mapping[str, float]] = None, ver
             raise _core.FmuError(f"{path}: one file holds one FMI version; pass version=2 or version=3, or a folder for both")
         targets = [(path, versions[0])]
     else:
-        path.mkdir(parents=True, exist_ok=True)
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise _core.FmuError(f"{path}: cannot make the folder: {e.strerror}") from None
         targets = [(path / ("HydroWave.fmu" if v == 2 else "HydroWave3.fmu"), v) for v in versions]
     for target, v in targets:
         _core.write_fmu(target, v, start)

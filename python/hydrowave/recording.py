@@ -110,6 +110,8 @@ class Recording:
         MPa, psi; N, kN. ``sidecar`` is the sidecar as a dict or the path of its JSON file.
         Missing samples (NaN) are missing, as empty cells of a file are.
         """
+        if not hasattr(df, "rename") or not hasattr(df, "columns"):
+            raise TypeError(f"Recording.from_frame: a pandas DataFrame, not {type(df).__name__}")
         frame = df.rename(columns=dict(columns or {}))
         if "time" not in frame.columns:
             frame = frame.reset_index().rename(columns={frame.index.name or "index": "time"})

@@ -37,6 +37,13 @@ def _canonical(name: str) -> str:
     return f"{group}.{rest}"
 
 
+def _number(name: str, value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise _core.ParameterError(f"parameter '{name}' = {value!r} is not a number") from None
+
+
 class Rig:
     """The electro-hydraulic wave simulator with its parameters.
 
@@ -48,8 +55,11 @@ class Rig:
     """
 
     def __init__(self, parameters: Optional[Mapping[str, float]] = None, **by_name: float):
-        merged = {str(k): float(v) for k, v in (parameters or {}).items()}
-        merged.update({_canonical(k): float(v) for k, v in by_name.items()})
+        if parameters is not None and not isinstance(parameters, Mapping):
+            raise TypeError(f"Rig(parameters=...): a dict of canonical name to value, not {type(parameters).__name__}")
+        given = [(str(k), v) for k, v in (parameters or {}).items()]
+        given += [(_canonical(k), v) for k, v in by_name.items()]
+        merged = {k: _number(k, v) for k, v in given}
         _core.check_parameters(merged)
         self._parameters = merged
 

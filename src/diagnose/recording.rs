@@ -115,6 +115,12 @@ impl Recording {
 
     /// Reads `NAME.csv` and its sidecar `NAME.json`.
     pub fn read(csv: &Path) -> Result<Recording, RecordingError> {
+        if !csv.is_file() {
+            return err(format!(
+                "{}: no such recording (a CSV file with its sidecar NAME.json beside it)",
+                csv.display()
+            ));
+        }
         let sidecar_path = csv.with_extension("json");
         let text = std::fs::read_to_string(&sidecar_path).map_err(|e| {
             RecordingError::Recording(format!(

@@ -69,6 +69,8 @@ def test_a_frame_and_its_sidecar_or_a_path(dead_time, tmp_path):
         hw.diagnose(frame, progress=False)
     with pytest.raises(hw.RecordingError, match="no recording"):
         hw.diagnose([], progress=False)
+    with pytest.raises(hw.RecordingError, match="no/such.csv: no such recording"):
+        hw.diagnose("no/such.csv", progress=False)
     with pytest.raises(TypeError, match="give a Recording"):
         hw.diagnose(42, progress=False)
     with pytest.raises(hw.RecordingError, match="no synthetic recording is called 'friction'"):
@@ -164,5 +166,8 @@ def test_fmu_packages_both_versions_with_start_values(tmp_path):
         hw.fmu(tmp_path / "x.fmu")
     with pytest.raises(hw.FmuError, match="pto.damping"):
         hw.fmu(tmp_path / "bad", start={"pto.damping": -5.0})
+    (tmp_path / "a_file").write_text("")
+    with pytest.raises(hw.FmuError, match="cannot make the folder"):
+        hw.fmu(tmp_path / "a_file" / "sub")
     with pytest.raises(hw.FmuError, match="HydroWave packages 2 and 3"):
         hw.fmu(tmp_path / "y.fmu", version=4)

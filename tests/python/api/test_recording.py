@@ -93,6 +93,11 @@ def test_wrong_units_and_channel_names_are_refused(kwargs, words):
         assert w in str(e.value), str(e.value)
 
 
+def test_only_a_frame_is_a_frame():
+    with pytest.raises(TypeError, match="a pandas DataFrame, not ndarray"):
+        hw.Recording.from_frame(np.zeros((3, 3)), SIDECAR)
+
+
 def test_missing_samples_are_missing_and_a_bad_sidecar_is_named():
     f = si_frame()
     f.loc[10:12, "pressure_a"] = np.nan

@@ -32,6 +32,8 @@ def test_keywords_and_dict_name_the_same_parameters():
         ({"pto_dampign": 1.0}, ["unknown parameter 'pto.dampign'", "did you mean 'pto.damping'"]),
         ({"pto_damping": -1.0}, ["'pto.damping' = -1", "outside its physical range", "[0, 1000000]"]),
         ({"cylinder_rod": 0.06}, ["cylinder.rod", "must be smaller than cylinder.bore"]),
+        ({"pto_damping": "a lot"}, ["parameter 'pto.damping' = 'a lot' is not a number"]),
+        ({"valve_gain": float("nan")}, ["'valve.gain' = NaN is not a finite number"]),
     ],
 )
 def test_bad_parameters_raise_parameter_error_with_the_cli_message(kwargs, words):
@@ -40,6 +42,11 @@ def test_bad_parameters_raise_parameter_error_with_the_cli_message(kwargs, words
     assert isinstance(e.value, ValueError) and isinstance(e.value, hw.HydroWaveError)
     for w in words:
         assert w in str(e.value), str(e.value)
+
+
+def test_parameters_must_be_a_mapping():
+    with pytest.raises(TypeError, match="a dict of canonical name to value, not list"):
+        hw.Rig([("pto.damping", 1.0)])
 
 
 def test_parameter_table_has_units_defaults_and_ranges():
