@@ -1,7 +1,7 @@
 """The Python package against the CLI and against an fmpy loop, per run (issue: the API within
 10 % of the CLI on the 600 s JONSWAP sea, at least 5x the fmpy co-simulation loop at 1 ms;
-a diagnosis through the API costs what it costs through the CLI). Best of three; prints a
-Markdown table.
+a diagnosis through the API costs what it costs through the CLI). Best of five (three for
+the fmpy loop); prints a Markdown table.
 
     python benches/python_api.py --fmu target/fmu/HydroWave.fmu --bin target/release/hydrowave
 """
@@ -85,10 +85,14 @@ def main():
     ap.add_argument("--fmu", required=True)
     ap.add_argument("--bin", required=True)
     a = ap.parse_args()
-    runs = [cli_simulate(a.bin) for _ in range(3)]
+    # This machine is a VM with noisy neighbours: the best of five of each, interleaved.
+    runs, apis = [], []
+    for _ in range(5):
+        runs.append(cli_simulate(a.bin))
+        apis.append(api_simulate())
     cli_sim, cli_process = min(r[0] for r in runs), min(r[1] for r in runs)
-    api = best(api_simulate)
-    loop = best(lambda: fmpy_loop(a.fmu), n=1)
+    api = min(apis)
+    loop = best(lambda: fmpy_loop(a.fmu), n=3)
     d_cli, d_api = min(diagnosis(a.bin) for _ in range(2))
     print("| 600 s JONSWAP sea (Hs 1.5 m, Tp 8 s, 1:5), 1 ms output | wall, s | real time | vs API |")
     print("|---|---|---|---|")
