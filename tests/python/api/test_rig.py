@@ -185,3 +185,19 @@ def test_a_thread_pool_runs_simulations_with_the_gil_released():
         spins += 1
     worker.join()
     assert spins > 10_000, spins
+
+
+def test_an_mhkit_sea_drives_the_rig_as_a_series():
+    from mhkit.wave.resource import jonswap_spectrum, surface_elevation
+
+    scale = 5.0
+    f = np.linspace(0.02, 0.5, 400)
+    spectrum = jonswap_spectrum(f, 8.0, 0.5)
+    t_full = np.arange(0.0, 60.0 * np.sqrt(scale), 0.05)
+    eta = surface_elevation(spectrum, t_full, seed=1).iloc[:, 0].to_numpy()
+    # Froude scaling to the rig: lengths / scale, times / sqrt(scale).
+    reference = hw.Series(eta / scale, time=t_full / np.sqrt(scale))
+    df = hw.Rig({"initial.position": reference.values[0]}).simulate(50.0, reference=reference, progress=False)
+    expected = np.interp(df.index.to_numpy(), reference.time, reference.values)
+    assert np.abs(df["reference"].to_numpy() - expected).max() < 1e-12
+    assert df["tracking_error"].abs().max() < 5e-3 and df["position"].abs().max() > 0.01
