@@ -84,6 +84,18 @@ pub struct Dataset<'a> {
     pub cancel: Option<&'a AtomicBool>,
 }
 
+/// Adds a channel's sum of squares `s` over `n` rows to its entry of `per` (a channel recorded
+/// in several parts has one entry).
+fn add_to_channel(per: &mut Vec<(&'static str, f64, usize)>, name: &'static str, s: f64, n: usize) {
+    match per.iter_mut().find(|x| x.0 == name) {
+        Some(x) => {
+            x.1 += s;
+            x.2 += n;
+        }
+        None => per.push((name, s, n)),
+    }
+}
+
 /// Which rows a score is taken over.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rows {
@@ -297,13 +309,7 @@ impl<'a> Dataset<'a> {
                         n += 1;
                     }
                 }
-                match per.iter_mut().find(|x| x.0 == c.name) {
-                    Some(x) => {
-                        x.1 += s;
-                        x.2 += n;
-                    }
-                    None => per.push((c.name, s, n)),
-                }
+                add_to_channel(&mut per, c.name, s, n);
             }
         }
         per.into_iter()
@@ -325,13 +331,7 @@ impl<'a> Dataset<'a> {
                         n += 1;
                     }
                 }
-                match per.iter_mut().find(|x| x.0 == c.name) {
-                    Some(x) => {
-                        x.1 += s;
-                        x.2 += n;
-                    }
-                    None => per.push((c.name, s, n)),
-                }
+                add_to_channel(&mut per, c.name, s, n);
             }
         }
         let rss = per.iter().map(|x| x.1).sum();
