@@ -14,6 +14,30 @@ struct Fmd {
     log_categories: LogCategories,
     #[serde(rename = "ModelVariables")]
     model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Deserialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+}
+
+#[derive(Deserialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<Unknown>,
+}
+
+/// One output of the model structure: its 1-based index and those of the inputs and states it
+/// depends on directly (a space-separated list; declared for every output).
+#[derive(Deserialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    #[serde(rename = "@dependencies")]
+    dependencies: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -80,6 +104,12 @@ fn lit(x: f64) -> String {
         } else {
             "f64::NEG_INFINITY".into()
         }
+    } else if x.abs() == std::f64::consts::FRAC_PI_2 {
+        // The model description's +-pi/2 (load.inclination), as the constant it is.
+        format!(
+            "{}std::f64::consts::FRAC_PI_2",
+            if x < 0.0 { "-" } else { "" }
+        )
     } else {
         format!("{x:?}_f64")
     }
@@ -94,6 +124,34 @@ fn with_version(xml: &str) -> String {
     );
     let version = std::env::var("CARGO_PKG_VERSION").expect("cargo sets CARGO_PKG_VERSION");
     xml.replacen(PLACEHOLDER, &format!("version=\"{version}\""), 1)
+}
+
+/// The outputs' direct dependencies, by value reference, for the FMI 3.0 description.
+fn write_dependencies(out: &mut String, unknowns: &[Unknown], vars: &[ScalarVariable]) {
+    let rows: Vec<String> = unknowns
+        .iter()
+        .map(|u| {
+            let deps = u.dependencies.as_deref().unwrap_or_else(|| {
+                panic!("output index {} must declare its dependencies", u.index)
+            });
+            let vrs: Vec<String> = deps
+                .split_whitespace()
+                .map(|d| {
+                    vars[d.parse::<usize>().expect("an index") - 1]
+                        .vr
+                        .to_string()
+                })
+                .collect();
+            format!("({}, &[{}])", vars[u.index - 1].vr, vrs.join(", "))
+        })
+        .collect();
+    writeln!(
+        out,
+        "/// Each output's value reference and those of the inputs and states it depends on directly.\npub const OUTPUT_DEPENDENCIES: [(u32, &[u32]); {}] = [{}];",
+        rows.len(),
+        rows.join(", ")
+    )
+    .unwrap();
 }
 
 fn main() {
@@ -213,6 +271,7 @@ fn main() {
         cats.join(", ")
     )
     .unwrap();
+    write_dependencies(&mut out, &fmd.model_structure.outputs.unknowns, vars);
     writeln!(out, "pub const N_PARAMS: usize = {np};").unwrap();
     writeln!(out, "pub const N_INPUTS: usize = {ni};").unwrap();
     writeln!(out, "pub const N_OUTPUTS: usize = {no};").unwrap();

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The maintained source of both FMUs' interfaces. build.rs puts the version of Cargo.toml in place of
      CARGO_PKG_VERSION, so the packages, the CLI and the docs carry one version. -->
-<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d80}"
-  description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, 50/30 mm double-rod cylinder, PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
+<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d81}"
+  description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, cylinder (the paper's 50/30 mm double rod, or a differential one, horizontal or inclined), PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
   author="HydroWave" version="CARGO_PKG_VERSION" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="HydroWave" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="HydroWave" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
@@ -144,343 +144,347 @@
     <!-- 24 --><ScalarVariable name="cylinder.bore" valueReference="24" causality="parameter" variability="fixed" description="Cylinder bore">
       <Real unit="m" displayUnit="mm" start="0.050000000000000003" min="0.0050000000000000001" max="0.5"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="cylinder.rod" valueReference="25" causality="parameter" variability="fixed" description="Rod diameter (double rod, both sides)">
+    <!-- 25 --><ScalarVariable name="cylinder.rod" valueReference="25" causality="parameter" variability="fixed" description="Rod diameter through chamber B">
       <Real unit="m" displayUnit="mm" start="0.029999999999999999" min="0" max="0.48999999999999999"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="cylinder.stroke" valueReference="26" causality="parameter" variability="fixed" description="Stroke L; the piston moves in [-L/2, L/2]">
+    <!-- 26 --><ScalarVariable name="cylinder.rod_a" valueReference="26" causality="parameter" variability="fixed" description="Rod diameter through chamber A (= cylinder.rod: double rod; 0: differential cylinder, full bore in A)">
+      <Real unit="m" displayUnit="mm" start="0.029999999999999999" min="0" max="0.48999999999999999"/>
+    </ScalarVariable>
+    <!-- 27 --><ScalarVariable name="cylinder.stroke" valueReference="27" causality="parameter" variability="fixed" description="Stroke L; the piston moves in [-L/2, L/2]">
       <Real unit="m" displayUnit="mm" start="0.5" min="0.01" max="5"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="cylinder.dead_volume" valueReference="27" causality="parameter" variability="fixed" description="Oil volume of each chamber at its end of stroke (ports and hoses)">
+    <!-- 28 --><ScalarVariable name="cylinder.dead_volume" valueReference="28" causality="parameter" variability="fixed" description="Oil volume of each chamber at its end of stroke (ports and hoses)">
       <Real unit="m3" start="0.0001" min="9.9999999999999995e-08" max="0.10000000000000001"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="cylinder.internal_leakage" valueReference="28" causality="parameter" variability="fixed" description="Leakage conductance across the piston G_i">
+    <!-- 29 --><ScalarVariable name="cylinder.internal_leakage" valueReference="29" causality="parameter" variability="fixed" description="Leakage conductance across the piston G_i">
       <Real unit="m3/(s.Pa)" start="1e-13" min="0" max="1e-10"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="cylinder.external_leakage" valueReference="29" causality="parameter" variability="fixed" description="Leakage conductance of each chamber to the outside G_e">
+    <!-- 30 --><ScalarVariable name="cylinder.external_leakage" valueReference="30" causality="parameter" variability="fixed" description="Leakage conductance of each chamber to the outside G_e">
       <Real unit="m3/(s.Pa)" start="0" min="0" max="1e-10"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="cylinder.end_stop_stiffness" valueReference="30" causality="parameter" variability="fixed" description="Stiffness of the end stops">
+    <!-- 31 --><ScalarVariable name="cylinder.end_stop_stiffness" valueReference="31" causality="parameter" variability="fixed" description="Stiffness of the end stops">
       <Real unit="N/m" start="100000000" min="1000" max="100000000000"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="cylinder.end_stop_damping" valueReference="31" causality="parameter" variability="fixed" description="Damping of the end stops">
+    <!-- 32 --><ScalarVariable name="cylinder.end_stop_damping" valueReference="32" causality="parameter" variability="fixed" description="Damping of the end stops">
       <Real unit="N.s/m" start="20000" min="0" max="10000000"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="load.mass" valueReference="32" causality="parameter" variability="fixed" description="Moving mass (both rods, piston, coupling)">
+    <!-- 33 --><ScalarVariable name="load.mass" valueReference="33" causality="parameter" variability="fixed" description="Moving mass (rods, piston, coupling, load): also the weight along the rod with load.inclination">
       <Real unit="kg" start="25" min="0.01" max="10000"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="load.viscous_friction" valueReference="33" causality="parameter" variability="fixed" description="Viscous friction coefficient f_v">
+    <!-- 34 --><ScalarVariable name="load.inclination" valueReference="34" causality="parameter" variability="fixed" description="Angle of +y above the horizontal (0: horizontal rig, pi/2: standing, the weight m g sin(inclination) pulls towards -y)">
+      <Real unit="rad" displayUnit="deg" start="0" min="-1.5707963267948966" max="1.5707963267948966"/>
+    </ScalarVariable>
+    <!-- 35 --><ScalarVariable name="load.viscous_friction" valueReference="35" causality="parameter" variability="fixed" description="Viscous friction coefficient f_v">
       <Real unit="N.s/m" start="1500" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="friction.coulomb" valueReference="34" causality="parameter" variability="fixed" description="Coulomb friction force F_C (effect, 0 = off)">
+    <!-- 36 --><ScalarVariable name="friction.coulomb" valueReference="36" causality="parameter" variability="fixed" description="Coulomb friction force F_C (effect, 0 = off)">
       <Real unit="N" start="0" min="0" max="100000"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="friction.static" valueReference="35" causality="parameter" variability="fixed" description="Static (breakaway) friction force F_S (effect, 0 = off)">
+    <!-- 37 --><ScalarVariable name="friction.static" valueReference="37" causality="parameter" variability="fixed" description="Static (breakaway) friction force F_S (effect, 0 = off)">
       <Real unit="N" start="0" min="0" max="100000"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="friction.stribeck_velocity" valueReference="36" causality="parameter" variability="fixed" description="Stribeck velocity v_S">
+    <!-- 38 --><ScalarVariable name="friction.stribeck_velocity" valueReference="38" causality="parameter" variability="fixed" description="Stribeck velocity v_S">
       <Real unit="m/s" start="0.01" min="1.0000000000000001e-05" max="1"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="friction.smoothing_velocity" valueReference="37" causality="parameter" variability="fixed" description="Velocity v_eps of the tanh regularisation of friction">
+    <!-- 39 --><ScalarVariable name="friction.smoothing_velocity" valueReference="39" causality="parameter" variability="fixed" description="Velocity v_eps of the tanh regularisation of friction">
       <Real unit="m/s" start="0.0001" min="9.9999999999999995e-08" max="0.10000000000000001"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="pto.damping" valueReference="38" causality="parameter" variability="tunable" description="PTO damper coefficient">
+    <!-- 40 --><ScalarVariable name="pto.damping" valueReference="40" causality="parameter" variability="tunable" description="PTO damper coefficient">
       <Real unit="N.s/m" start="10000" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="pto.stiffness" valueReference="39" causality="parameter" variability="tunable" description="PTO spring stiffness">
+    <!-- 41 --><ScalarVariable name="pto.stiffness" valueReference="41" causality="parameter" variability="tunable" description="PTO spring stiffness">
       <Real unit="N/m" start="0" min="0" max="100000000"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="controller.mode" valueReference="40" causality="parameter" variability="fixed" description="0 = open loop (input valve_command), 1 = discrete PID position loop">
+    <!-- 42 --><ScalarVariable name="controller.mode" valueReference="42" causality="parameter" variability="fixed" description="0 = open loop (input valve_command), 1 = discrete PID position loop">
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="controller.sample_time" valueReference="41" causality="parameter" variability="fixed" description="Sample time Ts of the PID loop">
+    <!-- 43 --><ScalarVariable name="controller.sample_time" valueReference="43" causality="parameter" variability="fixed" description="Sample time Ts of the PID loop">
       <Real unit="s" start="0.001" min="1.0000000000000001e-05" max="0.10000000000000001"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="controller.kp" valueReference="42" causality="parameter" variability="tunable" description="Proportional gain">
+    <!-- 44 --><ScalarVariable name="controller.kp" valueReference="44" causality="parameter" variability="tunable" description="Proportional gain">
       <Real unit="V/m" start="500" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="controller.ki" valueReference="43" causality="parameter" variability="tunable" description="Integral gain">
+    <!-- 45 --><ScalarVariable name="controller.ki" valueReference="45" causality="parameter" variability="tunable" description="Integral gain">
       <Real unit="V/(m.s)" start="100" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="controller.kd" valueReference="44" causality="parameter" variability="tunable" description="Derivative gain">
+    <!-- 46 --><ScalarVariable name="controller.kd" valueReference="46" causality="parameter" variability="tunable" description="Derivative gain">
       <Real unit="V.s/m" start="0" min="0" max="10000"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="controller.derivative_filter" valueReference="45" causality="parameter" variability="fixed" description="Time constant T_f of the derivative filter">
+    <!-- 47 --><ScalarVariable name="controller.derivative_filter" valueReference="47" causality="parameter" variability="fixed" description="Time constant T_f of the derivative filter">
       <Real unit="s" start="0.0050000000000000001" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="controller.feedforward" valueReference="46" causality="parameter" variability="tunable" description="Velocity feed-forward gain k_ff">
+    <!-- 48 --><ScalarVariable name="controller.feedforward" valueReference="48" causality="parameter" variability="tunable" description="Velocity feed-forward gain k_ff">
       <Real unit="V.s/m" start="60" min="-10000" max="10000"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="reference.kind" valueReference="47" causality="parameter" variability="fixed" description="Reference: 0 = input position_reference, 1 = step, 2 = regular wave, 3 = irregular sea">
+    <!-- 49 --><ScalarVariable name="reference.kind" valueReference="49" causality="parameter" variability="fixed" description="Reference: 0 = input position_reference, 1 = step, 2 = regular wave, 3 = irregular sea">
       <Integer start="2" min="0" max="3"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="reference.step_size" valueReference="48" causality="parameter" variability="fixed" description="Step height (reference.kind = 1)">
+    <!-- 50 --><ScalarVariable name="reference.step_size" valueReference="50" causality="parameter" variability="fixed" description="Step height (reference.kind = 1)">
       <Real unit="m" displayUnit="mm" start="0.37" min="-5" max="5"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="reference.step_time" valueReference="49" causality="parameter" variability="fixed" description="Step time (reference.kind = 1)">
+    <!-- 51 --><ScalarVariable name="reference.step_time" valueReference="51" causality="parameter" variability="fixed" description="Step time (reference.kind = 1)">
       <Real unit="s" start="0.10000000000000001" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="wave.height" valueReference="50" causality="parameter" variability="fixed" description="Wave height H (regular) or significant height Hs (irregular), full scale">
+    <!-- 52 --><ScalarVariable name="wave.height" valueReference="52" causality="parameter" variability="fixed" description="Wave height H (regular) or significant height Hs (irregular), full scale">
       <Real unit="m" displayUnit="mm" start="0.80000000000000004" min="0" max="30"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="wave.period" valueReference="51" causality="parameter" variability="fixed" description="Wave period T (regular) or peak period Tp (irregular), full scale">
+    <!-- 53 --><ScalarVariable name="wave.period" valueReference="53" causality="parameter" variability="fixed" description="Wave period T (regular) or peak period Tp (irregular), full scale">
       <Real unit="s" start="8" min="0.5" max="30"/>
     </ScalarVariable>
-    <!-- 52 --><ScalarVariable name="wave.gamma" valueReference="52" causality="parameter" variability="fixed" description="JONSWAP peak enhancement (1 = Pierson-Moskowitz)">
+    <!-- 54 --><ScalarVariable name="wave.gamma" valueReference="54" causality="parameter" variability="fixed" description="JONSWAP peak enhancement (1 = Pierson-Moskowitz)">
       <Real start="3.2999999999999998" min="1" max="10"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="wave.scale" valueReference="53" causality="parameter" variability="fixed" description="Froude scale factor: lengths / scale, times / sqrt(scale)">
+    <!-- 55 --><ScalarVariable name="wave.scale" valueReference="55" causality="parameter" variability="fixed" description="Froude scale factor: lengths / scale, times / sqrt(scale)">
       <Real start="5" min="1" max="1000"/>
     </ScalarVariable>
-    <!-- 54 --><ScalarVariable name="wave.components" valueReference="54" causality="parameter" variability="fixed" description="Number of cosine components of the irregular sea">
+    <!-- 56 --><ScalarVariable name="wave.components" valueReference="56" causality="parameter" variability="fixed" description="Number of cosine components of the irregular sea">
       <Integer start="200" min="1" max="5000"/>
     </ScalarVariable>
-    <!-- 55 --><ScalarVariable name="wave.seed" valueReference="55" causality="parameter" variability="fixed" description="Seed of the random phases of the irregular sea">
+    <!-- 57 --><ScalarVariable name="wave.seed" valueReference="57" causality="parameter" variability="fixed" description="Seed of the random phases of the irregular sea">
       <Integer start="1" min="0" max="2147483647"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="wave.ramp_time" valueReference="56" causality="parameter" variability="fixed" description="Cosine ramp time at model scale (0 = no ramp)">
+    <!-- 58 --><ScalarVariable name="wave.ramp_time" valueReference="58" causality="parameter" variability="fixed" description="Cosine ramp time at model scale (0 = no ramp)">
       <Real unit="s" start="10" min="0" max="10000"/>
     </ScalarVariable>
-    <!-- 57 --><ScalarVariable name="initial.position" valueReference="57" causality="parameter" variability="fixed" description="Rod position at t = 0 (0 = mid-stroke)">
+    <!-- 59 --><ScalarVariable name="initial.position" valueReference="59" causality="parameter" variability="fixed" description="Rod position at t = 0 (0 = mid-stroke)">
       <Real unit="m" displayUnit="mm" start="0" min="-2.5" max="2.5"/>
     </ScalarVariable>
-    <!-- 58 --><ScalarVariable name="initial.pressure_a" valueReference="58" causality="parameter" variability="fixed" description="Chamber A pressure at t = 0">
+    <!-- 60 --><ScalarVariable name="initial.pressure_a" valueReference="60" causality="parameter" variability="fixed" description="Chamber A pressure at t = 0">
       <Real unit="Pa" displayUnit="bar" start="5000000" min="-99000" max="100000000"/>
     </ScalarVariable>
-    <!-- 59 --><ScalarVariable name="initial.pressure_b" valueReference="59" causality="parameter" variability="fixed" description="Chamber B pressure at t = 0">
+    <!-- 61 --><ScalarVariable name="initial.pressure_b" valueReference="61" causality="parameter" variability="fixed" description="Chamber B pressure at t = 0">
       <Real unit="Pa" displayUnit="bar" start="5000000" min="-99000" max="100000000"/>
     </ScalarVariable>
-    <!-- 60 --><ScalarVariable name="correction.spool_1_form" valueReference="61" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 62 --><ScalarVariable name="correction.spool_1_form" valueReference="62" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 61 --><ScalarVariable name="correction.spool_1_coefficient" valueReference="62" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
+    <!-- 63 --><ScalarVariable name="correction.spool_1_coefficient" valueReference="63" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
       <Real unit="V" start="0"/>
     </ScalarVariable>
-    <!-- 62 --><ScalarVariable name="correction.spool_1_frequency" valueReference="63" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
+    <!-- 64 --><ScalarVariable name="correction.spool_1_frequency" valueReference="64" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 63 --><ScalarVariable name="correction.spool_1_phase" valueReference="64" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
+    <!-- 65 --><ScalarVariable name="correction.spool_1_phase" valueReference="65" causality="parameter" variability="fixed" description="Correction term 1 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 64 --><ScalarVariable name="correction.spool_2_form" valueReference="65" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 66 --><ScalarVariable name="correction.spool_2_form" valueReference="66" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="correction.spool_2_coefficient" valueReference="66" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
+    <!-- 67 --><ScalarVariable name="correction.spool_2_coefficient" valueReference="67" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): its coefficient (the form is dimensionless)">
       <Real unit="V" start="0"/>
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="correction.spool_2_frequency" valueReference="67" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
+    <!-- 68 --><ScalarVariable name="correction.spool_2_frequency" valueReference="68" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="correction.spool_2_phase" valueReference="68" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
+    <!-- 69 --><ScalarVariable name="correction.spool_2_phase" valueReference="69" causality="parameter" variability="fixed" description="Correction term 2 of the spool (an equivalent valve command: the valve moves as if its command were this much higher): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="correction.flow_a_1_form" valueReference="69" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 70 --><ScalarVariable name="correction.flow_a_1_form" valueReference="70" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="correction.flow_a_1_coefficient" valueReference="70" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
+    <!-- 71 --><ScalarVariable name="correction.flow_a_1_coefficient" valueReference="71" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
       <Real unit="m3/s" start="0"/>
     </ScalarVariable>
-    <!-- 70 --><ScalarVariable name="correction.flow_a_1_frequency" valueReference="71" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
+    <!-- 72 --><ScalarVariable name="correction.flow_a_1_frequency" valueReference="72" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 71 --><ScalarVariable name="correction.flow_a_1_phase" valueReference="72" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): phase of a periodic form">
+    <!-- 73 --><ScalarVariable name="correction.flow_a_1_phase" valueReference="73" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber A (a flow into A): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 72 --><ScalarVariable name="correction.flow_a_2_form" valueReference="73" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 74 --><ScalarVariable name="correction.flow_a_2_form" valueReference="74" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 73 --><ScalarVariable name="correction.flow_a_2_coefficient" valueReference="74" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
+    <!-- 75 --><ScalarVariable name="correction.flow_a_2_coefficient" valueReference="75" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): its coefficient (the form is dimensionless)">
       <Real unit="m3/s" start="0"/>
     </ScalarVariable>
-    <!-- 74 --><ScalarVariable name="correction.flow_a_2_frequency" valueReference="75" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
+    <!-- 76 --><ScalarVariable name="correction.flow_a_2_frequency" valueReference="76" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 75 --><ScalarVariable name="correction.flow_a_2_phase" valueReference="76" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): phase of a periodic form">
+    <!-- 77 --><ScalarVariable name="correction.flow_a_2_phase" valueReference="77" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber A (a flow into A): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 76 --><ScalarVariable name="correction.flow_b_1_form" valueReference="77" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 78 --><ScalarVariable name="correction.flow_b_1_form" valueReference="78" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 77 --><ScalarVariable name="correction.flow_b_1_coefficient" valueReference="78" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
+    <!-- 79 --><ScalarVariable name="correction.flow_b_1_coefficient" valueReference="79" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
       <Real unit="m3/s" start="0"/>
     </ScalarVariable>
-    <!-- 78 --><ScalarVariable name="correction.flow_b_1_frequency" valueReference="79" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
+    <!-- 80 --><ScalarVariable name="correction.flow_b_1_frequency" valueReference="80" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 79 --><ScalarVariable name="correction.flow_b_1_phase" valueReference="80" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): phase of a periodic form">
+    <!-- 81 --><ScalarVariable name="correction.flow_b_1_phase" valueReference="81" causality="parameter" variability="fixed" description="Correction term 1 of the flow balance of chamber B (a flow into B): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 80 --><ScalarVariable name="correction.flow_b_2_form" valueReference="81" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 82 --><ScalarVariable name="correction.flow_b_2_form" valueReference="82" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 81 --><ScalarVariable name="correction.flow_b_2_coefficient" valueReference="82" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
+    <!-- 83 --><ScalarVariable name="correction.flow_b_2_coefficient" valueReference="83" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): its coefficient (the form is dimensionless)">
       <Real unit="m3/s" start="0"/>
     </ScalarVariable>
-    <!-- 82 --><ScalarVariable name="correction.flow_b_2_frequency" valueReference="83" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
+    <!-- 84 --><ScalarVariable name="correction.flow_b_2_frequency" valueReference="84" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 83 --><ScalarVariable name="correction.flow_b_2_phase" valueReference="84" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): phase of a periodic form">
+    <!-- 85 --><ScalarVariable name="correction.flow_b_2_phase" valueReference="85" causality="parameter" variability="fixed" description="Correction term 2 of the flow balance of chamber B (a flow into B): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 84 --><ScalarVariable name="correction.force_1_form" valueReference="85" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 86 --><ScalarVariable name="correction.force_1_form" valueReference="86" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 85 --><ScalarVariable name="correction.force_1_coefficient" valueReference="86" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
+    <!-- 87 --><ScalarVariable name="correction.force_1_coefficient" valueReference="87" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <!-- 86 --><ScalarVariable name="correction.force_1_frequency" valueReference="87" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
+    <!-- 88 --><ScalarVariable name="correction.force_1_frequency" valueReference="88" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 87 --><ScalarVariable name="correction.force_1_phase" valueReference="88" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
+    <!-- 89 --><ScalarVariable name="correction.force_1_phase" valueReference="89" causality="parameter" variability="fixed" description="Correction term 1 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 88 --><ScalarVariable name="correction.force_2_form" valueReference="89" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 90 --><ScalarVariable name="correction.force_2_form" valueReference="90" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 89 --><ScalarVariable name="correction.force_2_coefficient" valueReference="90" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
+    <!-- 91 --><ScalarVariable name="correction.force_2_coefficient" valueReference="91" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): its coefficient (the form is dimensionless)">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <!-- 90 --><ScalarVariable name="correction.force_2_frequency" valueReference="91" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
+    <!-- 92 --><ScalarVariable name="correction.force_2_frequency" valueReference="92" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 91 --><ScalarVariable name="correction.force_2_phase" valueReference="92" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
+    <!-- 93 --><ScalarVariable name="correction.force_2_phase" valueReference="93" causality="parameter" variability="fixed" description="Correction term 2 of the rod's force balance (a force pushing the rod towards +y): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 92 --><ScalarVariable name="correction.supply_1_form" valueReference="93" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 94 --><ScalarVariable name="correction.supply_1_form" valueReference="94" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 93 --><ScalarVariable name="correction.supply_1_coefficient" valueReference="94" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
+    <!-- 95 --><ScalarVariable name="correction.supply_1_coefficient" valueReference="95" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
-    <!-- 94 --><ScalarVariable name="correction.supply_1_frequency" valueReference="95" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
+    <!-- 96 --><ScalarVariable name="correction.supply_1_frequency" valueReference="96" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 95 --><ScalarVariable name="correction.supply_1_phase" valueReference="96" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): phase of a periodic form">
+    <!-- 97 --><ScalarVariable name="correction.supply_1_phase" valueReference="97" causality="parameter" variability="fixed" description="Correction term 1 of the supply (a pressure added at the valve's P port): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 96 --><ScalarVariable name="correction.supply_2_form" valueReference="97" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
+    <!-- 98 --><ScalarVariable name="correction.supply_2_form" valueReference="98" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its form, a code of the library in docs/diagnosis.md (0 = off)">
       <Integer start="0" min="0" max="9999"/>
     </ScalarVariable>
-    <!-- 97 --><ScalarVariable name="correction.supply_2_coefficient" valueReference="98" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
+    <!-- 99 --><ScalarVariable name="correction.supply_2_coefficient" valueReference="99" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): its coefficient (the form is dimensionless)">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
-    <!-- 98 --><ScalarVariable name="correction.supply_2_frequency" valueReference="99" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
+    <!-- 100 --><ScalarVariable name="correction.supply_2_frequency" valueReference="100" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): frequency of a periodic form">
       <Real unit="Hz" start="0" min="0" max="1000"/>
     </ScalarVariable>
-    <!-- 99 --><ScalarVariable name="correction.supply_2_phase" valueReference="100" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): phase of a periodic form">
+    <!-- 101 --><ScalarVariable name="correction.supply_2_phase" valueReference="101" causality="parameter" variability="fixed" description="Correction term 2 of the supply (a pressure added at the valve's P port): phase of a periodic form">
       <Real unit="rad" start="0" min="-10" max="10"/>
     </ScalarVariable>
-    <!-- 100 --><ScalarVariable name="valve_command" valueReference="101" causality="input" variability="continuous" description="Valve command voltage (controller.mode = 0)">
+    <!-- 102 --><ScalarVariable name="valve_command" valueReference="111" causality="input" variability="continuous" description="Valve command voltage (controller.mode = 0)">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
-    <!-- 101 --><ScalarVariable name="position_reference" valueReference="102" causality="input" variability="continuous" description="Position reference (reference.kind = 0)">
+    <!-- 103 --><ScalarVariable name="position_reference" valueReference="112" causality="input" variability="continuous" description="Position reference (reference.kind = 0)">
       <Real unit="m" displayUnit="mm" start="0.0"/>
     </ScalarVariable>
-    <!-- 102 --><ScalarVariable name="pto_force" valueReference="103" causality="input" variability="continuous" description="Load force of a co-simulated PTO, positive opposes positive motion">
+    <!-- 104 --><ScalarVariable name="pto_force" valueReference="113" causality="input" variability="continuous" description="Load force of a co-simulated PTO, positive opposes positive motion">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- 103 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
+    <!-- 105 --><ScalarVariable name="position" valueReference="201" causality="output" variability="continuous" initial="calculated" description="Piston position y (0 = mid-stroke)">
       <Real nominal="0.1" unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 104 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
+    <!-- 106 --><ScalarVariable name="velocity" valueReference="202" causality="output" variability="continuous" initial="calculated" description="Piston velocity v">
       <Real nominal="0.1" unit="m/s"/>
     </ScalarVariable>
-    <!-- 105 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
+    <!-- 107 --><ScalarVariable name="spool_position" valueReference="203" causality="output" variability="continuous" initial="calculated" description="Spool position x_v">
       <Real nominal="0.001" unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 106 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
+    <!-- 108 --><ScalarVariable name="spool_feedback" valueReference="204" causality="output" variability="continuous" initial="calculated" description="Spool LVDT signal x_v / k_s">
       <Real unit="V"/>
     </ScalarVariable>
-    <!-- 107 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
+    <!-- 109 --><ScalarVariable name="pressure_a" valueReference="205" causality="output" variability="continuous" initial="calculated" description="Chamber A pressure">
       <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 108 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
+    <!-- 110 --><ScalarVariable name="pressure_b" valueReference="206" causality="output" variability="continuous" initial="calculated" description="Chamber B pressure">
       <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 109 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
+    <!-- 111 --><ScalarVariable name="supply_pressure" valueReference="207" causality="output" variability="continuous" initial="calculated" description="Supply pressure p_S at the valve P port">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <!-- 110 --><ScalarVariable name="flow_a" valueReference="208" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber A">
+    <!-- 112 --><ScalarVariable name="flow_a" valueReference="208" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber A">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
-    <!-- 111 --><ScalarVariable name="flow_b" valueReference="209" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber B">
+    <!-- 113 --><ScalarVariable name="flow_b" valueReference="209" causality="output" variability="continuous" initial="calculated" description="Net valve flow into chamber B">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
-    <!-- 112 --><ScalarVariable name="piston_force" valueReference="210" causality="output" variability="continuous" initial="calculated" description="Hydraulic force A_p (p_B - p_A)">
+    <!-- 114 --><ScalarVariable name="piston_force" valueReference="210" causality="output" variability="continuous" initial="calculated" description="Hydraulic force on the piston A_B p_B - A_A p_A">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 113 --><ScalarVariable name="command" valueReference="211" causality="output" variability="continuous" initial="calculated" description="Valve command applied on the current sample interval">
+    <!-- 115 --><ScalarVariable name="command" valueReference="211" causality="output" variability="continuous" initial="calculated" description="Valve command the last controller sample applied: at a communication point, what the valve was given over the step just ended">
       <Real unit="V"/>
     </ScalarVariable>
-    <!-- 114 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r (closed loop)">
+    <!-- 116 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r that the last controller sample followed (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 115 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error r - y (closed loop)">
+    <!-- 117 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error: the output reference minus the position now (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 116 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
+    <!-- 118 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 117 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
+    <!-- 119 --><ScalarVariable name="hydraulic_power" valueReference="215" causality="output" variability="continuous" initial="calculated" description="Hydraulic power drawn from the supply, p_S (Q_PA + Q_PB)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 118 --><ScalarVariable name="spool_velocity" valueReference="301" causality="local" variability="continuous" initial="calculated" description="Spool velocity dx_v/dt (a continuous state)">
+    <!-- 120 --><ScalarVariable name="spool_velocity" valueReference="301" causality="local" variability="continuous" initial="calculated" description="Spool velocity dx_v/dt (a continuous state)">
       <Real unit="m/s" nominal="1"/>
     </ScalarVariable>
-    <!-- 119 --><ScalarVariable name="pump_pressure" valueReference="302" causality="local" variability="continuous" initial="calculated" description="Pressure of the pump line volume (a continuous state with supply.model = 1; constant otherwise)">
+    <!-- 121 --><ScalarVariable name="pump_pressure" valueReference="302" causality="local" variability="continuous" initial="calculated" description="Pressure of the pump line volume (a continuous state with supply.model = 1; constant otherwise)">
       <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
     </ScalarVariable>
-    <!-- 120 --><ScalarVariable name="der(spool_position)" valueReference="401" causality="local" variability="continuous" initial="calculated" description="Spool velocity, as the state derivative">
+    <!-- 122 --><ScalarVariable name="der(spool_position)" valueReference="401" causality="local" variability="continuous" initial="calculated" description="Spool velocity, as the state derivative">
+      <Real unit="m/s" derivative="107"/>
+    </ScalarVariable>
+    <!-- 123 --><ScalarVariable name="der(spool_velocity)" valueReference="402" causality="local" variability="continuous" initial="calculated" description="Spool acceleration">
+      <Real unit="m/s2" derivative="120"/>
+    </ScalarVariable>
+    <!-- 124 --><ScalarVariable name="der(pressure_a)" valueReference="403" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber A pressure">
+      <Real unit="Pa/s" derivative="109"/>
+    </ScalarVariable>
+    <!-- 125 --><ScalarVariable name="der(pressure_b)" valueReference="404" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber B pressure">
+      <Real unit="Pa/s" derivative="110"/>
+    </ScalarVariable>
+    <!-- 126 --><ScalarVariable name="der(position)" valueReference="405" causality="local" variability="continuous" initial="calculated" description="Piston velocity, as the state derivative">
       <Real unit="m/s" derivative="105"/>
     </ScalarVariable>
-    <!-- 121 --><ScalarVariable name="der(spool_velocity)" valueReference="402" causality="local" variability="continuous" initial="calculated" description="Spool acceleration">
-      <Real unit="m/s2" derivative="118"/>
+    <!-- 127 --><ScalarVariable name="der(velocity)" valueReference="406" causality="local" variability="continuous" initial="calculated" description="Piston acceleration">
+      <Real unit="m/s2" derivative="106"/>
     </ScalarVariable>
-    <!-- 122 --><ScalarVariable name="der(pressure_a)" valueReference="403" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber A pressure">
-      <Real unit="Pa/s" derivative="107"/>
-    </ScalarVariable>
-    <!-- 123 --><ScalarVariable name="der(pressure_b)" valueReference="404" causality="local" variability="continuous" initial="calculated" description="Rate of the chamber B pressure">
-      <Real unit="Pa/s" derivative="108"/>
-    </ScalarVariable>
-    <!-- 124 --><ScalarVariable name="der(position)" valueReference="405" causality="local" variability="continuous" initial="calculated" description="Piston velocity, as the state derivative">
-      <Real unit="m/s" derivative="103"/>
-    </ScalarVariable>
-    <!-- 125 --><ScalarVariable name="der(velocity)" valueReference="406" causality="local" variability="continuous" initial="calculated" description="Piston acceleration">
-      <Real unit="m/s2" derivative="104"/>
-    </ScalarVariable>
-    <!-- 126 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
-      <Real unit="Pa/s" derivative="119"/>
+    <!-- 128 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
+      <Real unit="Pa/s" derivative="121"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
-      <Unknown index="106"/>
-      <Unknown index="107"/>
-      <Unknown index="108"/>
-      <Unknown index="109"/>
-      <Unknown index="110"/>
-      <Unknown index="111"/>
-      <Unknown index="112"/>
-      <Unknown index="113"/>
-      <Unknown index="114"/>
-      <Unknown index="115"/>
-      <Unknown index="116"/>
-      <Unknown index="117"/>
+      <Unknown index="105" dependencies="105"/>
+      <Unknown index="106" dependencies="106"/>
+      <Unknown index="107" dependencies="107"/>
+      <Unknown index="108" dependencies="107"/>
+      <Unknown index="109" dependencies="109"/>
+      <Unknown index="110" dependencies="110"/>
+      <Unknown index="111" dependencies="105 106 107 109 110 120 121"/>
+      <Unknown index="112" dependencies="105 106 107 109 110 120 121"/>
+      <Unknown index="113" dependencies="105 106 107 109 110 120 121"/>
+      <Unknown index="114" dependencies="109 110"/>
+      <Unknown index="115" dependencies=""/>
+      <Unknown index="116" dependencies=""/>
+      <Unknown index="117" dependencies="105"/>
+      <Unknown index="118" dependencies="104 105 106 107 109 110 120 121"/>
+      <Unknown index="119" dependencies="105 106 107 109 110 120 121"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="120"/>
-      <Unknown index="121"/>
       <Unknown index="122"/>
       <Unknown index="123"/>
       <Unknown index="124"/>
       <Unknown index="125"/>
       <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
       <Unknown index="105"/>
       <Unknown index="106"/>
       <Unknown index="107"/>
@@ -503,6 +507,8 @@
       <Unknown index="124"/>
       <Unknown index="125"/>
       <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -5,7 +5,8 @@
 use crate::files::FileError;
 use crate::fmi::instance::TIME_VR;
 use crate::model::params::{
-    Causality, VarKind, Variable, DERIVATIVE_VRS, GUID, STATE_NOMINALS, STATE_VRS, VARIABLES,
+    Causality, VarKind, Variable, DERIVATIVE_VRS, GUID, OUTPUT_DEPENDENCIES, STATE_NOMINALS,
+    STATE_VRS, VARIABLES,
 };
 use crate::package::{escape, start_parameter, MODEL_DESCRIPTION};
 use std::fmt::Write as _;
@@ -126,11 +127,13 @@ fn variable(v: &Variable, starts: &[(String, f64)]) -> String {
 /// The model structure: outputs, state derivatives in state order, and the initial unknowns.
 fn model_structure() -> String {
     let mut s = String::from("  <ModelStructure>\n");
-    for v in VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-    {
-        let _ = writeln!(s, "    <Output valueReference=\"{}\"/>", v.vr);
+    for (vr, deps) in OUTPUT_DEPENDENCIES {
+        let deps: Vec<String> = deps.iter().map(u32::to_string).collect();
+        let _ = writeln!(
+            s,
+            "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>",
+            deps.join(" ")
+        );
     }
     for vr in DERIVATIVE_VRS {
         let _ = writeln!(

@@ -134,6 +134,8 @@ pub struct Run {
     pub demand: Demand,
     pub velocity_capacity_m_s: f64,
     pub half_stroke_m: f64,
+    /// What the run chose that its scenario did not state, in words.
+    pub notes: Vec<String>,
 }
 
 impl Run {
@@ -372,6 +374,12 @@ impl Scenario {
     }
 
     pub fn parameters(&self) -> Result<Parameters, ScenarioError> {
+        Ok(self.configured()?.0)
+    }
+
+    /// The parameters, and what they hold that the scenario did not state (the initial
+    /// pressures that hold the load), in words for the summary.
+    pub fn configured(&self) -> Result<(Parameters, Vec<String>), ScenarioError> {
         let mode = self.mode()?;
         let mut p = Parameters::default();
         let wanted = if mode == Mode::ClosedLoop { 1.0 } else { 0.0 };
@@ -383,8 +391,12 @@ impl Scenario {
             }
             p.set_by_name(k, v).map_err(|e| self.at(k, e.to_string()))?;
         }
+        let stated = ["initial.pressure_a", "initial.pressure_b"]
+            .iter()
+            .any(|k| self.parameters.contains_key(*k));
+        let notes = crate::model::initial::hold_the_load_unless_stated(&mut p, stated);
         p.check_consistency().map_err(ScenarioError::Model)?;
-        Ok(p)
+        Ok((p, notes.into_iter().collect()))
     }
 
     /// Refuses inputs the mode ignores (a valve command in closed loop, a reference in open loop
@@ -495,7 +507,7 @@ impl Scenario {
                 self.output_interval
             )));
         }
-        let params = self.parameters()?;
+        let (params, notes) = self.configured()?;
         self.check_inputs(table)?;
         let mut sim = Simulator::new(
             params,
@@ -557,6 +569,7 @@ impl Scenario {
             demand: sim.s.demand,
             velocity_capacity_m_s: sim.rig.velocity_capacity_m_s(),
             half_stroke_m: sim.rig.chambers.half_stroke_m,
+            notes,
         })
     }
 }

@@ -184,7 +184,7 @@ fn demand_line(run: &Run, params: &Parameters) -> String {
 
 /// Warnings about what the run shows (saturation, limit cycle, a reference beyond the rig).
 pub fn warnings(s: &Summary, run: &Run, params: &Parameters) -> Vec<String> {
-    let mut w = vec![];
+    let mut w = run.notes.clone();
     if s.saturated_share > SATURATION_SHARE {
         let cycle = s.saturated_flips_per_s > LIMIT_CYCLE_FLIPS_PER_S;
         w.push(if cycle {

@@ -402,3 +402,60 @@ fn a_constant_correction_enters_its_balance_as_the_docs_say() {
         "{flows:?} {nominal:?}"
     );
 }
+
+fn standing_differential() -> Parameters {
+    params(&[
+        (param::CYLINDER_ROD_A, 0.0),
+        (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_2),
+        (param::LOAD_MASS, 100.0),
+        (param::CONTROLLER_MODE, 0.0),
+    ])
+}
+
+/// The fully open valve drives the rod at the speed the capacity formula says, each way: a
+/// differential cylinder standing with 100 kg lifts slower than it lowers; the paper's rig is
+/// symmetric.
+#[test]
+fn a_standing_differential_cylinder_lifts_slower_than_it_lowers() {
+    let rig = hydrowave::model::Rig::new(standing_differential()).unwrap();
+    let (up, down) = rig.velocity_capacities_m_s();
+    let paper = hydrowave::model::Rig::new(Parameters::default()).unwrap();
+    let (pu, pd) = paper.velocity_capacities_m_s();
+    println!("capacity up {up:.4} m/s, down {down:.4} m/s; paper rig {pu:.4} / {pd:.4} m/s");
+    assert!((pu - pd).abs() < 1e-12 && (pu - 0.19).abs() < 0.01);
+    assert!(up < 0.13 && down > 0.15 && down > 1.2 * up, "{up} {down}");
+    // Simulated: the valve fully open each way from mid-stroke, 0.5 s with no PTO.
+    for (u, capacity) in [(10.0, up), (-10.0, down)] {
+        let mut p = standing_differential();
+        p.set(param::PTO_DAMPING, 0.0).unwrap();
+        p.set(param::LOAD_VISCOUS_FRICTION, 0.0).unwrap();
+        let mut s = sim(p);
+        s.set_input(input::VALVE_COMMAND, u).unwrap();
+        s.step_to(0.3).unwrap();
+        let v = s.outputs()[output::VELOCITY].abs();
+        println!("command {u} V: {v:.4} m/s (capacity {capacity:.4} m/s)");
+        assert!(
+            (v - capacity).abs() < 0.1 * capacity,
+            "{v} against {capacity}"
+        );
+    }
+}
+
+/// The weight acts towards -y with m g sin(inclination): from the pressures the initial rule
+/// gives, the standing rod starts at rest (only the centred valve's leakage lets it creep), where
+/// from the default 50/50 bar it sags at once.
+#[test]
+fn the_holding_pressures_keep_a_standing_rod_at_rest() {
+    let after = |p: Parameters| {
+        let mut s = sim(p);
+        s.step_to(0.05).unwrap();
+        s.outputs()[output::POSITION]
+    };
+    let mut held = standing_differential();
+    hydrowave::model::initial::hold_the_load_unless_stated(&mut held, false).unwrap();
+    let y_held = after(held);
+    let y_sag = after(standing_differential());
+    println!("after 50 ms: held {y_held:e} m, from 50/50 bar {y_sag:e} m");
+    assert!(y_held.abs() < 0.1 * y_sag.abs(), "{y_held} against {y_sag}");
+    assert!(y_sag < -2e-4, "{y_sag}");
+}

@@ -30,9 +30,10 @@ fn draw(index: usize, u: f64) -> f64 {
     }
 }
 
+/// The larger piston area (a differential cylinder's full bore).
 fn rig_area(p: &Parameters) -> f64 {
-    std::f64::consts::FRAC_PI_4
-        * (p.get(param::CYLINDER_BORE).powi(2) - p.get(param::CYLINDER_ROD).powi(2))
+    let (a_a, a_b) = hydrowave::model::chamber::piston_areas(p);
+    a_a.max(a_b)
 }
 
 fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Parameters> {
@@ -52,11 +53,10 @@ fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Par
     p.set(param::FLUID_AIR_FRACTION, air).ok()?;
     p.set(param::REFERENCE_KIND, 1.0).ok()?;
     // Relations no single range expresses: draw these inside the others.
-    p.set(
-        param::CYLINDER_ROD,
-        us[param::CYLINDER_ROD] * 0.9 * p.get(param::CYLINDER_BORE),
-    )
-    .ok()?;
+    for rod in [param::CYLINDER_ROD, param::CYLINDER_ROD_A] {
+        p.set(rod, us[rod] * 0.9 * p.get(param::CYLINDER_BORE))
+            .ok()?;
+    }
     p.set(
         param::VALVE_OVERLAP,
         us[param::VALVE_OVERLAP] * 0.5 * p.get(param::VALVE_MAX_STROKE),
@@ -124,12 +124,12 @@ proptest! {
         prop_assume!(p.is_some());
         let p = p.unwrap();
         let rig = hydrowave::model::Rig::new(p.clone()).unwrap();
-        let (a_p, k, m) = (rig.chambers.piston_area_m2, rig.rod.stop_stiffness, rig.rod.mass_kg);
+        let (a_p, k, m) = (rig.chambers.larger_area_m2(), rig.rod.stop_stiffness, rig.rod.mass_kg);
         let half = rig.chambers.half_stroke_m;
         // The largest force the oil can exert, and the speed the valve allows: the stop's static
         // deflection under that force plus the dynamic overshoot of that speed into it.
         let p_max = p.get(param::SUPPLY_PRESSURE).max(p.get(param::INITIAL_PRESSURE_A)).max(p.get(param::INITIAL_PRESSURE_B)) * 1.2 + 1e6;
-        let f_max = a_p * (p_max - P_FLOOR_PA);
+        let f_max = a_p * (p_max - P_FLOOR_PA) + rig.rod.weight_n.abs();
         let v_max = 4.0 * rig.velocity_capacity_m_s().max(1.0);
         let penetration = 2.0 * f_max / k + v_max * (m / k).sqrt();
         let mut worst_p = f64::INFINITY;

@@ -29,6 +29,17 @@ fn check(name: &str) {
         "{name}: pressure_b deviates by {} Pa",
         w["pressure_b"].0
     );
+    // One meaning of `command` in every mode: the sample in effect over the interval just ended.
+    assert!(
+        w["command"].0 < 0.01,
+        "{name}: command deviates by {} V",
+        w["command"].0
+    );
+    for k in ["reference", "tracking_error"] {
+        if let Some((d, t)) = w.get(k) {
+            assert!(*d < 5e-5, "{name}: {k} deviates by {d} m at t = {t} s");
+        }
+    }
 }
 
 #[test]
@@ -44,4 +55,11 @@ fn f2_closed_loop_step_matches_reference() {
 #[test]
 fn f3_regular_wave_matches_reference() {
     check("F3");
+}
+
+/// A differential cylinder (no rod through chamber A) standing vertical with 100 kg: two areas
+/// and the weight, from both chambers at 50 bar, so the rod first sags.
+#[test]
+fn d1_vertical_differential_cylinder_matches_reference() {
+    check("D1");
 }

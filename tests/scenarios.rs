@@ -52,6 +52,25 @@ fn inputs_the_mode_ignores_are_errors_at_their_line() {
         "mode = \"open_loop\"\nstop_time = 0.1\n[parameters]\n\"controller.mode\" = 1\n",
     );
     assert!(e.contains("line 4") && e.contains("contradicts"), "{e}");
+    let e = run_error(
+        "rod_a_as_thick_as_the_bore",
+        "mode = \"open_loop\"\nstop_time = 0.1\n[parameters]\n\"cylinder.rod_a\" = 0.05\n",
+    );
+    assert!(
+        e.contains("cylinder.rod_a = 0.05 m must be smaller than cylinder.bore")
+            && e.contains("chamber A"),
+        "{e}"
+    );
+    let e = run_error(
+        "upside_down",
+        "mode = \"open_loop\"\nstop_time = 0.1\n[parameters]\n\"load.inclination\" = 3.14\n",
+    );
+    assert!(
+        e.contains("line 4")
+            && e.contains("load.inclination")
+            && e.contains("outside its physical range"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -26,7 +26,7 @@ pub enum Hypothesis {
 /// Stated parameters a test log can get wrong, fitted one at a time as suspects. Left out: the
 /// effects' own parameters (they are hypotheses), modes and switches, the generated references
 /// and the initial state.
-pub const SUSPECTS: [usize; 22] = [
+pub const SUSPECTS: [usize; 24] = [
     param::FLUID_DENSITY,
     param::FLUID_BULK_MODULUS,
     param::SUPPLY_PRESSURE,
@@ -38,9 +38,11 @@ pub const SUSPECTS: [usize; 22] = [
     param::VALVE_RADIAL_CLEARANCE,
     param::CYLINDER_BORE,
     param::CYLINDER_ROD,
+    param::CYLINDER_ROD_A,
     param::CYLINDER_DEAD_VOLUME,
     param::CYLINDER_EXTERNAL_LEAKAGE,
     param::LOAD_MASS,
+    param::LOAD_INCLINATION,
     param::LOAD_VISCOUS_FRICTION,
     param::PTO_DAMPING,
     param::PTO_STIFFNESS,
@@ -224,17 +226,29 @@ fn term_slots(terms: &[TermForm]) -> Vec<usize> {
         .collect()
 }
 
-/// The search range of a stated value suspected wrong: a factor `SUSPECT_FACTOR` each way.
-fn suspect_parameter(index: usize, stated: &Parameters) -> FitParameter {
+/// The search range of a stated value suspected wrong: a factor `SUSPECT_FACTOR` each way, or,
+/// for the geometry a stated value of zero can get wrong (a rod through chamber A, the
+/// inclination), the whole physical range on a linear scale: a differential cylinder declared
+/// double-rod has its true `cylinder.rod_a` at 0, no factor away from 0.03.
+pub fn suspect_range(index: usize, stated: &Parameters) -> (f64, f64, Scale) {
     let v = parameter_info(index);
     let s = stated.get(index);
-    FitParameter::new(
-        index,
-        (s / SUSPECT_FACTOR).max(v.min),
-        (s * SUSPECT_FACTOR).min(v.max),
-        Scale::Log,
-        &[],
-    )
+    match index {
+        param::CYLINDER_ROD | param::CYLINDER_ROD_A => {
+            (0.0, 0.95 * stated.get(param::CYLINDER_BORE), Scale::Linear)
+        }
+        param::LOAD_INCLINATION => (v.min, v.max, Scale::Linear),
+        _ => (
+            (s / SUSPECT_FACTOR).max(v.min),
+            (s * SUSPECT_FACTOR).min(v.max),
+            Scale::Log,
+        ),
+    }
+}
+
+fn suspect_parameter(index: usize, stated: &Parameters) -> FitParameter {
+    let (lo, hi, scale) = suspect_range(index, stated);
+    FitParameter::new(index, lo, hi, scale, &[])
 }
 
 /// The stated parameters worth suspecting in `stated`: non-zero, not declared uncertain, and
@@ -243,7 +257,10 @@ pub fn suspects(stated: &Parameters, uncertain: &[usize], closed_loop: bool) -> 
     SUSPECTS
         .iter()
         .copied()
-        .filter(|&i| stated.get(i) > 0.0 && !uncertain.contains(&i))
+        .filter(|&i| {
+            let linear = suspect_range(i, stated).2 == Scale::Linear;
+            (linear || stated.get(i) > 0.0) && !uncertain.contains(&i)
+        })
         .filter(|&i| closed_loop || !parameter_info(i).name.starts_with("controller."))
         .map(Hypothesis::Suspect)
         .collect()

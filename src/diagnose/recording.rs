@@ -385,6 +385,10 @@ fn sidecar_parameters(
         }
         params.set_by_name(&name, v).map_err(side_err)?;
     }
+    let stated = ["pressure_a", "pressure_b"].iter().any(|k| {
+        side.initial.contains_key(*k) || side.parameters.contains_key(&format!("initial.{k}"))
+    });
+    crate::model::initial::hold_the_load_unless_stated(&mut params, stated);
     let closed = mode == Mode::ClosedLoop;
     params
         .set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })

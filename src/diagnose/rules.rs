@@ -31,9 +31,12 @@
 //! least `L_best - ln(CLOSE_ODDS) (D / SEPARATION)^2`.
 //!
 //! `other` is what no hypothesis tried explains: a model that reaches the best one's residual
-//! down to the noise and the model-form tolerance (`OTHER_FLOOR` x noise RMS) in every channel,
-//! with `OTHER_EXTRA_K` more parameters. It grows only with what the best model leaves above
-//! that floor.
+//! down to the model-form tolerance in every channel, with `OTHER_EXTRA_K` more parameters. The
+//! tolerance is relative to the gap, taken from the data: the noise and `OTHER_FLOOR` x noise
+//! RMS, or `FORM_SHARE` of the nominal model's excess mean square in that channel, whichever is
+//! more. It grows only with what the best model leaves relative to what it explains: a model
+//! that brings the position to the noise and leaves 2x the noise in the spool feedback, where
+//! the nominal model left 100x, is not beaten by `other`.
 //!
 //! Four standings move a hypothesis's weight: a single effect that does not even improve the fit
 //! (or that its fit switched off) counts for `none`; a combination that the evidence does not
@@ -70,6 +73,9 @@ pub const CLOSE_ODDS: f64 = 20.0;
 /// tolerance, the level at which a residual is called still missing.
 pub const OTHER_FLOOR: f64 = UNEXPLAINED_RATIO;
 pub const OTHER_EXTRA_K: usize = 4;
+/// The model-form tolerance relative to the gap: the share of the nominal model's excess mean
+/// square in a channel that a model may leave there and still count as explaining it.
+pub const FORM_SHARE: f64 = 0.1;
 /// Log-weight per free parameter.
 pub const PENALTY: f64 = 1.5;
 /// Log-weight per discovered term for the search among the library's terms: picking the best of
@@ -220,8 +226,16 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
             }
         })
         .collect();
-    let floor = OTHER_FLOOR * OTHER_FLOOR;
-    let ms_other: f64 = ms_best.iter().map(|c| c.1.min(floor)).sum();
+    let ms_nominal = candidates
+        .iter()
+        .find(|c| c.fit.hypothesis == super::hypothesis::Hypothesis::Nominal)
+        .map(|c| ms(c.fit))
+        .unwrap_or_else(|| ms_best.clone());
+    let ms_other: f64 = ms_best
+        .iter()
+        .zip(&ms_nominal)
+        .map(|(best, nominal)| best.1.min(other_reach(nominal.1)))
+        .sum();
     weights.push(Weight {
         label: "other".into(),
         kind: Kind::Other,
@@ -232,6 +246,15 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
     refine(&mut weights, candidates);
     normalise(&mut weights);
     weights
+}
+
+/// The mean square (noise units) `other` reaches in a channel where the nominal model leaves
+/// `nominal_ms`: the noise and the absolute model-form floor, or what is left when a model
+/// explains all but `FORM_SHARE` of the nominal model's excess there, whichever is more. A
+/// model that explains most of a channel's gap is not beaten there by what it leaves: every real
+/// rig leaves a few times its noise somewhere, the more the larger the gap.
+fn other_reach(nominal_ms: f64) -> f64 {
+    (OTHER_FLOOR * OTHER_FLOOR).max(1.0 + FORM_SHARE * (nominal_ms - 1.0))
 }
 
 /// Raises each label a discovered model refines to the discovered model's weight (less the

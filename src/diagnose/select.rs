@@ -2,11 +2,13 @@
 //! the structure search (effects added one at a time, up to `rules::MAX_EFFECTS`), and a wrong
 //! stated value corrected with an effect on top; each by the rules of `rules.rs`.
 
+use super::effects::Scale;
 use super::effects::{Effect, ALL};
 use super::fit::{fit, Dataset, Fitted, Rows};
-use super::hypothesis::{suspects, Hypothesis};
+use super::hypothesis::{suspect_range, suspects, Hypothesis};
 use super::recording::Mode;
 use super::rules::{self, Comparison};
+use crate::model::Parameters;
 use rayon::prelude::*;
 
 /// How many suspects, after a two-point screen, get a full fit.
@@ -25,10 +27,31 @@ pub struct Suspect {
 }
 
 impl Suspect {
-    /// Whether its value moved far enough from the stated one to be a mistake in the test log.
+    /// Whether its value moved far enough from the stated one to be a mistake in the test log:
+    /// by `WRONG_VALUE_CHANGE` of itself, or of its range where that is linear (a stated zero).
     pub fn moved(&self) -> bool {
-        (self.would_be / self.stated).ln().abs() >= rules::WRONG_VALUE_CHANGE.ln_1p()
+        let (lo, hi, scale) = suspect_range(self.index, &self.fit.params);
+        match scale {
+            Scale::Log => {
+                (self.would_be / self.stated).ln().abs() >= rules::WRONG_VALUE_CHANGE.ln_1p()
+            }
+            Scale::Linear => {
+                (self.would_be - self.stated).abs() >= rules::WRONG_VALUE_CHANGE * (hi - lo) / 2.0
+            }
+        }
     }
+}
+
+/// The screen's probe of a suspect and the value `step` probe-widths from the stated one,
+/// within its search range.
+fn probe(index: usize, stated: &Parameters) -> impl Fn(f64) -> f64 {
+    let (lo, hi, scale) = suspect_range(index, stated);
+    let s = stated.get(index);
+    let width = match scale {
+        Scale::Log => s,
+        Scale::Linear => (hi - lo) / 2.0,
+    };
+    move |step: f64| (s + step * SUSPECT_PROBE * width).clamp(lo, hi)
 }
 
 /// Fits every effect of the vocabulary alone, in parallel; `progress` hears of each.
@@ -59,8 +82,8 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             let Hypothesis::Suspect(i) = h else {
                 return None;
             };
-            let stated = rec.params.get(*i);
-            let mut v = vec![stated * (1.0 + SUSPECT_PROBE)];
+            let at = probe(*i, &rec.params);
+            let mut v = vec![at(1.0)];
             v.extend(&calibrated);
             let free = data.free(h);
             let pred = data.predict_rows(h, &free, &v, Rows::Train);
@@ -70,8 +93,8 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             if jj.is_nan() || jj <= 0.0 {
                 return None;
             }
-            let step = (-jr / jj).clamp(-0.75, 3.0);
-            Some((jr * jr / jj, h.clone(), stated * (1.0 + step)))
+            let step = (-jr / jj).clamp(-0.75, 3.0) / SUSPECT_PROBE;
+            Some((jr * jr / jj, h.clone(), at(step)))
         })
         .collect();
     screened.sort_by(|a, b| b.0.total_cmp(&a.0));

@@ -233,7 +233,12 @@ fn write_sidecar(
         param::REFERENCE_KIND,
         param::LOAD_VISCOUS_FRICTION,
     ];
-    let nominal = Parameters::default();
+    let mut nominal = Parameters::default();
+    for &(index, value) in &spec.rig {
+        nominal
+            .set(index, value)
+            .map_err(|e| FileError::Content(format!("synthetic rig: {e}")))?;
+    }
     let mut params = serde_json::Map::new();
     for v in VARIABLES
         .iter()

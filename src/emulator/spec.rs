@@ -59,6 +59,9 @@ pub struct Spec {
     pub faults: Faults,
     /// A stated value the sidecar gets wrong: (parameter index, value written in the sidecar).
     pub wrong_stated: Option<(usize, f64)>,
+    /// The rig's own geometry and load where it is not the paper's (a differential cylinder, an
+    /// inclined load): true, and stated in the sidecar unless `wrong_stated` says otherwise.
+    pub rig: Vec<(usize, f64)>,
     /// Record the position only (no pressure channels).
     pub position_only: bool,
     /// Play these inputs instead of the excitation (a next_test.csv).
@@ -92,6 +95,7 @@ impl Spec {
             uncertain_viscous: false,
             faults: Faults::default(),
             wrong_stated: None,
+            rig: vec![],
             position_only: false,
             input: None,
         }

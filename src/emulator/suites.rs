@@ -178,6 +178,22 @@ pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
             0.8 * Parameters::default().get(param::VALVE_GAIN),
         ),
         Spec {
+            // A lab's vertical differential cylinder (no rod through chamber A) logged with the
+            // paper's double-rod geometry: the stated cylinder.rod_a is what to check.
+            rig: vec![
+                (param::CYLINDER_ROD_A, 0.0),
+                (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_2),
+                (param::LOAD_MASS, 60.0),
+            ],
+            ..wrong(
+                "differential_declared_double_rod",
+                1406,
+                OpenSteps,
+                param::CYLINDER_ROD_A,
+                0.03,
+            )
+        },
+        Spec {
             wrong_stated: Some((param::PTO_DAMPING, 10000.0)),
             ..effect(
                 "dead_time_and_wrong_pto_damping",

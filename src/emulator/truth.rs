@@ -44,6 +44,9 @@ pub(super) fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileErro
         .map_err(e)?;
     p.set(param::REFERENCE_KIND, 0.0).map_err(e)?;
     p.set(param::PTO_DAMPING, 4000.0).map_err(e)?;
+    for &(index, value) in &spec.rig {
+        p.set(index, value).map_err(e)?;
+    }
     if spec.uncertain_viscous {
         p.set(param::LOAD_VISCOUS_FRICTION, 1800.0).map_err(e)?;
     }

@@ -2,10 +2,11 @@
 //! with the entrained-air bulk modulus, and the vapour floor.
 //!
 //! ```text
-//! V_A = V_0 + A_p (L/2 - y),   V_B = V_0 + A_p (L/2 + y)
+//! A_A = pi/4 (bore^2 - rod_a^2),  A_B = pi/4 (bore^2 - rod^2)
+//! V_A = V_0 + A_A (L/2 - y),   V_B = V_0 + A_B (L/2 + y)
 //! Q_i = G_i (p_B - p_A),  Q_eA = G_e p_A,  Q_eB = G_e p_B
-//! dp_A/dt = beta_e(p_A) / V_A (Q_A + A_p v + Q_i - Q_eA)
-//! dp_B/dt = beta_e(p_B) / V_B (Q_B - A_p v - Q_i - Q_eB)
+//! dp_A/dt = beta_e(p_A) / V_A (Q_A + A_A v + Q_i - Q_eA)
+//! dp_B/dt = beta_e(p_B) / V_B (Q_B - A_B v - Q_i - Q_eB)
 //! beta_e(p) = beta (1 + eps theta) / (1 + eps theta beta / (kappa p_abs)),
 //! theta = (p_atm / p_abs)^(1 / kappa)
 //! ```
@@ -78,10 +79,23 @@ impl Fluid {
     }
 }
 
+/// (A_A, A_B) of model.md section 4: each chamber's piston area from the bore and the rod that
+/// passes through it (`cylinder.rod_a` = 0: a differential cylinder, the full bore in chamber A).
+pub fn piston_areas(p: &Parameters) -> (f64, f64) {
+    let bore = p.get(param::CYLINDER_BORE);
+    let annulus = |rod: f64| std::f64::consts::FRAC_PI_4 * (bore * bore - rod * rod);
+    (
+        annulus(p.get(param::CYLINDER_ROD_A)),
+        annulus(p.get(param::CYLINDER_ROD)),
+    )
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chambers {
-    /// Annulus area A_p = pi/4 (bore^2 - rod^2).
-    pub piston_area_m2: f64,
+    /// Piston area on the chamber-A side, A_A = pi/4 (bore^2 - rod_a^2).
+    pub area_a_m2: f64,
+    /// Piston area on the chamber-B side, A_B = pi/4 (bore^2 - rod^2).
+    pub area_b_m2: f64,
     pub half_stroke_m: f64,
     pub dead_volume_m3: f64,
     pub internal_leakage: f64,
@@ -90,10 +104,10 @@ pub struct Chambers {
 
 impl Chambers {
     pub fn new(p: &Parameters) -> Self {
-        let bore = p.get(param::CYLINDER_BORE);
-        let rod = p.get(param::CYLINDER_ROD);
+        let (area_a_m2, area_b_m2) = piston_areas(p);
         Chambers {
-            piston_area_m2: std::f64::consts::FRAC_PI_4 * (bore * bore - rod * rod),
+            area_a_m2,
+            area_b_m2,
             half_stroke_m: p.get(param::CYLINDER_STROKE) / 2.0,
             dead_volume_m3: p.get(param::CYLINDER_DEAD_VOLUME),
             internal_leakage: p.get(param::CYLINDER_INTERNAL_LEAKAGE),
@@ -103,11 +117,22 @@ impl Chambers {
 
     /// (V_A, V_B) at piston position `y`.
     pub fn volumes(&self, y: f64) -> (f64, f64) {
-        let a = self.piston_area_m2;
         (
-            self.dead_volume_m3 + a * (self.half_stroke_m - y),
-            self.dead_volume_m3 + a * (self.half_stroke_m + y),
+            self.dead_volume_m3 + self.area_a_m2 * (self.half_stroke_m - y),
+            self.dead_volume_m3 + self.area_b_m2 * (self.half_stroke_m + y),
         )
+    }
+
+    /// The piston force A_B p_B - A_A p_A (positive pushes towards +y), written as
+    /// A_B (p_B - p_A) + (A_B - A_A) p_A so that a double-rod cylinder's force is the paper's
+    /// A_p (p_B - p_A) to the last bit.
+    pub fn piston_force(&self, p_a: f64, p_b: f64) -> f64 {
+        self.area_b_m2 * (p_b - p_a) + (self.area_b_m2 - self.area_a_m2) * p_a
+    }
+
+    /// The larger of the two piston areas.
+    pub fn larger_area_m2(&self) -> f64 {
+        self.area_a_m2.max(self.area_b_m2)
     }
 
     /// Internal leakage B -> A.

@@ -24,7 +24,7 @@ impl Rig {
         let (command_v, time_s) = (drive.command_v, drive.time_s);
         *jac = Jacobian::zeros();
         let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
-        let a_p = ch.piston_area_m2;
+        let (a_a, a_b) = (ch.area_a_m2, ch.area_b_m2);
         let pump = self.supply.model == SupplyModel::Pump;
         // A floored pressure is constant for the equations that use it.
         let live = |i: usize| x[i] > P_FLOOR_PA;
@@ -88,8 +88,8 @@ impl Rig {
             self.fluid.effective_bulk_modulus(p_b),
         );
         let (gi, ge) = (ch.internal_leakage, ch.external_leakage);
-        let n_a = flows.q_a() + a_p * v + gi * (p_b - p_a) - ge * p_a + corr.of(Balance::FlowA);
-        let n_b = flows.q_b() - a_p * v - gi * (p_b - p_a) - ge * p_b + corr.of(Balance::FlowB);
+        let n_a = flows.q_a() + a_a * v + gi * (p_b - p_a) - ge * p_a + corr.of(Balance::FlowA);
+        let n_b = flows.q_b() - a_b * v - gi * (p_b - p_a) - ge * p_b + corr.of(Balance::FlowB);
         let (ka, kb) = (ba / va, bb / vb);
         let row_a_active = !(x[PRESSURE_A] <= P_FLOOR_PA && f[PRESSURE_A] == 0.0);
         let row_b_active = !(x[PRESSURE_B] <= P_FLOOR_PA && f[PRESSURE_B] == 0.0);
@@ -102,8 +102,8 @@ impl Rig {
             if pb_live {
                 jac[(PRESSURE_A, PRESSURE_B)] = ka * gi;
             }
-            jac[(PRESSURE_A, POSITION)] = n_a * ba * a_p / (va * va);
-            jac[(PRESSURE_A, VELOCITY)] = ka * a_p;
+            jac[(PRESSURE_A, POSITION)] = n_a * ba * a_a / (va * va);
+            jac[(PRESSURE_A, VELOCITY)] = ka * a_a;
             add_row(jac, PRESSURE_A, ka * g_pa, &dps);
             add_row(jac, PRESSURE_A, ka, corr.gradient_of(Balance::FlowA));
         }
@@ -116,8 +116,8 @@ impl Rig {
             if pa_live {
                 jac[(PRESSURE_B, PRESSURE_A)] = kb * gi;
             }
-            jac[(PRESSURE_B, POSITION)] = -n_b * bb * a_p / (vb * vb);
-            jac[(PRESSURE_B, VELOCITY)] = -kb * a_p;
+            jac[(PRESSURE_B, POSITION)] = -n_b * bb * a_b / (vb * vb);
+            jac[(PRESSURE_B, VELOCITY)] = -kb * a_b;
             add_row(jac, PRESSURE_B, kb * g_pb, &dps);
             add_row(jac, PRESSURE_B, kb, corr.gradient_of(Balance::FlowB));
         }
@@ -127,10 +127,10 @@ impl Rig {
         jac[(POSITION, VELOCITY)] = 1.0;
         let (stop_dy, stop_dv) = rod.end_stop_slopes(y, v);
         if pa_live {
-            jac[(VELOCITY, PRESSURE_A)] = -a_p / m;
+            jac[(VELOCITY, PRESSURE_A)] = -a_a / m;
         }
         if pb_live {
-            jac[(VELOCITY, PRESSURE_B)] = a_p / m;
+            jac[(VELOCITY, PRESSURE_B)] = a_b / m;
         }
         jac[(VELOCITY, POSITION)] = (-self.pto.stiffness - stop_dy) / m;
         jac[(VELOCITY, VELOCITY)] =
@@ -238,6 +238,12 @@ mod tests {
                 (param::CYLINDER_EXTERNAL_LEAKAGE, 1e-12),
             ]),
             rig(&[(param::PTO_STIFFNESS, 3e4), (param::PTO_DAMPING, 5e3)]),
+            // A differential cylinder standing with +y up: two areas and the weight.
+            rig(&[
+                (param::CYLINDER_ROD_A, 0.0),
+                (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_2),
+                (param::LOAD_MASS, 100.0),
+            ]),
             corrected(false),
             corrected(true),
         ];

@@ -4,6 +4,7 @@
 pub mod chamber;
 pub mod controller;
 pub mod correction;
+pub mod initial;
 pub mod jacobian;
 pub mod orifice;
 pub mod params;
@@ -175,16 +176,37 @@ impl Rig {
         x
     }
 
-    /// The fastest the rod can move: the fully open valve with no load (half the supply-to-tank
-    /// pressure across each of its two metering edges), or what the pump delivers, whichever is
-    /// less. About 0.19 m/s for the default 12 L/min spool at 100 bar; 0.32 m/s for the pump.
-    pub fn velocity_capacity_m_s(&self) -> f64 {
+    /// The fastest the rod can move towards +y and towards -y: the fully open valve, its two
+    /// metering edges in series with the piston areas they feed and drain, against the load's
+    /// weight and no other load, or what the pump delivers, whichever is less. About 0.19 m/s
+    /// both ways for the default 12 L/min spool at 100 bar (0.32 m/s for the pump); a
+    /// differential cylinder retracts faster than it extends, a standing one lifts slower.
+    pub fn velocity_capacities_m_s(&self) -> (f64, f64) {
         let o = &self.orifices;
         let a = o.area(self.valve.max_stroke_m - o.overlap_m);
-        let dp = 0.5 * (self.supply.pressure_pa - self.supply.tank_pressure_pa);
-        let valve = o.flow(a, dp) / self.chambers.piston_area_m2;
-        let pump = self.supply.pump_flow_m3s / self.chambers.piston_area_m2;
-        valve.min(pump)
+        let dp = self.supply.pressure_pa - self.supply.tank_pressure_pa;
+        // Turbulent edges: Q = k sqrt(dp); with Q_in = A_in v and Q_out = A_out v, the force
+        // balance A_in p_in - A_out p_out = F gives v^2 = (A_in dp - F) k^2 / (A_in^3 + A_out^3).
+        let k2 = o.flow(a, dp).powi(2) / dp;
+        let (a_a, a_b) = (self.chambers.area_a_m2, self.chambers.area_b_m2);
+        let weight = self.rod.weight_n;
+        let one_way = |a_in: f64, a_out: f64, force: f64| {
+            let valve = ((a_in * dp - force).max(0.0) * k2 / (a_in.powi(3) + a_out.powi(3))).sqrt();
+            valve.min(self.supply.pump_flow_m3s / a_in)
+        };
+        (one_way(a_b, a_a, weight), one_way(a_a, a_b, -weight))
+    }
+
+    /// The slower of the two directions of `velocity_capacities_m_s`.
+    pub fn velocity_capacity_m_s(&self) -> f64 {
+        let (up, down) = self.velocity_capacities_m_s();
+        up.min(down)
+    }
+
+    /// Whether a reference moving at `rdot` asks more than the rig can give in that direction.
+    pub fn too_fast(&self, rdot: f64) -> bool {
+        let (up, down) = self.velocity_capacities_m_s();
+        rdot > up || -rdot > down
     }
 
     /// Supply pressure as the equations see it.
@@ -215,8 +237,7 @@ impl Rig {
             self.fluid.effective_bulk_modulus(p_a),
             self.fluid.effective_bulk_modulus(p_b),
         );
-        let a_p = ch.piston_area_m2;
-        let piston_force = a_p * (p_b - p_a);
+        let piston_force = ch.piston_force(p_a, p_b);
         let pto_load = self.pto.load(y, v, drive.pto_force_n);
         let friction = self.rod.friction(v);
         let end_stop = self.rod.end_stop(y, v);
@@ -228,19 +249,23 @@ impl Rig {
             x[SPOOL_POSITION],
             x[SPOOL_VELOCITY],
         );
-        let net_a =
-            flows.q_a() + a_p * v + internal_leak - external_leak_a + corr.of(Balance::FlowA);
-        let net_b =
-            flows.q_b() - a_p * v - internal_leak - external_leak_b + corr.of(Balance::FlowB);
+        let net_a = flows.q_a() + ch.area_a_m2 * v + internal_leak - external_leak_a
+            + corr.of(Balance::FlowA);
+        let net_b = flows.q_b() - ch.area_b_m2 * v - internal_leak - external_leak_b
+            + corr.of(Balance::FlowB);
         let dpa = beta_a / volume_a * net_a;
         let dpb = beta_b / volume_b * net_b;
         dx[PRESSURE_A] = floor_rate(x[PRESSURE_A], dpa);
         dx[PRESSURE_B] = floor_rate(x[PRESSURE_B], dpb);
         dx[POSITION] = v;
-        dx[VELOCITY] =
-            (piston_force - self.rod.viscous_friction * v - friction - pto_load - end_stop
-                + corr.of(Balance::Force))
-                / self.rod.mass_kg;
+        dx[VELOCITY] = (piston_force
+            - self.rod.viscous_friction * v
+            - friction
+            - pto_load
+            - self.rod.weight_n
+            - end_stop
+            + corr.of(Balance::Force))
+            / self.rod.mass_kg;
         let dps = self.supply.pressure_rate(p_line, flows.q_pa + flows.q_pb);
         dx[SUPPLY_PRESSURE] = match self.supply.model {
             SupplyModel::Ideal => 0.0,

@@ -131,7 +131,7 @@ mod tests {
         }
         assert!(
             variable_by_vr(0).is_none()
-                && variable_by_vr(60).is_none()
+                && variable_by_vr(105).is_none()
                 && variable_by_vr(9999).is_none()
         );
     }
@@ -187,12 +187,17 @@ impl Parameters {
     pub fn check_consistency(&self) -> Result<(), ModelError> {
         use param::*;
         let g = |i| self.values[i];
-        if g(CYLINDER_ROD) >= g(CYLINDER_BORE) {
-            return Err(ModelError::Inconsistent(format!(
-                "cylinder.rod = {} m must be smaller than cylinder.bore = {} m",
-                g(CYLINDER_ROD),
-                g(CYLINDER_BORE)
-            )));
+        for (rod, name, side) in [
+            (CYLINDER_ROD, "cylinder.rod", "B"),
+            (CYLINDER_ROD_A, "cylinder.rod_a", "A"),
+        ] {
+            if g(rod) >= g(CYLINDER_BORE) {
+                return Err(ModelError::Inconsistent(format!(
+                    "{name} = {} m must be smaller than cylinder.bore = {} m (the rod through chamber {side} would leave it no piston area)",
+                    g(rod),
+                    g(CYLINDER_BORE)
+                )));
+            }
         }
         if g(VALVE_OVERLAP) >= g(VALVE_MAX_STROKE) {
             return Err(ModelError::Inconsistent(format!(
@@ -211,8 +216,8 @@ impl Parameters {
         }
         // The end stops are springs: the piston may enter them. The chamber it closes must keep
         // oil while it does, or its volume (and the pressure equation) turns negative.
-        let area =
-            std::f64::consts::FRAC_PI_4 * (g(CYLINDER_BORE).powi(2) - g(CYLINDER_ROD).powi(2));
+        let (area_a, area_b) = crate::model::chamber::piston_areas(self);
+        let area = area_a.max(area_b);
         let p_max = (1.1 * g(SUPPLY_PRESSURE))
             .max(g(INITIAL_PRESSURE_A))
             .max(g(INITIAL_PRESSURE_B));

@@ -2,8 +2,9 @@
 //! and spring, end stops.
 //!
 //! ```text
-//! m dv/dt = A_p (p_B - p_A) - f_v v - F_fric(v) - F_L - F_stop(y, v)
+//! m dv/dt = A_B p_B - A_A p_A - f_v v - F_fric(v) - F_L - F_g - F_stop(y, v)
 //! F_L    = pto.damping v + pto.stiffness y + pto_force
+//! F_g    = m g sin(load.inclination)
 //! F_fric = [F_C + (F_S - F_C) exp(-(v / v_S)^2)] tanh(v / v_eps)
 //! F_stop = max(0, k (y - L/2) + c v)   for y > L/2
 //!        = min(0, k (y + L/2) + c v)   for y < -L/2
@@ -11,9 +12,14 @@
 
 use super::params::{param, Parameters};
 
+/// Standard gravity (model.md section 5), m/s2.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rod {
     pub mass_kg: f64,
+    /// The load's weight along +y's opposite, F_g = m g sin(load.inclination), N.
+    pub weight_n: f64,
     pub viscous_friction: f64,
     pub coulomb_n: f64,
     pub static_n: f64,
@@ -49,6 +55,9 @@ impl Rod {
     pub fn new(p: &Parameters) -> Self {
         Rod {
             mass_kg: p.get(param::LOAD_MASS),
+            weight_n: p.get(param::LOAD_MASS)
+                * STANDARD_GRAVITY_M_S2
+                * p.get(param::LOAD_INCLINATION).sin(),
             viscous_friction: p.get(param::LOAD_VISCOUS_FRICTION),
             coulomb_n: p.get(param::FRICTION_COULOMB),
             static_n: p.get(param::FRICTION_STATIC),
@@ -114,7 +123,12 @@ impl Rod {
 
     /// dv/dt for the piston force and the load.
     pub fn acceleration(&self, piston_force: f64, y: f64, v: f64, load: f64) -> f64 {
-        (piston_force - self.viscous_friction * v - self.friction(v) - load - self.end_stop(y, v))
+        (piston_force
+            - self.viscous_friction * v
+            - self.friction(v)
+            - load
+            - self.weight_n
+            - self.end_stop(y, v))
             / self.mass_kg
     }
 }

@@ -342,7 +342,7 @@ impl Simulator {
             if r.abs() > self.rig.chambers.half_stroke_m {
                 ev.beyond_stroke += 1;
             }
-            if rdot.abs() > self.rig.velocity_capacity_m_s() {
+            if self.rig.too_fast(rdot) {
                 ev.too_fast += 1;
             }
             let d = &mut self.s.demand;
@@ -454,18 +454,13 @@ impl Simulator {
         self.s.x[state::PRESSURE_A] <= P_FLOOR_PA || self.s.x[state::PRESSURE_B] <= P_FLOOR_PA
     }
 
-    /// The outputs of model.md section 9 at the current time. `command` is what the valve gets:
-    /// the command held since the last sample, or, if a controller sample is due now, what it
-    /// will apply from now on with the inputs as they are set.
+    /// The outputs of model.md section 9 at the current time. `command`, `reference` and
+    /// `tracking_error` are those of the last controller sample taken, never a preview of one
+    /// due now: a sample at t_k is taken when the simulation goes on from t_k, with the inputs
+    /// set for it, so at t_k they say what the valve was given over the interval that ended
+    /// there (at t = 0, sample 0's), and no input set afterwards changes them.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
-        let (command, time_s) = if self.sample_due() {
-            (
-                self.command_at_sample().command,
-                self.sample_instant(self.s.pid.samples),
-            )
-        } else {
-            (self.s.command, self.last_sample_time())
-        };
+        let (command, time_s) = (self.s.command, self.last_sample_time());
         let x = &self.s.x;
         let ev = self.rig.evaluate(
             x,
@@ -488,7 +483,7 @@ impl Simulator {
         o[output::PISTON_FORCE] = ev.piston_force;
         o[output::COMMAND] = command;
         if self.rig.mode == ControllerMode::ClosedLoop {
-            let r = self.reference_now().0;
+            let r = self.s.pid.previous_reference;
             o[output::REFERENCE] = r;
             o[output::TRACKING_ERROR] = r - x[state::POSITION];
         }

@@ -24,10 +24,11 @@
 #define STOP 2.0
 #define SAMPLES 2000 /* outputs at every 1 ms sample, 0 .. STOP */
 #define VR_TIME 0
-#define VR_MODE 40 /* controller.mode */
-#define VR_COMMAND_IN 101 /* valve_command */
-#define VR_POSITION 201
-#define VR_PRESSURE_A 205
+/* The other value references come from the model description, as -D flags of the build
+   (tests/python/test_c_header.py): controller.mode, valve_command, position, pressure_a. */
+#if !defined(VR_MODE) || !defined(VR_COMMAND_IN) || !defined(VR_POSITION) || !defined(VR_PRESSURE_A)
+#error "build with -DVR_MODE, -DVR_COMMAND_IN, -DVR_POSITION and -DVR_PRESSURE_A from the model description"
+#endif
 
 /* Quiet: the refusals this program provokes on purpose are checked by their status. */
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {

@@ -82,6 +82,26 @@ pub fn run_native(r: &Reference, tolerance: f64) -> Vec<[f64; N_OUTPUTS]> {
     out
 }
 
+/// The outputs that describe the last controller sample taken (`command`, `reference`,
+/// `tracking_error`): at row k they are the sample of row k-1 (the interval that ended at t_k),
+/// where the reference trajectories print the sample taken at t_k.
+pub const SAMPLE_OUTPUTS: [&str; 3] = ["command", "reference", "tracking_error"];
+
+/// What the project's output `name` should read at row `k` of reference `r`.
+pub fn expected(r: &Reference, name: &str, k: usize) -> Option<f64> {
+    let c = r.col(name)?;
+    if !SAMPLE_OUTPUTS.contains(&name) {
+        return Some(r.rows[k][c]);
+    }
+    let j = k.saturating_sub(1);
+    if name == "tracking_error" {
+        // The reference of the sample in effect, against the position now.
+        let (cr, cy) = (r.col("reference")?, r.col("position")?);
+        return Some(r.rows[j][cr] - r.rows[k][cy]);
+    }
+    Some(r.rows[j][c])
+}
+
 /// Largest |native - reference| of each output column the reference has.
 pub fn worst_deviation(r: &Reference, out: &[[f64; N_OUTPUTS]]) -> HashMap<String, (f64, f64)> {
     let mut worst = HashMap::new();
@@ -89,16 +109,17 @@ pub fn worst_deviation(r: &Reference, out: &[[f64; N_OUTPUTS]]) -> HashMap<Strin
         .iter()
         .filter(|v| v.causality == Causality::Output)
     {
-        if let Some(c) = r.col(v.name) {
-            let mut w = (0.0_f64, 0.0);
-            for (row, o) in r.rows.iter().zip(out) {
-                let d = (o[v.index] - row[c]).abs();
-                if d > w.0 {
-                    w = (d, row[0]);
-                }
-            }
-            worst.insert(v.name.to_string(), w);
+        if r.col(v.name).is_none() {
+            continue;
         }
+        let mut w = (0.0_f64, 0.0);
+        for (k, o) in out.iter().enumerate() {
+            let d = (o[v.index] - expected(r, v.name, k).unwrap()).abs();
+            if d > w.0 {
+                w = (d, r.rows[k][0]);
+            }
+        }
+        worst.insert(v.name.to_string(), w);
     }
     worst
 }

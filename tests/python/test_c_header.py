@@ -107,7 +107,13 @@ def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, he
     assert "position -0.042900907 m, p_A 5535947.0 Pa" in out.stdout
 
 
-def build_naive_importer(tmp_path):
+def value_reference_flags(md, **names):
+    """-D flags giving a C program the value references of `names` from the model description."""
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return [f"-D{flag}={vr[name]}" for flag, name in names.items()]
+
+
+def build_naive_importer(tmp_path, md):
     """tests/c/naive_me3.c against the FMI 3.0 headers, the library and SUNDIALS CVODE."""
     header_dir = ROOT / "target" / "include"
     if not (header_dir / "HydroWave_fmi3.h").exists():
@@ -116,7 +122,9 @@ def build_naive_importer(tmp_path):
         pytest.fail("SUNDIALS is missing: scripts/test installs Debian's libsundials-dev where it may")
     exe = tmp_path / "naive_me3"
     libdir = ROOT / "target" / "release"
-    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-Wall", "-Werror", "-I", str(header_dir),
+    flags = value_reference_flags(md, VR_MODE="controller.mode", VR_COMMAND_IN="valve_command",
+                                  VR_POSITION="position", VR_PRESSURE_A="pressure_a")
+    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-Wall", "-Werror", *flags, "-I", str(header_dir),
                     "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / "naive_me3.c"), "-L", str(libdir),
                     "-lhydrowave", "-lsundials_cvode", "-lsundials_nvecserial", "-lsundials_sunlinsoldense",
                     "-lsundials_sunmatrixdense", "-lm", "-o", str(exe)], check=True)
@@ -129,7 +137,7 @@ def test_fmi3_from_c_reads_time_and_restarts_cvode_when_told(tmp_path, md, case,
     and model exchange under CVODE restarted only where the FMU asks, within 1e-7 m of
     co-simulation: the open-loop square wave (a restart at each of its 19 command jumps) and the
     closed-loop regular sea (a new command, so a restart, at every sample)."""
-    exe, env = build_naive_importer(tmp_path)
+    exe, env = build_naive_importer(tmp_path, md)
     out = subprocess.run([str(exe), md.guid, case], capture_output=True, text=True, env=env)
     print(out.stdout)
     assert out.returncode == 0, out.stdout + out.stderr

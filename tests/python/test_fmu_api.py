@@ -177,7 +177,12 @@ def test_initialisation_checks_relations_between_parameters(md, unzipdir):
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s.setReal([vr["cylinder.rod"]], [0.06])             # thicker than the 50 mm bore
     expect_error(lambda: s.exitInitializationMode())
-    s.setReal([vr["cylinder.rod"]], [0.03])             # corrected: initialisation goes on
+    s.setReal([vr["cylinder.rod"]], [0.03])             # corrected
+    s.setReal([vr["cylinder.rod_a"]], [0.05])           # a rod through A as thick as the bore
+    expect_error(lambda: s.exitInitializationMode())
+    s.setReal([vr["cylinder.rod_a"]], [0.0])            # a differential cylinder: goes on
+    expect_error(lambda: s.setReal([vr["load.inclination"]], [2.0]))   # beyond +-pi/2: refused
+    s.setReal([vr["load.inclination"]], [1.5707963267948966])
     s.exitInitializationMode()
     s.doStep(0.0, 1e-3)
     s.terminate()
@@ -216,3 +221,28 @@ def test_debug_logging_categories(rig_factory):
     assert any("end stop" in m for m in events), rig.messages[:5]
     pos = run_outputs(rig, 1)[0][0]
     assert 0.25 <= pos < 0.25 + 1e-3
+
+
+def test_declared_dependencies_hold(md, rig_factory):
+    """The model structure says which outputs an input moves at once: set each input at a
+    communication point and read the outputs again at the same instant. Only the outputs that
+    declare the input change (pto_power with pto_force); command, reference and tracking_error,
+    which say what the valve had over the step just ended, change with no input."""
+    declared = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.outputs}
+    inputs = ["valve_command", "position_reference", "pto_force"]
+    for mode, changes in [(0, {"valve_command": 3.0, "pto_force": 800.0}),
+                          (1, {"position_reference": 0.05, "pto_force": 800.0})]:
+        rig = rig_factory(params={"controller.mode": mode, "reference.kind": 0})
+        for _ in range(20):
+            rig.step(1e-3)
+        outputs = list(declared)
+        before = dict(zip(outputs, rig.get(outputs)))
+        for name, value in changes.items():
+            rig.set(name, value)
+            after = dict(zip(outputs, rig.get(outputs)))
+            moved = {o for o in outputs if after[o] != before[o]}
+            allowed = {o for o in outputs if name in declared[o]}
+            assert moved <= allowed, (mode, name, moved - allowed)
+            before = after
+    assert declared["pto_power"] & set(inputs) == {"pto_force"}
+    assert all(not (declared[o] & set(inputs)) for o in declared if o != "pto_power")

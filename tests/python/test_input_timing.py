@@ -11,6 +11,7 @@ its 3e-6 m). Without the restarts the FMU asks for, that importer fails or drift
 import os
 import pathlib
 import sys
+import subprocess
 
 import numpy as np
 import pytest
@@ -158,7 +159,9 @@ def test_without_the_restarts_it_asks_for_the_naive_importer_fails(fmu):
 
 def test_command_is_what_the_valve_gets_in_both_interfaces():
     """A valve_command set at 10.5 ms reaches the valve at the 11 ms sample: `command` shows 0 V
-    until then, in co-simulation and in model exchange alike, and the spool has not moved."""
+    until then, in co-simulation and in model exchange alike, and the spool has not moved. In
+    co-simulation the 11 ms sample is taken when the step from 11 ms starts: at 11 ms `command`
+    still says what the valve had over the step just ended."""
     f = str(fmu_path())
     md = read_model_description(f)
     unzip = extract(f)
@@ -177,10 +180,10 @@ def test_command_is_what_the_valve_gets_in_both_interfaces():
     cs.setReal([vr["valve_command"]], [1.0])
     assert cs.getReal(watch) == [0.0, 0.0]
     cs.doStep(t, 5e-4)
-    command, spool = cs.getReal(watch)
-    assert command == 1.0 and spool == 0.0
+    assert cs.getReal(watch) == [0.0, 0.0]
     cs.doStep(0.011, 1e-3)
-    assert cs.getReal(watch)[1] > 0.0
+    command, spool = cs.getReal(watch)
+    assert command == 1.0 and spool > 0.0
     cs.terminate()
     cs.freeInstance()
 
@@ -224,3 +227,60 @@ if __name__ == "__main__":
         for name, (dy, dp) in differences(case, r).items():
             if name != "2.0 CS, 1 ms":
                 print(f"| {case} | {name} | {dy:.1e} | {dp:.1e} |")
+
+
+def pid_commands(t, r, y, p):
+    """The controller of the model page recomputed from the reference and the position at each
+    sample (kd = 0): u_k, the command taken at t_k, with the backward-difference feed-forward."""
+    ts, u, integral = t[1] - t[0], np.zeros(len(t)), 0.0
+    for k in range(len(t)):
+        e = r[k] - y[k]
+        rdot = 0.0 if k == 0 else (r[k] - r[k - 1]) / ts
+        u_star = p["kp"] * e + integral + p["kff"] * rdot
+        u[k] = np.clip(u_star, -10.0, 10.0)
+        if abs(u_star) <= 10.0:
+            integral += p["ki"] * ts * e
+    return u
+
+
+def test_command_means_one_thing_in_every_interface(fmu, tmp_path):
+    """Closed loop on an external position_reference with feed-forward (the defaults), fmpy at
+    1 ms steps: `command` at t_k is the command the valve was given over the step just ended,
+    u_k-1, recomputed here from the position and the reference; the CLI writes the same numbers,
+    and model exchange reads the same before its event at t_k."""
+    n = 3001
+    t = np.arange(n) * 1e-3
+    r = 0.05 * np.sin(2 * np.pi * 0.7 * t) + 0.02 * (t >= 1.0)      # a sea with a step in it
+    u = np.array(list(zip(t, r)), dtype=[("time", float), ("position_reference", float)])
+    names = ["command", "reference", "tracking_error", "position"]
+    cs = simulate_fmu(fmu, stop_time=t[-1], output_interval=1e-3, input=u,
+                      start_values={"reference.kind": 0}, output=names)
+    expected = pid_commands(t, r, cs["position"], {"kp": 500.0, "ki": 100.0, "kff": 60.0})
+    held = np.concatenate([expected[:1], expected[:-1]])
+    d_cs = np.max(np.abs(cs["command"] - held))
+    ref_held = np.concatenate([r[:1], r[:-1]])
+    d_ref = np.max(np.abs(cs["reference"] - ref_held))
+    d_err = np.max(np.abs(cs["tracking_error"] - (ref_held - cs["position"])))
+    print(f"co-simulation: command {d_cs:.2e} V, reference {d_ref:.2e} m, tracking error {d_err:.2e} m "
+          f"off the held sample; largest feed-forward jump {np.max(np.abs(np.diff(expected))):.2f} V")
+    assert d_cs < 1e-6 and d_ref < 1e-12 and d_err < 1e-12
+
+    (tmp_path / "reference.csv").write_text(
+        "time,position_reference\n" + "\n".join(f"{float(a)!r},{float(b)!r}" for a, b in zip(t, r)) + "\n")
+    (tmp_path / "ext.toml").write_text(
+        'mode = "closed_loop"\nstop_time = 3.0\ninput_csv = "reference.csv"\n[parameters]\n"reference.kind" = 0\n')
+    bin_ = os.environ.get("HYDROWAVE_BIN", str(ROOT / "target" / "release" / "hydrowave"))
+    subprocess.run([bin_, "simulate", str(tmp_path / "ext.toml"), "--out", str(tmp_path / "out")],
+                   check=True, capture_output=True)
+    cli = np.genfromtxt(tmp_path / "out" / "ext.csv", delimiter=",", names=True)
+    d_cli = np.max(np.abs(cli["command"] - cs["command"]))
+    print(f"CLI against co-simulation: command {d_cli:.2e} V")
+    assert d_cli < 1e-6
+
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", stop_time=t[-1], output_interval=1e-3, input=u,
+                      start_values={"reference.kind": 0}, output=names)
+    # fmpy records both sides of an event; the value before each sample's event is the held one.
+    before = np.array([me["command"][np.flatnonzero(np.isclose(me["time"], tk, atol=1e-9))[0]] for tk in t])
+    d_me = np.max(np.abs(before - held))
+    print(f"model exchange (fmpy CVODE), before each sample's event: command {d_me:.2e} V")
+    assert d_me < 0.01

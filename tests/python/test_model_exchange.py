@@ -80,11 +80,14 @@ def test_model_exchange_follows_co_simulation_on_an_irregular_sea(fmu):
     cs = simulate_fmu(fmu, stop_time=15.0, output_interval=1e-3, start_values=sv, output=out)
     me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8, stop_time=15.0,
                       output_interval=1e-3, start_values=sv, output=out)
-    _, last = np.unique(me["time"][::-1], return_index=True)
-    me_at = me[len(me) - 1 - last]
+    # fmpy records both sides of each sample's event. Before it, `command` and `tracking_error`
+    # still say what the valve had over the interval just ended: what co-simulation reads there.
+    _, first = np.unique(me["time"], return_index=True)
+    me_at = me[first]
     assert np.allclose(me_at["time"], cs["time"])
     assert np.max(np.abs(me_at["position"] - cs["position"])) < 2e-6
     assert np.max(np.abs(me_at["command"] - cs["command"])) < 1e-2
+    assert np.max(np.abs(me_at["tracking_error"] - cs["tracking_error"])) < 2e-6
 
 
 class Model:

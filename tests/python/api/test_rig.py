@@ -32,6 +32,8 @@ def test_keywords_and_dict_name_the_same_parameters():
         ({"pto_dampign": 1.0}, ["unknown parameter 'pto.dampign'", "did you mean 'pto.damping'"]),
         ({"pto_damping": -1.0}, ["'pto.damping' = -1", "outside its physical range", "[0, 1000000]"]),
         ({"cylinder_rod": 0.06}, ["cylinder.rod", "must be smaller than cylinder.bore"]),
+        ({"cylinder_rod_a": 0.05}, ["cylinder.rod_a = 0.05 m", "must be smaller than cylinder.bore", "chamber A"]),
+        ({"load_inclination": 2.0}, ["'load.inclination' = 2", "outside its physical range", "1.5707963267948966"]),
         ({"pto_damping": "a lot"}, ["parameter 'pto.damping' = 'a lot' is not a number"]),
         ({"valve_gain": float("nan")}, ["'valve.gain' = NaN is not a finite number"]),
     ],
@@ -103,7 +105,10 @@ def test_a_series_reference_from_a_pandas_column():
     t = np.linspace(0.0, 4.0, 401)
     frame = pd.DataFrame({"t": t, "x": 0.02 * np.sin(2 * np.pi * 0.5 * t)})
     df = hw.Rig().simulate(4.0, reference=hw.Series(frame, column="x", time="t"), progress=False)
-    assert np.abs(df["reference"].to_numpy()[::10] - frame["x"].to_numpy()).max() < 1e-12
+    assert np.abs(df["position_reference"].to_numpy()[::10] - frame["x"].to_numpy()).max() < 1e-12
+    # `reference` is the sample the controller followed over the interval that ended at the row.
+    given = df["position_reference"].to_numpy()
+    assert np.array_equal(df["reference"].to_numpy(), np.concatenate([given[:1], given[:-1]]))
     assert df["tracking_error"].abs().max() < 2e-3
     by_index = hw.Series(frame.set_index("t")["x"])
     assert np.array_equal(by_index.time, t)
@@ -199,5 +204,5 @@ def test_an_mhkit_sea_drives_the_rig_as_a_series():
     reference = hw.Series(eta / scale, time=t_full / np.sqrt(scale))
     df = hw.Rig({"initial.position": reference.values[0]}).simulate(50.0, reference=reference, progress=False)
     expected = np.interp(df.index.to_numpy(), reference.time, reference.values)
-    assert np.abs(df["reference"].to_numpy() - expected).max() < 1e-12
+    assert np.abs(df["position_reference"].to_numpy() - expected).max() < 1e-12
     assert df["tracking_error"].abs().max() < 5e-3 and df["position"].abs().max() > 0.01
