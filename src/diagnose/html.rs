@@ -326,6 +326,18 @@ fn model_sections(report: &Value) -> String {
             esc(b["bound"].as_str().unwrap_or(""))
         ));
     }
+    for b in report["declared_values_at_bound"]
+        .as_array()
+        .into_iter()
+        .flatten()
+    {
+        s.push_str(&format!(
+            "<p class=\"warn\">{} went to the {} bound of its declared range when calibrated: check that range (or what the model lacks); the final model and the FMU keep the stated {}.</p>",
+            esc(b["name"].as_str().unwrap_or("")),
+            esc(b["bound"].as_str().unwrap_or("")),
+            b["held_at"].as_f64().map(|v| format!("{v:.4}")).unwrap_or_default()
+        ));
+    }
     let suspects = suspect_rows(report);
     if !suspects.is_empty() {
         s.push_str("<h2>Stated values to check</h2>");

@@ -446,7 +446,8 @@ fn discover_stage(
 }
 
 /// The final model: a discovered one when what it is evidence for leads (the lowest BIC of
-/// those), else the leading effects, else the nominal model.
+/// those that predict no measured channel's held-out rows worse than the nominal model), else
+/// the leading effects, else the nominal model.
 fn final_model(
     sel: &Selection,
     discoveries: &[discover::Discovery],
@@ -456,10 +457,53 @@ fn final_model(
     let used = discoveries
         .iter()
         .filter(|d| lead == Some(verdict::refined_label(&d.fit).as_str()))
+        .filter(|d| rules::never_worse(&d.fit, nominal))
         .min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
     match used {
         Some(d) => (d.fit.clone(), Some(d.clone())),
         None => (sel.winner.clone().unwrap_or_else(|| nominal.clone()), None),
+    }
+}
+
+/// `f` refitted with every declared (uncertain) value that ended at its bound held at the
+/// stated value instead: a bound is where the data pushed a value the sidecar limits, not a
+/// value to carry into the FMU. The refit keeps `f`'s structure and starts from its values.
+fn without_bound_values(data: &Dataset, f: Fitted) -> Fitted {
+    let uncertain = data.uncertain_indices();
+    let at_bound: Vec<usize> = f
+        .bounds_reached(&uncertain)
+        .iter()
+        .map(|b| b.index)
+        .filter(|i| uncertain.contains(i))
+        .collect();
+    if at_bound.is_empty() {
+        return f;
+    }
+    let keep = |i: &usize| !at_bound.contains(&data.uncertain[*i].index);
+    let held = Dataset {
+        uncertain: (0..data.uncertain.len())
+            .filter(keep)
+            .map(|i| data.uncertain[i])
+            .collect(),
+        uncertain_start: (0..data.uncertain.len())
+            .filter(keep)
+            .map(|i| data.uncertain_start[i])
+            .collect(),
+        ..data.clone()
+    };
+    let start: Vec<f64> = f
+        .free
+        .iter()
+        .zip(&f.values)
+        .filter(|(p, _)| !at_bound.contains(&p.index))
+        .map(|(_, &v)| v)
+        .collect();
+    let refit = fit::fit(&held, &f.hypothesis, &[start]);
+    match refit {
+        Some(r) if r.bounds_reached(&held.uncertain_indices()).is_empty() => r,
+        // Held once more where the refit pushed another value to its bound.
+        Some(r) => without_bound_values(&held, r),
+        None => f,
     }
 }
 
@@ -559,6 +603,7 @@ fn diagnose_stages(
         },
     );
     let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
+    let final_fit = without_bound_values(&data, final_fit);
     let (recordings, nominal_trace, corrected_trace) =
         correct(&recs, quality, &nominal, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");

@@ -119,6 +119,24 @@ fn bounds_reached(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
         .collect()
 }
 
+/// The declared (uncertain) values that the nominal calibration pushed to a bound of their
+/// range: a finding about each value (its range, or the model, is off), held at the stated
+/// value in the final model and the FMU.
+fn held_at_stated(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
+    let free_in_final = |i: usize| d.final_fit.free.iter().any(|p| p.index == i);
+    d.nominal_fit
+        .bounds_reached(uncertain)
+        .iter()
+        .filter(|b| uncertain.contains(&b.index) && !free_in_final(b.index))
+        .map(|b| {
+            let info = parameter_info(b.index);
+            json!({ "name": info.name, "bound": if b.lower { "lower" } else { "upper" },
+                    "range": [b.range.0, b.range.1], "unit": info.unit,
+                    "held_at": d.final_fit.params.get(b.index) })
+        })
+        .collect()
+}
+
 /// The terms discovered beyond the vocabulary that the final model carries (measurement.md,
 /// "Version 3"): balance, form, what it does in words, coefficients with units and intervals,
 /// share of the nominal residual, held-out gain.
@@ -235,6 +253,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "calibrated_parameters": parameters_map(&d.final_fit, true, &uncertain),
         "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
         "bounds_reached": bounds_reached(d, &uncertain),
+        "declared_values_at_bound": held_at_stated(d, &uncertain),
         "still_missing": still_missing(d),
         "discovered": discovered(d),
         "probability_notes": standing_notes(d),

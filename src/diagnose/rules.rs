@@ -5,8 +5,9 @@
 //! would replace by the same test, *convincing*: BIC on the training rows drops by more than
 //! `BIC_MARGIN`, the noise-weighted residual of the held-out rows drops by at least
 //! `HELDOUT_GAIN`, the challenger's prediction differs visibly from the incumbent's (by at least
-//! `SEPARATION` noise standard deviations RMS in some channel), and an effect's main parameter is
-//! not at the "absent" end of its range. The first effect must convince over the nominal model;
+//! `SEPARATION` noise standard deviations RMS in some channel), no measured channel's held-out
+//! residual grows beyond what the noise allows (`never_worse`: no channel is bought with
+//! another), and an effect's main parameter is not at the "absent" end of its range. The first effect must convince over the nominal model;
 //! each further effect (up to `MAX_EFFECTS`) over the structure it extends *and* over every
 //! structure that lacks one of its members (drop-one). A single effect that only *improves*
 //! (the BIC margin and some held-out gain, without the rest) stays weak.
@@ -67,6 +68,8 @@ pub const NONE_RATIO: f64 = 1.5;
 pub const UNEXPLAINED_RATIO: f64 = 1.5;
 pub const BIC_MARGIN: f64 = 10.0;
 pub const HELDOUT_GAIN: f64 = 0.2;
+/// Scatters of a held-out mean square that a channel may lose and still count as no worse.
+pub const HELD_SLACK: f64 = 3.0;
 pub const SEPARATION: f64 = 0.5;
 pub const CLOSE_ODDS: f64 = 20.0;
 /// What `other` reaches in each channel, noise units RMS: the noise and the model-form
@@ -96,6 +99,8 @@ pub struct Comparison {
     /// RMS difference of the two predictions, noise units, worst channel.
     pub contribution: f64,
     pub absent: bool,
+    /// Whether it predicts the held-out rows no worse in any channel (`never_worse`).
+    pub never_worse: bool,
 }
 
 impl Comparison {
@@ -105,6 +110,7 @@ impl Comparison {
             heldout_gain: 1.0 - challenger.held.rss / incumbent.held.rss.max(1e-300),
             contribution: data.difference(&challenger.prediction, &incumbent.prediction),
             absent: challenger.at_absent_bound(),
+            never_worse: never_worse(challenger, incumbent),
         }
     }
 
@@ -112,9 +118,26 @@ impl Comparison {
         !self.absent && self.bic_drop > BIC_MARGIN && self.heldout_gain > 0.0
     }
 
+    /// Improves, by enough on the held-out rows and visibly, and buys no channel with another.
     pub fn convincing(&self) -> bool {
-        self.improves() && self.heldout_gain >= HELDOUT_GAIN && self.contribution >= SEPARATION
+        self.improves()
+            && self.heldout_gain >= HELDOUT_GAIN
+            && self.contribution >= SEPARATION
+            && self.never_worse
     }
+}
+
+/// Whether `challenger` predicts the held-out rows at least as well as `incumbent` in every
+/// measured channel, within what the noise allows: a mean square over n rows with
+/// autocorrelation time tau scatters by sqrt(2 tau / n) of itself, and `HELD_SLACK` of those
+/// (against at least the noise) are not a loss.
+pub fn never_worse(challenger: &Fitted, incumbent: &Fitted) -> bool {
+    let tau = challenger.tau.max(incumbent.tau).max(1.0);
+    challenger.held.per_channel.iter().all(|&(name, ms, n)| {
+        let before = incumbent.held.channel_ms(name);
+        let scatter = (2.0 * tau / (n.max(1) as f64)).sqrt() * before.max(1.0);
+        ms <= before + HELD_SLACK * scatter
+    })
 }
 
 /// Whether the nominal model's residual stands above the noise.

@@ -152,9 +152,17 @@ pub fn candidates<'a>(ev: &'a Evidence) -> Vec<Candidate<'a>> {
             standing: Standing::Refines(refined_label(f)),
         });
     }
+    // A declared (uncertain) value at its bound is a finding about that value, said in the
+    // report and never carried; the hypothesis keeps its weight. Its own parameters at a bound
+    // (an effect's range, a suspect's search range) make it count for `other`.
     let uncertain = data.uncertain_indices();
     for c in out.iter_mut() {
-        if let Some(b) = c.fit.bounds_reached(&uncertain).first() {
+        let own = c
+            .fit
+            .bounds_reached(&uncertain)
+            .into_iter()
+            .find(|b| !uncertain.contains(&b.index));
+        if let Some(b) = own {
             c.standing = Standing::AtBound(parameter_info(b.index).name.to_string());
         }
     }

@@ -194,6 +194,21 @@ pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
             )
         },
         Spec {
+            // A rig mounted at 30 degrees whose log says horizontal: the weight along the rod
+            // is the stated load.inclination's to check, not a discovered force.
+            rig: vec![
+                (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_6),
+                (param::LOAD_MASS, 80.0),
+            ],
+            ..wrong(
+                "inclined_declared_horizontal",
+                1407,
+                ClosedSteps,
+                param::LOAD_INCLINATION,
+                0.0,
+            )
+        },
+        Spec {
             wrong_stated: Some((param::PTO_DAMPING, 10000.0)),
             ..effect(
                 "dead_time_and_wrong_pto_damping",
