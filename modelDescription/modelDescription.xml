@@ -420,7 +420,7 @@
     <!-- 116 --><ScalarVariable name="reference" valueReference="212" causality="output" variability="continuous" initial="calculated" description="Position reference r that the last controller sample followed (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
-    <!-- 117 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error: the output reference minus the position now (closed loop)">
+    <!-- 117 --><ScalarVariable name="tracking_error" valueReference="213" causality="output" variability="continuous" initial="calculated" description="Tracking error r - y that the last controller sample saw (closed loop)">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- 118 --><ScalarVariable name="pto_power" valueReference="214" causality="output" variability="continuous" initial="calculated" description="Power absorbed by the PTO, F_L v">
@@ -471,7 +471,7 @@
       <Unknown index="114" dependencies="109 110"/>
       <Unknown index="115" dependencies=""/>
       <Unknown index="116" dependencies=""/>
-      <Unknown index="117" dependencies="105"/>
+      <Unknown index="117" dependencies=""/>
       <Unknown index="118" dependencies="104 105 106 107 109 110 120 121"/>
       <Unknown index="119" dependencies="105 106 107 109 110 120 121"/>
     </Outputs>

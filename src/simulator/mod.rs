@@ -455,8 +455,8 @@ impl Simulator {
     }
 
     /// The outputs of model.md section 9 at the current time. `command`, `reference` and
-    /// `tracking_error` are those of the last controller sample taken, never a preview of one
-    /// due now: a sample at t_k is taken when the simulation goes on from t_k, with the inputs
+    /// `tracking_error` are those of the last controller sample taken (what it applied, the
+    /// reference it followed, the error r - y it saw), never a preview of one due now: a sample at t_k is taken when the simulation goes on from t_k, with the inputs
     /// set for it, so at t_k they say what the valve was given over the interval that ended
     /// there (at t = 0, sample 0's), and no input set afterwards changes them.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
@@ -483,9 +483,8 @@ impl Simulator {
         o[output::PISTON_FORCE] = ev.piston_force;
         o[output::COMMAND] = command;
         if self.rig.mode == ControllerMode::ClosedLoop {
-            let r = self.s.pid.previous_reference;
-            o[output::REFERENCE] = r;
-            o[output::TRACKING_ERROR] = r - x[state::POSITION];
+            o[output::REFERENCE] = self.s.pid.previous_reference;
+            o[output::TRACKING_ERROR] = self.s.pid.previous_error;
         }
         o[output::PTO_POWER] = ev.pto_load * x[state::VELOCITY];
         o[output::HYDRAULIC_POWER] = ev.p_s * (ev.flows.q_pa + ev.flows.q_pb);

@@ -93,13 +93,7 @@ pub fn expected(r: &Reference, name: &str, k: usize) -> Option<f64> {
     if !SAMPLE_OUTPUTS.contains(&name) {
         return Some(r.rows[k][c]);
     }
-    let j = k.saturating_sub(1);
-    if name == "tracking_error" {
-        // The reference of the sample in effect, against the position now.
-        let (cr, cy) = (r.col("reference")?, r.col("position")?);
-        return Some(r.rows[j][cr] - r.rows[k][cy]);
-    }
-    Some(r.rows[j][c])
+    Some(r.rows[k.saturating_sub(1)][c])
 }
 
 /// Largest |native - reference| of each output column the reference has.

@@ -260,7 +260,8 @@ def test_command_means_one_thing_in_every_interface(fmu, tmp_path):
     d_cs = np.max(np.abs(cs["command"] - held))
     ref_held = np.concatenate([r[:1], r[:-1]])
     d_ref = np.max(np.abs(cs["reference"] - ref_held))
-    d_err = np.max(np.abs(cs["tracking_error"] - (ref_held - cs["position"])))
+    y_held = np.concatenate([cs["position"][:1], cs["position"][:-1]])
+    d_err = np.max(np.abs(cs["tracking_error"] - (ref_held - y_held)))
     print(f"co-simulation: command {d_cs:.2e} V, reference {d_ref:.2e} m, tracking error {d_err:.2e} m "
           f"off the held sample; largest feed-forward jump {np.max(np.abs(np.diff(expected))):.2f} V")
     assert d_cs < 1e-6 and d_ref < 1e-12 and d_err < 1e-12
