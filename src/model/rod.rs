@@ -120,15 +120,4 @@ impl Rod {
             0.0
         }
     }
-
-    /// dv/dt for the piston force and the load.
-    pub fn acceleration(&self, piston_force: f64, y: f64, v: f64, load: f64) -> f64 {
-        (piston_force
-            - self.viscous_friction * v
-            - self.friction(v)
-            - load
-            - self.weight_n
-            - self.end_stop(y, v))
-            / self.mass_kg
-    }
 }
