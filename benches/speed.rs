@@ -40,13 +40,50 @@ fn best_of<F: FnMut() -> (f64, f64)>(n: usize, mut f: F) -> (f64, f64) {
         .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
 }
 
-fn main() {
-    println!("real-time factor through the FMI C API, 1 ms communication steps, one core;");
-    println!("position error: largest difference from the same FMU at tolerance 1e-10");
+/// The solver's work per controller sample of a native run (the FMU's own simulator, 1 ms steps).
+fn work_per_sample(params: &[(&str, f64)], stop: f64) -> [f64; 5] {
+    use hydrowave::model::{params::N_INPUTS, Parameters};
+    use hydrowave::simulator::{Simulator, DEFAULT_TOLERANCE};
+    let mut p = Parameters::default();
+    for (name, v) in params {
+        p.set_by_name(name, *v).expect("a bench parameter");
+    }
+    let mut sim = Simulator::new(p, [0.0; N_INPUTS], 0.0, DEFAULT_TOLERANCE).expect("a bench rig");
+    let n = (stop / 1e-3).round() as u64;
+    for k in 1..=n {
+        sim.step_to(k as f64 * 1e-3).expect("a bench run");
+    }
+    let st = sim.s.stats;
+    let per = |v: u64| v as f64 / n as f64;
+    // Every attempted step factorises its iteration matrix once (accepted or rejected).
+    [
+        per(st.steps),
+        per(st.rejected),
+        per(st.rhs_evaluations),
+        per(st.jacobians),
+        per(st.steps + st.rejected),
+    ]
+}
+
+/// (name, parameters by name, stop time s).
+type BenchScenario<'a> = (&'a str, &'a [(&'a str, f64)], f64);
+
+fn print_work_per_sample(scenarios: &[BenchScenario]) {
+    println!("solver work per 1 ms controller sample (default tolerance, native run)");
     println!(
-        "{:<44} {:>8} {:>8} {:>9} {:>12} {:>13}",
-        "scenario", "rtol", "sim [s]", "wall [s]", "real-time x", "pos. err [m]"
+        "{:<44} {:>7} {:>9} {:>8} {:>10} {:>6}",
+        "scenario", "steps", "rejected", "rhs", "Jacobians", "LU"
     );
+    for (name, p, stop) in scenarios {
+        let w = work_per_sample(p, *stop);
+        println!(
+            "{name:<44} {:>7.3} {:>9.4} {:>8.3} {:>10.3} {:>6.3}",
+            w[0], w[1], w[2], w[3], w[4]
+        );
+    }
+}
+
+fn main() {
     let step: &[(&str, f64)] = &[("reference.kind", 1.0), ("initial.position", -0.185)];
     let default_sea: &[(&str, f64)] = &[("reference.kind", 3.0)];
     let jonswap: &[(&str, f64)] = &[
@@ -54,7 +91,7 @@ fn main() {
         ("wave.height", 1.5),
         ("wave.period", 8.0),
     ];
-    for (name, p, stop) in [
+    let scenarios: [BenchScenario; 4] = [
         ("default regular sea (H 0.8 m, T 8 s, 1:5)", &[][..], 30.0),
         ("closed-loop 0.37 m step", step, 4.0),
         (
@@ -63,7 +100,16 @@ fn main() {
             600.0,
         ),
         ("JONSWAP sea (Hs 1.5 m, Tp 8 s, 1:5)", jonswap, 600.0),
-    ] {
+    ];
+    print_work_per_sample(&scenarios);
+    println!();
+    println!("real-time factor through the FMI C API, 1 ms communication steps, one core;");
+    println!("position error: largest difference from the same FMU at tolerance 1e-10");
+    println!(
+        "{:<44} {:>8} {:>8} {:>9} {:>12} {:>13}",
+        "scenario", "rtol", "sim [s]", "wall [s]", "real-time x", "pos. err [m]"
+    );
+    for (name, p, stop) in scenarios {
         let (_, tight) = run_fmu_tol(p, stop, 1e-3, Some(1e-10));
         for tol in [hydrowave::simulator::DEFAULT_TOLERANCE, 1e-6] {
             let mut trace = vec![];

@@ -161,16 +161,56 @@ impl Run {
         self.len() == 0
     }
 
+    /// Writes the run as CSV from the column buffers: each value in its shortest form that reads
+    /// back to the same f64 (lossless); blocks of rows formatted on every core, written in order.
     pub fn write_csv(&self, path: &Path) -> Result<(), crate::files::FileError> {
         use crate::files::FileError;
-        let mut w = csv::Writer::from_path(path).map_err(FileError::csv(path))?;
-        w.write_record(&self.columns)
-            .map_err(FileError::csv(path))?;
-        for k in 0..self.len() {
-            w.write_record(self.values.iter().map(|c| format!("{:.12e}", c[k])))
-                .map_err(FileError::csv(path))?;
+        use rayon::prelude::*;
+        use std::io::Write;
+        const ROWS_PER_BLOCK: usize = 8192;
+        const BLOCKS_AT_ONCE: usize = 16;
+        let file = std::fs::File::create(path).map_err(FileError::io(path))?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        writeln!(w, "{}", self.columns.join(",")).map_err(FileError::io(path))?;
+        let starts: Vec<usize> = (0..self.len()).step_by(ROWS_PER_BLOCK).collect();
+        for group in starts.chunks(BLOCKS_AT_ONCE) {
+            let blocks: Vec<String> = group
+                .par_iter()
+                .map(|&first| self.csv_rows(first..(first + ROWS_PER_BLOCK).min(self.len())))
+                .collect();
+            for block in blocks {
+                w.write_all(block.as_bytes()).map_err(FileError::io(path))?;
+            }
         }
         w.flush().map_err(FileError::io(path))
+    }
+
+    fn csv_rows(&self, rows: std::ops::Range<usize>) -> String {
+        let mut text = String::with_capacity(rows.len() * self.values.len() * 20);
+        let mut numbers = ryu::Buffer::new();
+        for k in rows {
+            for (c, column) in self.values.iter().enumerate() {
+                if c > 0 {
+                    text.push(',');
+                }
+                text.push_str(finite_or_nan(&mut numbers, column[k]));
+            }
+            text.push('\n');
+        }
+        text
+    }
+}
+
+/// `v` as ryu writes it; a non-finite value as Rust prints it (NaN, inf), which CSV readers take.
+fn finite_or_nan(numbers: &mut ryu::Buffer, v: f64) -> &str {
+    if v.is_finite() {
+        numbers.format_finite(v)
+    } else if v.is_nan() {
+        "NaN"
+    } else if v > 0.0 {
+        "inf"
+    } else {
+        "-inf"
     }
 }
 
@@ -458,16 +498,14 @@ impl Scenario {
         }
         let ts = rig.pid.sample_time_s;
         let n = (self.stop_time / ts).floor() as usize;
-        let mut d = Demand::default();
-        for k in 0..=n {
-            match rig.reference.value_and_rate(k as f64 * ts) {
-                Some((r, rdot)) => {
-                    d.max_excursion_m = d.max_excursion_m.max(r.abs());
-                    d.max_speed_m_s = d.max_speed_m_s.max(rdot.abs());
-                }
-                None => return Ok(None),
-            }
-        }
+        let Some((max_excursion_m, max_speed_m_s)) = rig.reference.largest_over_samples(ts, n + 1)
+        else {
+            return Ok(None);
+        };
+        let d = Demand {
+            max_excursion_m,
+            max_speed_m_s,
+        };
         Ok(Some((
             d,
             rig.velocity_capacity_m_s(),

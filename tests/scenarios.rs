@@ -150,3 +150,34 @@ fn a_synthesised_sea_is_an_input_csv_as_written_and_is_not_a_staircase() {
     );
     assert!(run.demand.max_excursion_m > 0.02);
 }
+
+#[test]
+fn a_run_written_as_csv_reads_back_to_the_same_numbers() {
+    let (path, s) = scenario(
+        "csv_round_trip",
+        "mode = \"closed_loop\"\nstop_time = 20.0\n[parameters]\n\"reference.kind\" = 3\n",
+    );
+    let run = s.unwrap().run(|_| {}).unwrap();
+    let csv = path.with_extension("csv");
+    run.write_csv(&csv).unwrap();
+    let mut rdr = csv::Reader::from_path(&csv).unwrap();
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(header, run.columns);
+    let mut rows = 0;
+    for (k, record) in rdr.records().enumerate() {
+        let record = record.unwrap();
+        for (c, text) in record.iter().enumerate() {
+            let v: f64 = text.parse().unwrap();
+            assert_eq!(
+                v.to_bits(),
+                run.values[c][k].to_bits(),
+                "row {k} {}",
+                run.columns[c]
+            );
+        }
+        rows += 1;
+    }
+    // 20 s at 1 ms: more rows than one formatting block, so the blocks join in order.
+    assert_eq!(rows, run.len());
+    assert!(rows > 8192 * 2);
+}

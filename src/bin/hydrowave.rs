@@ -402,8 +402,13 @@ fn simulate(
     hydrowave::files::create_dir(out)?;
     let csv = out.join(format!("{stem}.csv"));
     let png = out.join(format!("{stem}.png"));
-    run.write_csv(&csv)?;
-    let plots = plot::plot_run(&run, &params, &png, &format!("HydroWave: {stem}"))?;
+    // The CSV and the plots read the same finished run: written side by side.
+    let (written, plots) = rayon::join(
+        || run.write_csv(&csv),
+        || plot::plot_run(&run, &params, &png, &format!("HydroWave: {stem}")),
+    );
+    written?;
+    let plots = plots?;
     let s = hydrowave::summary::summarize(&run, &params);
     println!(
         "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",

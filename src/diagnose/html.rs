@@ -26,29 +26,51 @@ pub fn headline(d: &Diagnosis) -> String {
         .first()
         .is_some_and(|w| w.kind == super::rules::Kind::Stated);
     let found = found.join("; ");
+    let carries = carries(d, &found);
     let todo = match s.verdict {
-        Verdict::Named if discovered => {
-            &format!("The final model (HydroWave.fmu) carries the fitted effects and, found beyond the vocabulary: {found}.")
-        }
-        Verdict::Named => "The final model (HydroWave.fmu) carries the fitted effect.",
-        Verdict::Ambiguous => {
-            "Run the next test (next_test.csv) on the rig and diagnose both recordings together."
-        }
-        Verdict::Inconclusive => {
-            "Run the stronger test (next_test.csv) and diagnose both recordings together."
-        }
-        Verdict::Unexplained if stated_leads => {
-            "Check the suspect stated values first; the FMU is left at the nominal model."
-        }
-        Verdict::Unexplained if discovered => &format!(
-            "Found beyond the vocabulary and carried by the final model (HydroWave.fmu): {found}. No effect of the vocabulary is named."
+        Verdict::Named | Verdict::None => carries,
+        Verdict::Ambiguous => format!(
+            "Run the next test (next_test.csv) on the rig and diagnose both recordings together. {carries}"
         ),
-        Verdict::Unexplained => {
-            "No term of the correction library explains it either; the FMU is left at the nominal model."
+        Verdict::Inconclusive => format!(
+            "Run the stronger test (next_test.csv) and diagnose both recordings together. {carries}"
+        ),
+        Verdict::Unexplained if stated_leads => {
+            format!("Check the suspect stated values first. {carries}")
         }
-        Verdict::None => "No change to the model: the FMU is the nominal one.",
+        Verdict::Unexplained if discovered => {
+            format!("{carries} No effect of the vocabulary is named.")
+        }
+        Verdict::Unexplained => {
+            format!("No term of the correction library explains it either. {carries}")
+        }
     };
     format!("{}: {}. {todo}", s.verdict.name(), s.reason)
+}
+
+/// What the final model (the FMU written beside the report) carries, in one sentence: the one
+/// place the headline says it, whatever the verdict.
+fn carries(d: &Diagnosis, found: &str) -> String {
+    if !d.changes_model() {
+        return "The FMU is left at the nominal model.".into();
+    }
+    // Discovered terms (balance:form) are said through `found`; effects and corrected values here.
+    let label = super::hypothesis::readable_label(&d.final_fit.label());
+    let effects = label
+        .split(" + ")
+        .filter(|part| !part.contains(':') && *part != "none")
+        .collect::<Vec<_>>()
+        .join(" + ");
+    match (effects.is_empty(), found.is_empty()) {
+        (false, true) => format!("The final model (HydroWave.fmu) carries {effects}."),
+        (true, false) => format!(
+            "The final model (HydroWave.fmu) carries, found beyond the vocabulary: {found}."
+        ),
+        (false, false) => format!(
+            "The final model (HydroWave.fmu) carries {effects} and, found beyond the vocabulary: {found}."
+        ),
+        (true, true) => "The final model (HydroWave.fmu) carries the calibrated values.".into(),
+    }
 }
 
 fn esc(s: &str) -> String {

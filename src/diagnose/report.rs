@@ -355,6 +355,9 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), FileError> {
     Ok(())
 }
 
+/// The measurement's colour: light, drawn wide under the model lines (they stay readable on it).
+const MEASURED: plotters::style::RGBColor = plotters::style::RGBColor(160, 160, 160);
+
 fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<'a>> {
     let pick = |v: &[f64], scale: f64| idx.iter().map(|&k| v[k] * scale).collect::<Vec<_>>();
     let res = |model: &[f64]| {
@@ -368,7 +371,7 @@ fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<
             Panel {
                 y_label: "position [mm]",
                 series: vec![
-                    ("measured", pick(meas, 1e3), BLACK),
+                    ("measured", pick(meas, 1e3), MEASURED),
                     ("nominal = final", pick(&d.nominal.position, 1e3), RED),
                 ],
             },
@@ -382,7 +385,7 @@ fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<
         Panel {
             y_label: "position [mm]",
             series: vec![
-                ("measured", pick(meas, 1e3), BLACK),
+                ("measured", pick(meas, 1e3), MEASURED),
                 ("nominal", pick(&d.nominal.position, 1e3), RED),
                 ("final", pick(&d.corrected.position, 1e3), BLUE),
             ],

@@ -245,9 +245,11 @@ fn reason(ev: &Evidence, verdict: Verdict, space: &[Weight], winner: Option<&Fit
             winner.map(still_missing_clause).unwrap_or_default()
         ),
         Verdict::Ambiguous => format!(
-            "{} and {} explain this recording about equally well",
+            "{} and {} both explain this recording: odds of {:.0}:1 are within the {:.0}:1 this data must give to tell two hypotheses apart",
             p(lead),
-            second.map(p).unwrap_or_default()
+            second.map(p).unwrap_or_default(),
+            second.map_or(1.0, |w| lead.probability / w.probability.max(1e-300)),
+            rules::CLOSE_ODDS
         ),
         Verdict::Inconclusive => match lead.kind {
             Kind::None => format!(
@@ -280,9 +282,12 @@ fn reason(ev: &Evidence, verdict: Verdict, space: &[Weight], winner: Option<&Fit
 }
 
 fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
+    // The closest is the best-scoring hypothesis of its own standing: a combination the
+    // evidence did not accept counts for a smaller one and is never the one named here.
     let best = space
         .iter()
         .filter(|w| w.kind != Kind::Other && w.log_weight.is_finite())
+        .filter(|w| !matches!(w.standing, Standing::CountsFor(_)))
         .max_by(|a, b| a.log_weight.total_cmp(&b.log_weight))
         .map(|w| w.label.clone())
         .unwrap_or_else(|| "none".into());

@@ -19,6 +19,10 @@ use std::f64::consts::PI;
 pub const BAND_LOW_FP: f64 = 0.5;
 pub const BAND_HIGH_FP: f64 = 3.5;
 
+/// Samples per chunk of the rotated irregular sea: each chunk restarts from exact phases, so the
+/// rotation's rounding never grows beyond about 1e-13 relative.
+pub const SAMPLE_CHUNK: usize = 1024;
+
 /// JONSWAP spectral density S(f) in m^2/Hz for significant height `hs` (m), peak period `tp`
 /// (s) and peak enhancement `gamma` (IEC 62600-2 form; gamma = 1 gives Pierson-Moskowitz).
 /// The normalising factor makes m0 = hs^2 / 16 over f in (0, inf).
@@ -145,6 +149,24 @@ impl Reference {
                 ramp_s,
             },
         }
+    }
+
+    /// The largest |r| and |dr/dt| over the `n` sample instants j ts from t = 0, in chunks of
+    /// `SAMPLE_CHUNK` (each from exact phases, two cores at a time); `None` for the external
+    /// reference.
+    pub fn largest_over_samples(&self, ts: f64, n: usize) -> Option<(f64, f64)> {
+        use rayon::prelude::*;
+        let chunks: Vec<usize> = (0..n).step_by(SAMPLE_CHUNK).collect();
+        chunks
+            .par_iter()
+            .map(|&first| {
+                let len = SAMPLE_CHUNK.min(n - first);
+                let values = self.samples(first as f64 * ts, ts, len)?;
+                Some(values.iter().fold((0.0f64, 0.0f64), |(r, v), (a, b)| {
+                    (r.max(a.abs()), v.max(b.abs()))
+                }))
+            })
+            .try_reduce(|| (0.0, 0.0), |a, b| Some((a.0.max(b.0), a.1.max(b.1))))
     }
 
     /// (r, dr/dt) at the `n` instants t0 + j ts, j = 0..n; `None` for the external reference.

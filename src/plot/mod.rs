@@ -173,9 +173,13 @@ pub fn plot_panels_x(
             panel.y_label,
         )?;
         for (name, s, color) in &panel.series {
-            // A reference is drawn wide (and light, by its colour) under what follows it, so that
-            // both stay visible where they coincide.
-            let width = if *name == "reference" { 6 } else { 2 };
+            // A reference or a measurement is drawn wide (and light, by its colour) under what
+            // follows it, so that both stay visible where they coincide.
+            let width = if matches!(*name, "reference" | "measured") {
+                6
+            } else {
+                2
+            };
             // A missing sample breaks the line instead of sending it off the axes.
             for run in finite_runs(t, s) {
                 chart
@@ -398,13 +402,17 @@ fn welch(x: &[f64], dt: f64, segment: usize, f: &[f64]) -> Vec<f64> {
     while start + segment <= x.len() {
         let seg = &x[start..start + segment];
         let mean = seg.iter().sum::<f64>() / segment as f64;
+        let windowed: Vec<f64> = seg.iter().zip(&w).map(|(s, wk)| (s - mean) * wk).collect();
         for (j, &fj) in f.iter().enumerate() {
+            // exp(-i step k) by rotation: one complex product per sample instead of a sine and
+            // a cosine (over one segment the rounding stays near 1e-13).
+            let (rs, rc) = (2.0 * std::f64::consts::PI * fj * dt).sin_cos();
+            let (mut zs, mut zc) = (0.0, 1.0);
             let (mut re, mut im) = (0.0, 0.0);
-            let step = 2.0 * std::f64::consts::PI * fj * dt;
-            for (k, (&s, &wk)) in seg.iter().zip(&w).enumerate() {
-                let (sn, cs) = (step * k as f64).sin_cos();
-                re += (s - mean) * wk * cs;
-                im -= (s - mean) * wk * sn;
+            for &v in &windowed {
+                re += v * zc;
+                im -= v * zs;
+                (zs, zc) = (zs * rc + zc * rs, zc * rc - zs * rs);
             }
             acc[j] += 2.0 * dt * (re * re + im * im) / u;
         }

@@ -172,7 +172,7 @@ pub struct Simulator {
 type ReferenceChunk = (u64, Vec<(f64, f64)>);
 
 /// Controller samples per chunk of the reference cache.
-const REFERENCE_CHUNK: u64 = 1024;
+const REFERENCE_CHUNK: u64 = crate::model::waves::SAMPLE_CHUNK as u64;
 
 impl Simulator {
     /// Builds the rig, sets the initial state and takes controller sample 0 with `inputs`.
