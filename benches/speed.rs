@@ -55,13 +55,12 @@ fn work_per_sample(params: &[(&str, f64)], stop: f64) -> [f64; 5] {
     }
     let st = sim.s.stats;
     let per = |v: u64| v as f64 / n as f64;
-    // Every attempted step factorises its iteration matrix once (accepted or rejected).
     [
         per(st.steps),
         per(st.rejected),
         per(st.rhs_evaluations),
         per(st.jacobians),
-        per(st.steps + st.rejected),
+        per(st.factorisations),
     ]
 }
 

@@ -247,9 +247,42 @@ fn print_discovered(c: &Case, report: &Value) {
     }
 }
 
+/// What every report must hold, whatever the case: the final model never worse than the nominal
+/// one in any channel's held-out residual, nothing carried at a bound, no two carried terms
+/// acting alike, and a named verdict that leaves a residual says what is still missing.
+fn report_failures(d: &Diagnosis) -> Vec<String> {
+    use hydrowave::diagnose::{discover, rules};
+    let mut f = vec![];
+    if d.changes_model() && !rules::never_worse(&d.final_fit, &d.nominal_fit) {
+        f.push(format!(
+            "the final model {} predicts a channel's held-out rows worse than the nominal one",
+            d.final_fit.label()
+        ));
+    }
+    let at_bound = d.bounds_reached();
+    if d.changes_model() && !at_bound.is_empty() {
+        f.push(format!("carried at a bound: {at_bound:?}"));
+    }
+    if let Some(a) = d
+        .carried_discovery()
+        .and_then(|x| x.largest_alikeness)
+        .filter(|a| *a > discover::ALIKE)
+    {
+        f.push(format!("two carried terms act alike (|cos| = {a:.3})"));
+    }
+    if d.verdict() == Verdict::Named
+        && rules::leaves_residual(&d.final_fit)
+        && !d.selection.reason.contains("still missing")
+    {
+        f.push("named with a residual left, but the reason does not say what is missing".into());
+    }
+    f
+}
+
 /// What the suite demands of one case; an empty list is a pass.
 fn failures(c: &Case) -> Vec<String> {
-    let mut f = named_failures(&c.spec, &c.first);
+    let mut f = report_failures(&c.first);
+    f.extend(named_failures(&c.spec, &c.first));
     f.extend(wrong_value_failures(&c.spec, &c.first));
     f.extend(contested_failures(c));
     f.extend(outside_failures(&c.spec, &c.first));

@@ -622,6 +622,14 @@ impl Fitted {
     /// (`uncertain`) range or a suspect's search range at either end, an effect's range at the
     /// end where the effect is strongest (its other end is the effect switched off, and a
     /// ratio's lower end is a physical limit).
+    /// Whether the fitted parameter `index` ended at either end of its range.
+    pub fn at_either_bound(&self, index: usize) -> bool {
+        self.free
+            .iter()
+            .zip(&self.values)
+            .any(|(p, &v)| p.index == index && to_theta(p, v).abs() > PINNED_THETA)
+    }
+
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),

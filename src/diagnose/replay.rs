@@ -54,6 +54,7 @@ pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace
     let mut held = [0.0; N_INPUTS];
     inputs_at(rec, 0, &mut held);
     let mut sim = Simulator::new(params.clone(), held, 0.0, DEFAULT_TOLERANCE)?;
+    sim.jacobian_every_step();
     let n = rows.min(rec.len());
     let mut tr = Trace {
         position: Vec::with_capacity(n),

@@ -167,6 +167,29 @@ fn discovered(d: &Diagnosis) -> Vec<Value> {
                 "explains_percent": without.map(|w| rules::explains_percent(&d.nominal_fit, &disc.fit)
                     - rules::explains_percent(&d.nominal_fit, w)),
                 "heldout_gain": without.map(|w| held(w) / held(&disc.fit).max(1e-12)),
+                "acts_alike_here": acts_alike(disc, term),
+            })
+        })
+        .collect()
+}
+
+/// The terms dropped for acting like `term` on this recording, each with the test that would
+/// tell them apart.
+fn acts_alike(
+    disc: &super::discover::Discovery,
+    term: super::discover::library::TermForm,
+) -> Value {
+    use super::discover::library::form_name;
+    disc.alike
+        .iter()
+        .filter(|(kept, _)| *kept == term)
+        .map(|(_, dropped)| {
+            let (k, d) = (form_name(&term), form_name(dropped));
+            json!({
+                "balance": dropped.balance.name(),
+                "form": d,
+                "why": format!("on this recording {k} and {d} move the prediction alike (|cos| > {}): one coefficient for both, the simpler form kept", super::discover::ALIKE),
+                "tells_apart": format!("a test in which {k} and {d} differ (the two signals apart in sign or shape)"),
             })
         })
         .collect()
@@ -256,6 +279,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "declared_values_at_bound": held_at_stated(d, &uncertain),
         "still_missing": still_missing(d),
         "discovered": discovered(d),
+        "discovered_largest_alikeness": d.carried_discovery().and_then(|x| x.largest_alikeness),
         "probability_notes": standing_notes(d),
         "parameter_uncertainty_method": INTERVAL_METHOD,
         "alternatives": alternatives,

@@ -5,7 +5,7 @@
 
 use crate::model::{state, Drive, DrivenRig, Rig, State, N_STATES};
 use crate::simulator::IntervalIntegrator;
-use crate::solver::{OdeSystem, Rosenbrock23, SolverError, SolverStats};
+use crate::solver::{Carried, OdeSystem, Rosenbrock23, SolverError, SolverStats};
 use std::f64::consts::PI;
 
 /// LuGre friction: bristle stiffness, micro-damping, and the Stribeck curve g(v) it settles to.
@@ -214,7 +214,8 @@ impl IntervalIntegrator for HiddenIntervals {
         solver: &Rosenbrock23<N_STATES>,
         x: &mut State,
         span: (f64, f64),
-        h: &mut f64,
+        // The hidden states make their own system: a Jacobian at every step, as recorded.
+        carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError> {
         let mut atol = [1e-10; 8];
         atol[..N_STATES].copy_from_slice(&solver.atol);
@@ -236,7 +237,7 @@ impl IntervalIntegrator for HiddenIntervals {
             lugre: self.lugre,
             hidden: &self.hidden,
         };
-        let stats = solver8.integrate(&sys, &mut x8, span.0, span.1, h)?;
+        let stats = solver8.integrate(&sys, &mut x8, span.0, span.1, &mut carried.h_next)?;
         x.copy_from_slice(&x8[..N_STATES]);
         self.bristle = x8[7];
         Ok(stats)

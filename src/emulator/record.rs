@@ -41,6 +41,7 @@ fn simulate(
     let e =
         |e: crate::simulator::SimError| FileError::Content(format!("the synthetic run fails: {e}"));
     let mut sim = Simulator::new(p.clone(), row_inputs(times[0]), times[0], TOL).map_err(e)?;
+    sim.jacobian_every_step();
     let mut extra = (lugre.is_some() || !hidden.is_empty()).then(|| HiddenIntervals {
         lugre,
         bristle: 0.0,

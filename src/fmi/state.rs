@@ -7,9 +7,10 @@ use crate::model::params::{Parameters, GUID, N_INPUTS, N_PARAMS};
 use crate::model::valve::CommandDelay;
 use crate::model::N_STATES;
 use crate::simulator::{Demand, EventCounts, SimState};
-use crate::solver::SolverStats;
+use crate::solver::{Carried, SolverStats};
 
-const MAGIC: &[u8; 8] = b"HYDROWV1";
+/// Version 2 carries the integrator's kept Jacobian.
+const MAGIC: &[u8; 8] = b"HYDROWV2";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
@@ -86,6 +87,28 @@ impl Reader<'_> {
     }
 }
 
+/// The proposed step and the kept Jacobian (flag, N x N column-major values, age, max age); its factorisation is
+/// rebuilt from it at the next step, to the same bits.
+fn read_carried(r: &mut Reader) -> Result<Carried<N_STATES>, StateError> {
+    let h_next = r.f()?;
+    let kept = match r.u()? {
+        0 => None,
+        1 => {
+            let mut j = nalgebra::SMatrix::<f64, N_STATES, N_STATES>::zeros();
+            for v in j.iter_mut() {
+                *v = r.f()?;
+            }
+            Some(j)
+        }
+        _ => return Err("serialized FMU state: bad Jacobian flag".into()),
+    };
+    let age = u32::try_from(r.u()?).map_err(|_| StateError("bad Jacobian age".into()))?;
+    let max_age = u32::try_from(r.u()?).map_err(|_| StateError("bad Jacobian age".into()))?;
+    let mut reuse = Carried::new(h_next, max_age);
+    reuse.restore(kept, age);
+    Ok(reuse)
+}
+
 pub fn encode(s: &Snapshot) -> Vec<u8> {
     let mut w = Writer(Vec::with_capacity(1024));
     w.0.extend_from_slice(MAGIC);
@@ -131,9 +154,22 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
             for &v in &sim.inputs {
                 w.f(v);
             }
-            w.f(sim.h_next);
+            let jac = &sim.carried;
+            w.f(jac.h_next);
+            w.u(jac.jacobian.is_some() as u64);
+            for &v in jac.jacobian.iter().flat_map(|j| j.iter()) {
+                w.f(v);
+            }
+            w.u(jac.age as u64);
+            w.u(jac.max_age as u64);
             let st = &sim.stats;
-            for v in [st.steps, st.rejected, st.rhs_evaluations, st.jacobians] {
+            for v in [
+                st.steps,
+                st.rejected,
+                st.rhs_evaluations,
+                st.jacobians,
+                st.factorisations,
+            ] {
                 w.u(v);
             }
             let ev = &sim.events;
@@ -226,12 +262,13 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, StateError> {
             for v in &mut sim_inputs {
                 *v = r.f()?;
             }
-            let h_next = r.f()?;
+            let carried = read_carried(&mut r)?;
             let stats = SolverStats {
                 steps: r.u()?,
                 rejected: r.u()?,
                 rhs_evaluations: r.u()?,
                 jacobians: r.u()?,
+                factorisations: r.u()?,
             };
             let events = EventCounts {
                 cavitation_floor: r.u()?,
@@ -252,7 +289,7 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, StateError> {
                 command,
                 delay,
                 inputs: sim_inputs,
-                h_next,
+                carried,
                 stats,
                 events,
                 demand,

@@ -111,12 +111,15 @@ pub struct Rig {
     pub reference: Reference,
     pub mode: ControllerMode,
     pub corrections: Corrections,
+    /// `velocity_capacities_m_s`, derived once per parameter set (every controller sample
+    /// asks it).
+    capacities_m_s: (f64, f64),
 }
 
 impl Rig {
     pub fn new(params: Parameters) -> Result<Self, ModelError> {
         params.check_consistency()?;
-        Ok(Rig {
+        let mut rig = Rig {
             valve: Valve::new(&params),
             orifices: Orifices::new(&params),
             fluid: Fluid::new(&params),
@@ -133,7 +136,10 @@ impl Rig {
                 ControllerMode::OpenLoop
             },
             params,
-        })
+            capacities_m_s: (0.0, 0.0),
+        };
+        rig.capacities_m_s = rig.capacities_from_parameters();
+        Ok(rig)
     }
 
     /// Changes a tunable parameter; the rig is unchanged on error.
@@ -162,6 +168,7 @@ impl Rig {
             supply: Supply::new(&p),
             ..self.clone()
         };
+        self.capacities_m_s = self.capacities_from_parameters();
         Ok(())
     }
 
@@ -182,6 +189,10 @@ impl Rig {
     /// both ways for the default 12 L/min spool at 100 bar (0.32 m/s for the pump); a
     /// differential cylinder retracts faster than it extends, a standing one lifts slower.
     pub fn velocity_capacities_m_s(&self) -> (f64, f64) {
+        self.capacities_m_s
+    }
+
+    fn capacities_from_parameters(&self) -> (f64, f64) {
         let o = &self.orifices;
         let a = o.area(self.valve.max_stroke_m - o.overlap_m);
         let dp = self.supply.pressure_pa - self.supply.tank_pressure_pa;

@@ -8,7 +8,7 @@ use crate::model::{
     controller::PidState, state, ControllerMode, Drive, DrivenRig, ModelError, Parameters, Rig,
     State, N_STATES,
 };
-use crate::solver::{Rosenbrock23, SolverError, SolverStats};
+use crate::solver::{Carried, Rosenbrock23, SolverError, SolverStats};
 use std::cell::RefCell;
 
 /// Default relative tolerance of the integrator when the importer gives none.
@@ -22,6 +22,11 @@ const MAX_STEPS_PER_INTERVAL: u64 = 200_000;
 /// a model made stiff beyond reason fails with `TooManySteps` instead of hanging the importer.
 const WORK_BASE: u64 = 20_000;
 const WORK_PER_SAMPLE: u64 = 2_000;
+
+/// Accepted steps an iteration matrix's Jacobian is kept for (the solver's W-method property):
+/// the valve's stiff modes change slowly over a few milliseconds; a rejected step takes a fresh
+/// one at once.
+pub const JACOBIAN_MAX_AGE: u32 = 10;
 
 /// Position error the default tolerance keeps within, checked by tests/convergence.rs.
 pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
@@ -54,7 +59,7 @@ pub trait IntervalIntegrator {
         solver: &Rosenbrock23<N_STATES>,
         x: &mut State,
         span: (f64, f64),
-        h: &mut f64,
+        carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError>;
 }
 
@@ -69,9 +74,9 @@ impl IntervalIntegrator for RigOnly {
         solver: &Rosenbrock23<N_STATES>,
         x: &mut State,
         span: (f64, f64),
-        h: &mut f64,
+        carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError> {
-        solver.integrate(&DrivenRig { rig, drive }, x, span.0, span.1, h)
+        solver.integrate_with(&DrivenRig { rig, drive }, x, span.0, span.1, carried)
     }
 }
 
@@ -121,8 +126,10 @@ pub struct SimState {
     pub command: f64,
     pub delay: CommandDelay,
     pub inputs: [f64; N_INPUTS],
-    /// Proposed next integrator step.
-    pub h_next: f64,
+    /// The proposed next step and the Jacobian the integrator keeps between steps (part of the
+    /// state: a restored state continues with the same ones, so its numbers are those of the
+    /// run it was taken from).
+    pub carried: Carried<N_STATES>,
     pub stats: SolverStats,
     pub events: EventCounts,
     pub demand: Demand,
@@ -139,7 +146,7 @@ impl SimState {
             command,
             delay,
             inputs,
-            h_next,
+            carried,
             stats,
             events,
             demand,
@@ -151,7 +158,7 @@ impl SimState {
         dst.command = *command;
         dst.delay.clone_from(delay);
         dst.inputs = *inputs;
-        dst.h_next = *h_next;
+        dst.carried.clone_from(carried);
         dst.stats = *stats;
         dst.events = *events;
         dst.demand = *demand;
@@ -209,7 +216,7 @@ impl Simulator {
                 command: 0.0,
                 delay: CommandDelay::start(0.0),
                 inputs,
-                h_next: 1e-5,
+                carried: Carried::new(1e-5, JACOBIAN_MAX_AGE),
                 stats: SolverStats::default(),
                 events: EventCounts::default(),
                 demand: Demand::default(),
@@ -260,8 +267,17 @@ impl Simulator {
         Ok(())
     }
 
+    /// A fresh Jacobian at every step instead of one kept for `JACOBIAN_MAX_AGE` steps. The
+    /// diagnosis's replays and the emulator's recordings use it: two borderline cases of the
+    /// trust suite change verdict under the kept Jacobian's 3e-7 m difference, so the diagnosis
+    /// keeps the integrator its decisions were validated on until it is robust to that.
+    pub fn jacobian_every_step(&mut self) {
+        self.s.carried = Carried::every_step(self.s.carried.h_next);
+    }
+
     pub fn set_tunable(&mut self, index: usize, value: f64) -> Result<(), SimError> {
         self.rig.set_tunable(index, value)?;
+        self.s.carried.invalidate();
         Ok(())
     }
 
@@ -427,7 +443,7 @@ impl Simulator {
                     &solver,
                     &mut self.s.x,
                     span,
-                    &mut self.s.h_next,
+                    &mut self.s.carried,
                 )
                 .map_err(SimError::Solver)?;
             budget = budget.saturating_sub(stats.steps + stats.rejected);

@@ -4,6 +4,7 @@
 //! arithmetic without the generic bookkeeping.
 
 /// `W = LU` of a square `N x N` matrix, with the row permutation.
+#[derive(Clone, Debug)]
 pub struct Lu<const N: usize> {
     lu: [[f64; N]; N],
     perm: [usize; N],

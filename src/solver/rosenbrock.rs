@@ -4,6 +4,12 @@
 //!
 //! One-step and L-stable, so restarting at every 1 ms controller sample costs nothing and the
 //! fast modes (spool, oil column, end stops, friction regularisation) are damped, not resolved.
+//!
+//! The order-2 solution is a W-method: it keeps order 2 with any matrix in place of the
+//! Jacobian (expand W^-1 = I + h d A + O(h^2): y1 = y0 + h f + h^2/2 J f + O(h^3) for every A),
+//! so a Jacobian may be kept over several steps and intervals ([`Carried`]); only the
+//! order-3 error estimate assumes the exact one, and a rejected step with an old Jacobian
+//! takes a fresh one before it shrinks the step.
 
 use super::lu::Lu;
 use super::OdeSystem;
@@ -18,6 +24,8 @@ pub struct SolverStats {
     /// counted here).
     pub rhs_evaluations: u64,
     pub jacobians: u64,
+    /// LU factorisations of the iteration matrix.
+    pub factorisations: u64,
 }
 
 impl SolverStats {
@@ -26,6 +34,65 @@ impl SolverStats {
         self.rejected += o.rejected;
         self.rhs_evaluations += o.rhs_evaluations;
         self.jacobians += o.jacobians;
+        self.factorisations += o.factorisations;
+    }
+}
+
+/// What the integrator carries from one interval to the next: the proposed step, and a
+/// Jacobian kept between steps with the LU factorisation of the iteration matrix made from it
+/// for one step size.
+#[derive(Clone, Debug)]
+pub struct Carried<const N: usize> {
+    /// The next step to try, s.
+    pub h_next: f64,
+    /// The kept Jacobian; `None` evaluates one at the next step.
+    pub jacobian: Option<SMatrix<f64, N, N>>,
+    /// Accepted steps taken with it.
+    pub age: u32,
+    /// Accepted steps after which it is evaluated again (1: every step).
+    pub max_age: u32,
+    /// (step size, LU of I - h d J): derived from `jacobian`, so equality and saved states leave
+    /// it out (rebuilding it gives the same numbers).
+    factorised: Option<(f64, Lu<N>)>,
+}
+
+impl<const N: usize> Carried<N> {
+    pub fn new(h_next: f64, max_age: u32) -> Self {
+        Carried {
+            h_next,
+            jacobian: None,
+            age: 0,
+            max_age: max_age.max(1),
+            factorised: None,
+        }
+    }
+
+    /// A Jacobian evaluated at every step (the Rosenbrock method proper).
+    pub fn every_step(h_next: f64) -> Self {
+        Self::new(h_next, 1)
+    }
+
+    /// Forgets the kept Jacobian (the model changed under it).
+    pub fn invalidate(&mut self) {
+        self.jacobian = None;
+        self.factorised = None;
+        self.age = 0;
+    }
+
+    /// The kept Jacobian and its age as saved with a state; the factorisation is rebuilt.
+    pub fn restore(&mut self, jacobian: Option<SMatrix<f64, N, N>>, age: u32) {
+        self.jacobian = jacobian;
+        self.age = age;
+        self.factorised = None;
+    }
+}
+
+impl<const N: usize> PartialEq for Carried<N> {
+    fn eq(&self, o: &Self) -> bool {
+        self.h_next == o.h_next
+            && self.jacobian == o.jacobian
+            && self.age == o.age
+            && self.max_age == o.max_age
     }
 }
 
@@ -50,12 +117,18 @@ pub struct Rosenbrock23<const N: usize> {
     pub max_steps: u64,
 }
 
+/// The error below which the step grows by the largest factor, 5: (0.8 / 5)^3.
+const GROWTH_LIMIT_ERR: f64 = 0.004_096;
+
+/// Relative difference of step sizes under which an iteration matrix is reused.
+const LU_STEP_SLACK: f64 = 1e-9;
+
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
 impl<const N: usize> Rosenbrock23<N> {
     /// Advances `x` from `t0` to `t1`. `h` is the first trial step on entry and the proposed
-    /// next step on return.
+    /// next step on return. A Jacobian at every step.
     pub fn integrate<S: OdeSystem<N>>(
         &self,
         sys: &S,
@@ -64,15 +137,29 @@ impl<const N: usize> Rosenbrock23<N> {
         t1: f64,
         h: &mut f64,
     ) -> Result<SolverStats, SolverError> {
+        let mut carried = Carried::every_step(*h);
+        let stats = self.integrate_with(sys, x, t0, t1, &mut carried);
+        *h = carried.h_next;
+        stats
+    }
+
+    /// `integrate` from `reuse.h_next`, with the Jacobian kept in `reuse` while it holds
+    /// (module doc).
+    pub fn integrate_with<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &mut [f64; N],
+        t0: f64,
+        t1: f64,
+        reuse: &mut Carried<N>,
+    ) -> Result<SolverStats, SolverError> {
         let mut st = SolverStats::default();
         let mut t = t0;
         let mut f0 = [0.0; N];
         sys.rhs(x, &mut f0);
         st.rhs_evaluations += 1;
         let scale = self.atol_scale();
-        let mut jac = SMatrix::<f64, N, N>::zeros();
-        let mut need_jacobian = true;
-        let mut h_try = h.max(1e-12).min(t1 - t0);
+        let mut h_try = reuse.h_next.max(1e-12).min(t1 - t0);
         while t < t1 {
             if st.steps + st.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps {
@@ -83,19 +170,37 @@ impl<const N: usize> Rosenbrock23<N> {
             let remaining = t1 - t;
             let last = h_try >= remaining * 0.999_999;
             let hs = if last { remaining } else { h_try };
-            if need_jacobian {
-                sys.jacobian(x, &f0, &scale, &mut jac);
-                st.jacobians += 1;
-                need_jacobian = false;
-            }
-            let mut w = [[0.0; N]; N];
-            for (i, row) in w.iter_mut().enumerate() {
-                for (j, wij) in row.iter_mut().enumerate() {
-                    *wij = -hs * D * jac[(i, j)];
+            let jac = match reuse.jacobian {
+                Some(j) if reuse.age < reuse.max_age => j,
+                _ => {
+                    let mut j = SMatrix::<f64, N, N>::zeros();
+                    sys.jacobian(x, &f0, &scale, &mut j);
+                    st.jacobians += 1;
+                    reuse.jacobian = Some(j);
+                    reuse.age = 0;
+                    reuse.factorised = None;
+                    j
                 }
-                row[i] += 1.0;
+            };
+            // A matrix made for a step within rounding of this one is a W for this one (any
+            // matrix is, module doc); the sample intervals differ only in their last bits.
+            if reuse
+                .factorised
+                .as_ref()
+                .is_none_or(|f| (f.0 - hs).abs() > LU_STEP_SLACK * hs)
+            {
+                let mut w = [[0.0; N]; N];
+                for (i, row) in w.iter_mut().enumerate() {
+                    for (j, wij) in row.iter_mut().enumerate() {
+                        *wij = -hs * D * jac[(i, j)];
+                    }
+                    row[i] += 1.0;
+                }
+                let lu = Lu::new(w).ok_or(SolverError::SingularMatrix { t })?;
+                st.factorisations += 1;
+                reuse.factorised = Some((hs, lu));
             }
-            let lu = Lu::new(w).ok_or(SolverError::SingularMatrix { t })?;
+            let lu = &reuse.factorised.as_ref().expect("factorised just above").1;
             let solve = |b: &[f64; N]| -> Result<[f64; N], SolverError> { Ok(lu.solve(b)) };
             let k1 = solve(&f0)?;
             let mut x_mid = [0.0; N];
@@ -130,7 +235,9 @@ impl<const N: usize> Rosenbrock23<N> {
             if !err.is_finite() || x_new.iter().chain(f2.iter()).any(|v| !v.is_finite()) {
                 err = f64::INFINITY;
             }
-            let factor = if err == 0.0 {
+            // 0.8 / cbrt(err) clamped to [0.1, 5]; below (0.8 / 5)^3 the clamp decides and the
+            // cube root (a few per cent of a step) is not taken.
+            let factor = if err <= GROWTH_LIMIT_ERR {
                 5.0
             } else {
                 (0.8 / err.cbrt()).clamp(0.1, 5.0)
@@ -144,13 +251,17 @@ impl<const N: usize> Rosenbrock23<N> {
                     sys.rhs(x, &mut f0);
                     st.rhs_evaluations += 1;
                 }
-                need_jacobian = true;
+                reuse.age += 1;
                 // A step shortened to land on t1 says little about the next one.
                 h_try = if last {
                     h_try.max(hs * factor)
                 } else {
                     hs * factor
                 };
+            } else if reuse.age > 0 {
+                // An old Jacobian may be why: retry the same step with a fresh one first.
+                st.rejected += 1;
+                reuse.age = reuse.max_age;
             } else {
                 st.rejected += 1;
                 h_try = hs * factor.min(0.5);
@@ -163,7 +274,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 }
             }
         }
-        *h = h_try;
+        reuse.h_next = h_try;
         Ok(st)
     }
 

@@ -30,6 +30,9 @@ pub const MAX_TERMS: usize = 3;
 const FITTED: usize = 6;
 /// The screen's probe, a share of the term's coefficient limit.
 const PROBE: f64 = 0.02;
+/// Two terms whose effects on the training residual have a cosine beyond this act alike on
+/// the recording: the data cannot give each its own coefficient, so they are one term.
+pub const ALIKE: f64 = 0.98;
 
 /// What discovery found: the final model (the vocabulary's effects that survive, with the
 /// accepted terms), and the model each accepted term extended.
@@ -38,6 +41,10 @@ pub struct Discovery {
     pub fit: Fitted,
     /// For each term of `fit`, `fit` without it (its share and held-out gain are taken against).
     pub without: Vec<(TermForm, Fitted)>,
+    /// (kept, dropped): terms that acted alike on this recording, the simpler one kept.
+    pub alike: Vec<(TermForm, TermForm)>,
+    /// The largest |cosine| between two kept terms' effects on the training residual.
+    pub largest_alikeness: Option<f64>,
 }
 
 impl Discovery {
@@ -291,7 +298,8 @@ pub fn discover(
     if current.hypothesis.terms().is_empty() {
         return None;
     }
-    let fit = drop_one(data, current);
+    let (fit, alike, largest_alikeness) =
+        one_of_alike(data, without_terms_at_bound(data, drop_one(data, current))?);
     let without: Vec<(TermForm, Fitted)> = fit
         .hypothesis
         .terms()
@@ -301,10 +309,121 @@ pub fn discover(
             (t, rest)
         })
         .collect();
-    Some(Discovery { fit, without })
+    Some(Discovery {
+        fit,
+        without,
+        alike,
+        largest_alikeness,
+    })
+}
+
+/// `f` without the terms whose coefficient ended at the limit of its range, refitted: a term at
+/// its limit says the form is not what is missing (or not alone), and is never carried.
+/// None when no term is left.
+fn without_terms_at_bound(data: &Dataset, mut f: Fitted) -> Option<Fitted> {
+    while let Some((t, _)) = f
+        .hypothesis
+        .term_slots()
+        .into_iter()
+        .find(|(_, slot)| f.at_either_bound(slot + 1))
+    {
+        f = without(data, &f, Member::Term(t))?;
+    }
+    (!f.hypothesis.terms().is_empty()).then_some(f)
+}
+
+/// How the training residual moves per unit of each term's coefficient at `f`'s values (one
+/// simulation per term): the columns of the fit's Jacobian that belong to the terms.
+fn term_columns(data: &Dataset, f: &Fitted) -> Vec<(TermForm, nalgebra::DVector<f64>)> {
+    let r0 = data.residuals(Some(&f.prediction), Rows::Train);
+    let free = data.free(&f.hypothesis);
+    let base = values_for(data, &f.hypothesis, f, &[]);
+    f.hypothesis
+        .term_slots()
+        .into_iter()
+        .filter_map(|(t, slot)| {
+            let u = free.iter().position(|p| p.index == slot + 1)?;
+            let delta = PROBE * coefficient_limit(t.balance);
+            let mut v = base.clone();
+            v[u] += delta;
+            let pred = data.predict_rows(&f.hypothesis, &free, &v, Rows::Train)?;
+            Some((t, (data.residuals(Some(&pred), Rows::Train) - &r0) / delta))
+        })
+        .collect()
+}
+
+/// The two terms of `columns` that act most alike, and their |cosine|.
+fn most_alike(columns: &[(TermForm, nalgebra::DVector<f64>)]) -> Option<(TermForm, TermForm, f64)> {
+    let mut best: Option<(TermForm, TermForm, f64)> = None;
+    for (i, (a, ca)) in columns.iter().enumerate() {
+        for (b, cb) in &columns[i + 1..] {
+            let cos = (ca.dot(cb) / (ca.norm() * cb.norm()).max(1e-300)).abs();
+            if best.is_none_or(|x| cos > x.2) {
+                best = Some((*a, *b, cos));
+            }
+        }
+    }
+    best
+}
+
+/// One term, once: while two terms of `f` act alike on this recording (`ALIKE`), the less simple
+/// one (later in the library's order of forms) is dropped and the rest refitted.
+fn one_of_alike(data: &Dataset, mut f: Fitted) -> (Fitted, Vec<(TermForm, TermForm)>, Option<f64>) {
+    let mut alike = vec![];
+    loop {
+        let pair = most_alike(&term_columns(data, &f));
+        let Some((a, b, cos)) = pair.filter(|p| p.2 > ALIKE) else {
+            return (f, alike, pair.map(|p| p.2));
+        };
+        let (keep, drop) = if a.form <= b.form { (a, b) } else { (b, a) };
+        match without(data, &f, Member::Term(drop)) {
+            Some(rest) => {
+                alike.push((keep, drop));
+                f = rest;
+            }
+            None => return (f, alike, Some(cos)),
+        }
+    }
 }
 
 /// The balance's name of every term of a discovery, for messages.
 pub fn balances(d: &Discovery) -> Vec<Balance> {
     d.fit.hypothesis.terms().iter().map(|t| t.balance).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::correction::{Form, Rate, Shape, Var};
+    use nalgebra::DVector;
+
+    fn term(form: Form) -> TermForm {
+        TermForm {
+            balance: Balance::Force,
+            form,
+            frequency_mhz: 0,
+        }
+    }
+
+    #[test]
+    fn terms_that_move_the_residual_alike_are_found_whatever_their_scale_or_sign() {
+        let constant = term(Form::Constant);
+        let signed = term(Form::Signed(Var::Command, Shape::Linear, Rate::Velocity));
+        let drift = term(Form::Drift);
+        let a = DVector::from_vec(vec![1.0, 2.0, 3.0, 4.0]);
+        let columns = vec![
+            (constant, a.clone()),
+            (signed, &a * -250.0),
+            (drift, DVector::from_vec(vec![4.0, -3.0, 2.0, -1.0])),
+        ];
+        let (x, y, cos) = most_alike(&columns).unwrap();
+        assert_eq!((x, y), (constant, signed));
+        assert!((cos - 1.0).abs() < 1e-12 && cos > ALIKE);
+        let apart = most_alike(&[columns[0].clone(), columns[2].clone()]).unwrap();
+        assert!(apart.2 < 0.5, "{}", apart.2);
+        assert!(
+            constant.form < signed.form,
+            "the constant is the simpler form"
+        );
+    }
 }

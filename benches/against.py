@@ -1,0 +1,128 @@
+"""Two builds side by side, interleaved on one machine (`scripts/bench --against REV`): the
+machine is a shared VM whose speed drifts by tens of per cent over minutes, so only ratios
+measured in the same minutes say anything. Per repetition, in alternating order:
+
+- the 600 s JONSWAP sea (Hs 1.5 m, Tp 8 s, 1:5) through the FMI 2.0 C API, 1 ms fmi2DoStep
+  (benches/c/sea_rtf.c loads each build's shared library);
+- `hydrowave simulate` of the same sea as a whole process (CSV and plots), against the
+  simulation time it reports;
+- this build's Python API (`Rig.simulate`) against an fmpy co-simulation loop on its FMU;
+
+and once per build, the diagnosis of synthetic recordings (wall time and verdict).
+
+    python benches/against.py --old DIR --new DIR --harness EXE [--reps 5]
+
+DIR holds a build: libhydrowave.so, the hydrowave binary and modelDescription.xml.
+"""
+import argparse
+import re
+import statistics
+import subprocess
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+SEA = {"reference.kind": 3, "wave.height": 1.5, "wave.period": 8.0}
+DURATION = 600.0
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class Build:
+    def __init__(self, name, folder):
+        self.name = name
+        self.folder = Path(folder)
+        md = ET.parse(self.folder / "modelDescription.xml").getroot()
+        self.guid = md.get("guid")
+        self.vr = {v.get("name"): v.get("valueReference") for v in md.iter("ScalarVariable")}
+
+    def c_api(self, harness):
+        args = [str(harness), str(self.folder / "libhydrowave.so"), self.guid, str(DURATION), self.vr["position"]]
+        args += [f"{self.vr[k]}={v}" for k, v in SEA.items()]
+        out = subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
+        return DURATION / float(out[1]), float(out[3])
+
+    def cli(self):
+        with tempfile.TemporaryDirectory() as d:
+            start = time.perf_counter()
+            out = subprocess.run([str(self.folder / "hydrowave"), "simulate",
+                                  str(ROOT / "scenarios" / "jonswap_sea.toml"), "--out", d],
+                                 check=True, capture_output=True, text=True).stdout
+            process = time.perf_counter() - start
+        return process, float(re.search(r"simulated in ([0-9.]+) s wall", out).group(1))
+
+    def diagnose(self, recording, out):
+        start = time.perf_counter()
+        first = subprocess.run([str(self.folder / "hydrowave"), "diagnose", str(recording), "--out", str(out)],
+                               check=True, capture_output=True, text=True).stdout.splitlines()[0]
+        return time.perf_counter() - start, first.split(":")[1].strip()
+
+
+def python_api_against_fmpy(fmu):
+    """fmpy loop time / API time on the same sea (benches/python_api.py's two runs)."""
+    from python_api import api_simulate, fmpy_loop
+
+    return fmpy_loop(fmu) / api_simulate()
+
+
+def median_ratio(a, b):
+    return statistics.median(x / y for x, y in zip(a, b))
+
+
+def simulations(old, new, harness, fmu, reps):
+    rows = {"old_rtf": [], "new_rtf": [], "old_cli": [], "new_cli": [], "api_vs_fmpy": [], "dy": []}
+    for r in range(reps):
+        for b in ([old, new] if r % 2 == 0 else [new, old]):
+            rtf, y = b.c_api(harness)
+            process, sim = b.cli()
+            rows[f"{b.name}_rtf"].append(rtf)
+            rows[f"{b.name}_cli"].append(process / sim)
+            rows.setdefault(f"{b.name}_y", []).append(y)
+        ratio = python_api_against_fmpy(fmu)
+        rows["api_vs_fmpy"].append(ratio)
+        print(f"repetition {r + 1}: C API {rows['old_rtf'][-1]:.0f}x -> {rows['new_rtf'][-1]:.0f}x real time; "
+              f"CLI whole / simulation {rows['old_cli'][-1]:.2f} -> {rows['new_cli'][-1]:.2f}; "
+              f"Python API {ratio:.1f}x the fmpy loop", flush=True)
+    return rows
+
+
+def report_simulations(rows):
+    print("\n| 600 s JONSWAP sea | old | new | new / old |")
+    print("|---|---|---|---|")
+    o, n = statistics.median(rows["old_rtf"]), statistics.median(rows["new_rtf"])
+    print(f"| C API, real-time factor (median) | {o:.0f}x | {n:.0f}x | {median_ratio(rows['new_rtf'], rows['old_rtf']):.2f} |")
+    o, n = statistics.median(rows["old_cli"]), statistics.median(rows["new_cli"])
+    print(f"| CLI whole process / its simulation (median) | {o:.2f} | {n:.2f} | {n / o:.2f} |")
+    print(f"\nPython API against the fmpy loop, each repetition: "
+          + ", ".join(f"{v:.1f}x" for v in rows["api_vs_fmpy"]))
+    print(f"final position, old - new: {abs(rows['old_y'][0] - rows['new_y'][0]):.2e} m")
+
+
+def diagnoses(old, new, recordings, folder):
+    print("\n| diagnosis | old, s | new, s | new / old | verdict old | verdict new |")
+    print("|---|---|---|---|---|---|")
+    for rec in recordings:
+        (to, vo), (tn, vn) = [b.diagnose(rec, folder / f"{b.name}-{rec.stem}") for b in (old, new)]
+        print(f"| {rec.name} | {to:.1f} | {tn:.1f} | {tn / to:.2f} | {vo} | {vn} |", flush=True)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--old", required=True)
+    ap.add_argument("--new", required=True)
+    ap.add_argument("--harness", required=True)
+    ap.add_argument("--fmu", required=True, help="the new build's FMU, for the fmpy loop")
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--recordings", nargs="*", default=[], help="recordings to diagnose with both builds")
+    a = ap.parse_args()
+    old, new = Build("old", a.old), Build("new", a.new)
+    report_simulations(simulations(old, new, a.harness, a.fmu, a.reps))
+    with tempfile.TemporaryDirectory() as d:
+        diagnoses(old, new, [Path(r) for r in a.recordings], Path(d))
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    main()
