@@ -35,10 +35,11 @@ class Build:
         md = ET.parse(self.folder / "modelDescription.xml").getroot()
         self.guid = md.get("guid")
         self.vr = {v.get("name"): v.get("valueReference") for v in md.iter("ScalarVariable")}
+        self.integer = {v.get("name") for v in md.iter("ScalarVariable") if v.find("Integer") is not None}
 
     def c_api(self, harness):
         args = [str(harness), str(self.folder / "libhydrowave.so"), self.guid, str(DURATION), self.vr["position"]]
-        args += [f"{self.vr[k]}={v}" for k, v in SEA.items()]
+        args += [f"{'i' if k in self.integer else ''}{self.vr[k]}={v}" for k, v in SEA.items()]
         out = subprocess.run(args, check=True, capture_output=True, text=True).stdout.split()
         return DURATION / float(out[1]), float(out[3])
 

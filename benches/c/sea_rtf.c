@@ -3,7 +3,7 @@
  * one harness, interleaved), runs one co-simulation instance with 1 ms fmi2DoStep calls and
  * reads the position after every step, as an importer does.
  *
- *   sea_rtf LIB GUID STOP_S VR=VALUE...
+ *   sea_rtf LIB GUID STOP_S POSITION_VR [VR=VALUE | iVR=VALUE]...   (i: an Integer variable)
  *
  * Prints "wall_s <seconds> position_m <final position>"; exit status 1 on any refused call. */
 #include <dlfcn.h>
@@ -26,6 +26,7 @@ typedef Component (*Instantiate)(const char *, int, const char *, const char *, 
 typedef int (*Setup)(Component, int, double, double, int, double);
 typedef int (*Phase)(Component);
 typedef int (*SetReal)(Component, const unsigned int *, size_t, const double *);
+typedef int (*SetInteger)(Component, const unsigned int *, size_t, const int *);
 typedef int (*GetReal)(Component, const unsigned int *, size_t, double *);
 typedef int (*DoStep)(Component, double, double, int);
 typedef void (*FreeInstance)(Component);
@@ -51,7 +52,7 @@ static double now_s(void) {
 
 int main(int argc, char **argv) {
     if (argc < 5) {
-        fprintf(stderr, "usage: sea_rtf LIB GUID STOP_S POSITION_VR [VR=VALUE...]\n");
+        fprintf(stderr, "usage: sea_rtf LIB GUID STOP_S POSITION_VR [VR=VALUE | iVR=VALUE]...\n");
         return 2;
     }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -64,6 +65,7 @@ int main(int argc, char **argv) {
     Phase enter = (Phase)symbol(lib, "fmi2EnterInitializationMode");
     Phase exit_init = (Phase)symbol(lib, "fmi2ExitInitializationMode");
     SetReal set_real = (SetReal)symbol(lib, "fmi2SetReal");
+    SetInteger set_integer = (SetInteger)symbol(lib, "fmi2SetInteger");
     GetReal get_real = (GetReal)symbol(lib, "fmi2GetReal");
     DoStep do_step = (DoStep)symbol(lib, "fmi2DoStep");
     FreeInstance free_instance = (FreeInstance)symbol(lib, "fmi2FreeInstance");
@@ -76,10 +78,13 @@ int main(int argc, char **argv) {
         return 1;
     }
     for (int i = 5; i < argc; i++) {
-        unsigned int vr = (unsigned int)atol(argv[i]);
+        int integer = argv[i][0] == 'i';
+        unsigned int vr = (unsigned int)atol(argv[i] + integer);
         const char *eq = strchr(argv[i], '=');
         double v = eq ? atof(eq + 1) : 0.0;
-        if (!eq || set_real(c, &vr, 1, &v) != 0) {
+        int iv = (int)v;
+        int status = integer ? set_integer(c, &vr, 1, &iv) : set_real(c, &vr, 1, &v);
+        if (!eq || status != 0) {
             fprintf(stderr, "sea_rtf: cannot set %s\n", argv[i]);
             return 1;
         }

@@ -347,6 +347,29 @@ fn run(cli: Cli) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The warnings of a reference that asks more than the rig can give, before the run's results.
+fn demand_warnings(
+    demand: Option<&(hydrowave::simulator::Demand, f64, f64)>,
+    params: &hydrowave::model::Parameters,
+) {
+    let Some((d, v_cap, half)) = demand else {
+        return;
+    };
+    let advice = hydrowave::summary::shrink_advice(params);
+    if d.max_speed_m_s > *v_cap {
+        eprintln!(
+            "hydrowave: warning: the reference asks for up to {:.3} m/s; valve and pump deliver {v_cap:.3} m/s: the rig will lag where it is faster ({advice})",
+            d.max_speed_m_s
+        );
+    }
+    if d.max_excursion_m > *half {
+        eprintln!(
+            "hydrowave: warning: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m: the rod will sit on the end stops ({advice})",
+            d.max_excursion_m
+        );
+    }
+}
+
 fn simulate(
     path: &std::path::Path,
     out: &std::path::Path,
@@ -371,21 +394,6 @@ fn simulate(
             10.0 * sc.output_interval
         );
     }
-    if let Some((d, v_cap, half)) = sc.demand()? {
-        let advice = hydrowave::summary::shrink_advice(&params);
-        if d.max_speed_m_s > v_cap {
-            eprintln!(
-                "hydrowave: warning: the reference asks for up to {:.3} m/s; valve and pump deliver {v_cap:.3} m/s: the rig will lag where it is faster ({advice})",
-                d.max_speed_m_s
-            );
-        }
-        if d.max_excursion_m > half {
-            eprintln!(
-                "hydrowave: warning: the reference reaches {:.3} m, beyond the stroke of +-{half:.3} m: the rod will sit on the end stops ({advice})",
-                d.max_excursion_m
-            );
-        }
-    }
     let bar = indicatif::ProgressBar::new((sc.stop_time * 1000.0).round() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -396,8 +404,20 @@ fn simulate(
     );
     bar.set_message(stem.clone());
     let wall = std::time::Instant::now();
-    let run = sc.run(|t| bar.set_position((t * 1000.0).round() as u64))?;
+    // What the reference will ask is scanned on the second core while the first simulates (the
+    // simulation is one thread): its warnings come within a fraction of a second, above the bar.
+    let (demand, run) = std::thread::scope(|scope| {
+        let scan = scope.spawn(|| {
+            let demand = sc.demand()?;
+            bar.suspend(|| demand_warnings(demand.as_ref(), &params));
+            Ok::<_, scenario::ScenarioError>(())
+        });
+        let run = sc.run(|t| bar.set_position((t * 1000.0).round() as u64));
+        (scan.join(), run)
+    });
     bar.finish();
+    demand.unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+    let run = run?;
     let secs = wall.elapsed().as_secs_f64();
     hydrowave::files::create_dir(out)?;
     let csv = out.join(format!("{stem}.csv"));
