@@ -347,6 +347,20 @@ fn run(cli: Cli) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A bar of simulated milliseconds, labelled with the run's name.
+fn progress_bar(stem: &str, stop_time_s: f64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new((stop_time_s * 1000.0).round() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("the template is a constant")
+        .progress_chars("=> "),
+    );
+    bar.set_message(stem.to_string());
+    bar
+}
+
 /// The warnings of a reference that asks more than the rig can give, before the run's results.
 fn demand_warnings(
     demand: Option<&(hydrowave::simulator::Demand, f64, f64)>,
@@ -394,15 +408,7 @@ fn simulate(
             10.0 * sc.output_interval
         );
     }
-    let bar = indicatif::ProgressBar::new((sc.stop_time * 1000.0).round() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
-        )
-        .expect("the template is a constant")
-        .progress_chars("=> "),
-    );
-    bar.set_message(stem.clone());
+    let bar = progress_bar(&stem, sc.stop_time);
     let wall = std::time::Instant::now();
     // What the reference will ask is scanned on the second core while the first simulates (the
     // simulation is one thread): its warnings come within a fraction of a second, above the bar.

@@ -108,6 +108,13 @@ pub enum SolverError {
     SingularMatrix { t: f64 },
 }
 
+/// One attempted step: the new state, f there, and the scaled error estimate.
+struct Attempt<const N: usize> {
+    x_new: [f64; N],
+    f_new: [f64; N],
+    err: f64,
+}
+
 /// Error-controlled integrator settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rosenbrock23<const N: usize> {
@@ -158,7 +165,6 @@ impl<const N: usize> Rosenbrock23<N> {
         let mut f0 = [0.0; N];
         sys.rhs(x, &mut f0);
         st.rhs_evaluations += 1;
-        let scale = self.atol_scale();
         let mut h_try = reuse.h_next.max(1e-12).min(t1 - t0);
         while t < t1 {
             if st.steps + st.rejected >= self.max_steps {
@@ -170,71 +176,11 @@ impl<const N: usize> Rosenbrock23<N> {
             let remaining = t1 - t;
             let last = h_try >= remaining * 0.999_999;
             let hs = if last { remaining } else { h_try };
-            let jac = match reuse.jacobian {
-                Some(j) if reuse.age < reuse.max_age => j,
-                _ => {
-                    let mut j = SMatrix::<f64, N, N>::zeros();
-                    sys.jacobian(x, &f0, &scale, &mut j);
-                    st.jacobians += 1;
-                    reuse.jacobian = Some(j);
-                    reuse.age = 0;
-                    reuse.factorised = None;
-                    j
-                }
-            };
-            // A matrix made for a step within rounding of this one is a W for this one (any
-            // matrix is, module doc); the sample intervals differ only in their last bits.
-            if reuse
-                .factorised
-                .as_ref()
-                .is_none_or(|f| (f.0 - hs).abs() > LU_STEP_SLACK * hs)
-            {
-                let mut w = [[0.0; N]; N];
-                for (i, row) in w.iter_mut().enumerate() {
-                    for (j, wij) in row.iter_mut().enumerate() {
-                        *wij = -hs * D * jac[(i, j)];
-                    }
-                    row[i] += 1.0;
-                }
-                let lu = Lu::new(w).ok_or(SolverError::SingularMatrix { t })?;
-                st.factorisations += 1;
-                reuse.factorised = Some((hs, lu));
-            }
-            let lu = &reuse.factorised.as_ref().expect("factorised just above").1;
-            let solve = |b: &[f64; N]| -> Result<[f64; N], SolverError> { Ok(lu.solve(b)) };
-            let k1 = solve(&f0)?;
-            let mut x_mid = [0.0; N];
-            for i in 0..N {
-                x_mid[i] = x[i] + 0.5 * hs * k1[i];
-            }
-            let mut f1 = [0.0; N];
-            sys.rhs(&x_mid, &mut f1);
-            let mut b = [0.0; N];
-            for i in 0..N {
-                b[i] = f1[i] - k1[i];
-            }
-            let mut k2 = solve(&b)?;
-            let mut x_new = [0.0; N];
-            for i in 0..N {
-                k2[i] += k1[i];
-                x_new[i] = x[i] + hs * k2[i];
-            }
-            let mut f2 = [0.0; N];
-            sys.rhs(&x_new, &mut f2);
-            for i in 0..N {
-                b[i] = f2[i] - E32 * (k2[i] - f1[i]) - 2.0 * (k1[i] - f0[i]);
-            }
-            let k3 = solve(&b)?;
+            let lu = self
+                .iteration_matrix(sys, x, &f0, hs, reuse, &mut st)
+                .ok_or(SolverError::SingularMatrix { t })?;
+            let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
-            let mut err = 0.0_f64;
-            for i in 0..N {
-                let e = hs / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
-                let sc = self.atol[i] + self.rtol * x[i].abs().max(x_new[i].abs());
-                err = err.max((e / sc).abs());
-            }
-            if !err.is_finite() || x_new.iter().chain(f2.iter()).any(|v| !v.is_finite()) {
-                err = f64::INFINITY;
-            }
             // 0.8 / cbrt(err) clamped to [0.1, 5]; below (0.8 / 5)^3 the clamp decides and the
             // cube root (a few per cent of a step) is not taken.
             let factor = if err <= GROWTH_LIMIT_ERR {
@@ -246,7 +192,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 st.steps += 1;
                 t = if last { t1 } else { t + hs };
                 *x = x_new;
-                f0 = f2;
+                f0 = f_new;
                 if sys.project(x) {
                     sys.rhs(x, &mut f0);
                     st.rhs_evaluations += 1;
@@ -276,6 +222,97 @@ impl<const N: usize> Rosenbrock23<N> {
         }
         reuse.h_next = h_try;
         Ok(st)
+    }
+
+    /// The LU of W = I - h d J for step `hs`: the kept Jacobian while it is young enough (else
+    /// a fresh one), its factorisation while made for this step size (else a new one); None
+    /// when W is singular.
+    fn iteration_matrix<'r, S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &[f64; N],
+        f0: &[f64; N],
+        hs: f64,
+        reuse: &'r mut Carried<N>,
+        st: &mut SolverStats,
+    ) -> Option<&'r Lu<N>> {
+        let jac = match reuse.jacobian {
+            Some(j) if reuse.age < reuse.max_age => j,
+            _ => {
+                let mut j = SMatrix::<f64, N, N>::zeros();
+                sys.jacobian(x, f0, &self.atol_scale(), &mut j);
+                st.jacobians += 1;
+                reuse.jacobian = Some(j);
+                reuse.age = 0;
+                reuse.factorised = None;
+                j
+            }
+        };
+        // A matrix made for a step within rounding of this one is a W for this one (any
+        // matrix is, module doc); the sample intervals differ only in their last bits.
+        let stale = reuse
+            .factorised
+            .as_ref()
+            .is_none_or(|f| (f.0 - hs).abs() > LU_STEP_SLACK * hs);
+        if stale {
+            let mut w = [[0.0; N]; N];
+            for (i, row) in w.iter_mut().enumerate() {
+                for (j, wij) in row.iter_mut().enumerate() {
+                    *wij = -hs * D * jac[(i, j)];
+                }
+                row[i] += 1.0;
+            }
+            let lu = Lu::new(w)?;
+            st.factorisations += 1;
+            reuse.factorised = Some((hs, lu));
+        }
+        reuse.factorised.as_ref().map(|f| &f.1)
+    }
+
+    /// One step of the pair from `x` (f0 = f(x)) with the factorised `lu`: the order-2 state,
+    /// f there (the next step's first stage), and the order-3 error estimate against the
+    /// tolerance (infinite where anything is not finite).
+    fn attempt<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &[f64; N],
+        f0: &[f64; N],
+        hs: f64,
+        lu: &Lu<N>,
+    ) -> Attempt<N> {
+        let k1 = lu.solve(f0);
+        let mut x_mid = [0.0; N];
+        for i in 0..N {
+            x_mid[i] = x[i] + 0.5 * hs * k1[i];
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(&x_mid, &mut f1);
+        let mut b = [0.0; N];
+        for i in 0..N {
+            b[i] = f1[i] - k1[i];
+        }
+        let mut k2 = lu.solve(&b);
+        let mut x_new = [0.0; N];
+        for i in 0..N {
+            k2[i] += k1[i];
+            x_new[i] = x[i] + hs * k2[i];
+        }
+        let mut f_new = [0.0; N];
+        sys.rhs(&x_new, &mut f_new);
+        for i in 0..N {
+            b[i] = f_new[i] - E32 * (k2[i] - f1[i]) - 2.0 * (k1[i] - f0[i]);
+        }
+        let k3 = lu.solve(&b);
+        let mut err = 0.0_f64;
+        for i in 0..N {
+            let e = hs / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
+            let sc = self.atol[i] + self.rtol * x[i].abs().max(x_new[i].abs());
+            err = err.max((e / sc).abs());
+        }
+        if !err.is_finite() || x_new.iter().chain(f_new.iter()).any(|v| !v.is_finite()) {
+            err = f64::INFINITY;
+        }
+        Attempt { x_new, f_new, err }
     }
 
     fn atol_scale(&self) -> [f64; N] {

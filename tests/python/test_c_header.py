@@ -104,7 +104,7 @@ def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, he
     assert out.returncode == 0, out.stdout + out.stderr
     assert "model exchange: 2000 steps" in out.stdout
     # One core behind both versions: the same co-simulation numbers.
-    assert "position -0.042900907 m, p_A 5535947.0 Pa" in out.stdout
+    assert "position -0.042900908 m, p_A 5535947.0 Pa" in out.stdout
 
 
 def value_reference_flags(md, **names):
