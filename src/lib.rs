@@ -5,13 +5,16 @@
 //! side; it knows nothing of FMI or files) -> [`solver`] (the stiff integrator, which knows
 //! nothing of hydraulics) -> [`simulator`] (the controller grid, breakpoints, outputs: the one
 //! driver) -> [`fmi`] (the C boundary of the FMU) or the native front ends: [`scenario`] and
-//! [`summary`] (`hydrowave simulate`), [`sea`], [`checks`], [`diagnose`] (recordings, fits,
-//! verdicts, reports), [`package`] (the FMU archive), [`plot`] and [`docs`]. Files are read and
+//! [`summary`] (`hydrowave simulate`), [`sea`], [`checks`], [`diagnose`] (fits, searches,
+//! verdicts, reports) and [`emulator`] (synthetic recordings) over [`recording`] (the recording
+//! format, read and checked) and [`effects`] (the effect vocabulary), [`package`] (the FMU
+//! archive), [`plot`] and [`docs`]. Files are read and
 //! written only by the front ends; their errors are [`files::FileError`].
 
 pub mod checks;
 pub mod diagnose;
 pub mod docs;
+pub mod effects;
 pub mod emulator;
 pub mod envelope;
 pub mod files;
@@ -20,8 +23,10 @@ pub mod model;
 pub mod package;
 pub mod package3;
 pub mod plot;
+pub mod recording;
 pub mod scenario;
 pub mod sea;
 pub mod simulator;
 pub mod solver;
 pub mod summary;
+pub mod units;

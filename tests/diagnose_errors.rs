@@ -121,7 +121,8 @@ fn bad_recordings_are_refused_with_file_line_and_column() {
 /// whose cancel flag is set stops with `Cancelled` instead of a verdict.
 #[test]
 fn recordings_from_memory_are_checked_and_a_set_cancel_flag_stops_the_diagnosis() {
-    use hydrowave::diagnose::{diagnose_with, recording::Recording, DiagnoseError};
+    use hydrowave::diagnose::{diagnose_with, DiagnoseError};
+    use hydrowave::recording::Recording;
     let time: Vec<f64> = (0..400).map(|k| k as f64 * 1e-3).collect();
     let command: Vec<f64> = time.iter().map(|t| (20.0 * t).sin()).collect();
     let position = vec![0.0; time.len()];

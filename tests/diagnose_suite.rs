@@ -11,13 +11,13 @@
 //! probabilities contradict its verdict or its sentence.
 mod trust;
 
-use hydrowave::diagnose::next_test::write_csv;
-use hydrowave::diagnose::recording::Recording;
-use hydrowave::diagnose::report::report_json;
-use hydrowave::diagnose::verdict::Verdict;
+use hydrowave::diagnose::decision::next_test::write_csv;
+use hydrowave::diagnose::decision::verdict::Verdict;
+use hydrowave::diagnose::output::report::report_json;
 use hydrowave::diagnose::{diagnose, Diagnosis};
 use hydrowave::emulator::{outside_suite, suite, synthesize, trust_suite, InputSignal, Spec};
 use hydrowave::model::params::param;
+use hydrowave::recording::Recording;
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -186,7 +186,8 @@ fn contested_failures(c: &Case) -> Vec<String> {
 
 /// The held-out position RMS of the nominal model over the final one's.
 fn heldout_shrink(d: &Diagnosis) -> f64 {
-    let held = |f: &hydrowave::diagnose::fit::Fitted| f.held.channel_ms("position").sqrt();
+    let held =
+        |f: &hydrowave::diagnose::evidence::fit::Fitted| f.held.channel_ms("position").sqrt();
     held(&d.nominal_fit) / held(&d.final_fit).max(1e-12)
 }
 
@@ -251,9 +252,9 @@ fn print_discovered(c: &Case, report: &Value) {
 /// one in any channel's held-out residual, nothing carried at a bound, no two carried terms
 /// acting alike, and a named verdict that leaves a residual says what is still missing.
 fn report_failures(d: &Diagnosis) -> Vec<String> {
-    use hydrowave::diagnose::{discover, rules};
+    use hydrowave::diagnose::{evidence::compare, search::discover};
     let mut f = vec![];
-    if d.changes_model() && !rules::never_worse(&d.final_fit, &d.nominal_fit) {
+    if d.changes_model() && !compare::never_worse(&d.final_fit, &d.nominal_fit) {
         f.push(format!(
             "the final model {} predicts a channel's held-out rows worse than the nominal one",
             d.final_fit.label()
@@ -271,7 +272,7 @@ fn report_failures(d: &Diagnosis) -> Vec<String> {
         f.push(format!("two carried terms act alike (|cos| = {a:.3})"));
     }
     if d.verdict() == Verdict::Named
-        && rules::leaves_residual(&d.final_fit)
+        && compare::leaves_residual(&d.final_fit)
         && !d.selection.reason.contains("still missing")
     {
         f.push("named with a residual left, but the reason does not say what is missing".into());

@@ -185,6 +185,8 @@ enum CliError {
     #[error(transparent)]
     Scenario(#[from] hydrowave::scenario::ScenarioError),
     #[error(transparent)]
+    Recording(#[from] hydrowave::recording::RecordingError),
+    #[error(transparent)]
     Diagnose(#[from] hydrowave::diagnose::DiagnoseError),
     #[error(transparent)]
     Sim(#[from] hydrowave::simulator::SimError),
@@ -480,7 +482,7 @@ fn run_diagnose(
     let wall = std::time::Instant::now();
     let recs = recordings
         .iter()
-        .map(|r| hydrowave::diagnose::recording::Recording::read(r))
+        .map(|r| hydrowave::recording::Recording::read(r))
         .collect::<Result<Vec<_>, _>>()?;
     eprintln!(
         "diagnose: {} recording(s), {} rows",
@@ -489,13 +491,13 @@ fn run_diagnose(
     );
     let d = hydrowave::diagnose::diagnose(&recs, &|line: &str| eprintln!("{line}"))?;
     let secs = wall.elapsed().as_secs_f64();
-    hydrowave::diagnose::report::write(&recs[0], &d, out, &lib, secs)?;
+    hydrowave::diagnose::output::report::write(&recs[0], &d, out, &lib, secs)?;
     println!(
         "{}: {}",
         d.recording,
-        hydrowave::diagnose::html::headline(&d)
+        hydrowave::diagnose::output::html::headline(&d)
     );
-    let mm = |m: f64| hydrowave::diagnose::units::engineering(m, "m");
+    let mm = |m: f64| hydrowave::units::engineering(m, "m");
     println!(
         "position RMS {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
         mm(d.baseline.position_rms),
@@ -525,7 +527,7 @@ fn run_diagnose(
 /// The final model's values in engineering units with their intervals, the discovered terms in
 /// words, and the hypotheses that carry weight.
 fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
-    use hydrowave::diagnose::units::engineering;
+    use hydrowave::units::engineering;
     let at_bound: Vec<usize> = d.bounds_reached().iter().map(|b| b.index).collect();
     for (i, v, (lo, hi)) in d.final_fit.parameter_values() {
         let info = hydrowave::model::params::parameter_info(i);

@@ -7,38 +7,39 @@
 //! suspects (every stated parameter alone) -> structures (effects added one at a time, up to
 //! three) -> corrected (a suspect with an effect on top, when a stated value is in play) ->
 //! decide (the probability space, the verdict, alternatives) -> next test (when the data cannot
-//! decide) -> correct (the final model over every row) -> localise (regime windows). The
-//! decision rules are written once, in `rules.rs`.
+//! decide) -> correct (the final model over every row) -> localise (regime windows).
+//!
+//! Layers, each importing only those below it (`tests/layers.rs` holds it): the recording
+//! ([`crate::recording`]: format, reading, checks, quality, regimes; the emulator writes through
+//! it) and the effect vocabulary ([`crate::effects`]) under everything; [`evidence`] (replays,
+//! fits, hypotheses, correction terms, the selection rules that compare two fits); [`search`]
+//! (which structures are fitted: effects, stated values, discovered terms); [`decision`] (the
+//! probability space, the verdict, the next test); this pipeline; [`output`] (report files and
+//! page), which reads a finished diagnosis and decides nothing. Each rule is written once: the
+//! selection rules in `evidence::compare`, the probabilities in `decision::rules`.
 
-pub mod discover;
-pub mod effects;
-pub mod fit;
-pub mod html;
-pub mod hypothesis;
-pub mod next_test;
-pub mod quality;
-pub mod recording;
-pub mod regimes;
-pub mod replay;
-pub mod report;
-pub mod rules;
-pub mod select;
-pub mod units;
-pub mod verdict;
+pub mod decision;
+pub mod evidence;
+pub mod output;
+pub mod search;
 
-use effects::Effect;
-use fit::{fit, Dataset, Fitted};
-use hypothesis::Hypothesis;
-use next_test::NextTest;
-use quality::DataQuality;
-use recording::Recording;
-use replay::{replay, Trace};
-use select::{Structures, Suspect};
+use crate::effects::{self, Effect};
+use crate::recording::quality::{self, DataQuality};
+use crate::recording::regimes;
+use crate::recording::Recording;
+use decision::next_test::NextTest;
+use decision::verdict::{Evidence, Selection, Verdict};
+use decision::{next_test, rules, verdict};
+use evidence::compare;
+use evidence::fit::{self, fit, Dataset, Fitted};
+use evidence::hypothesis::Hypothesis;
+use evidence::replay::{replay, Trace};
+use search::discover;
+use search::select::{self, Structures, Suspect};
 use std::sync::Mutex;
 use std::time::Instant;
-use verdict::{Evidence, Selection, Verdict};
 
-pub use rules::{BIC_MARGIN, HELDOUT_GAIN, NONE_RATIO, SEPARATION, UNEXPLAINED_RATIO};
+pub use evidence::compare::{BIC_MARGIN, HELDOUT_GAIN, NONE_RATIO, SEPARATION, UNEXPLAINED_RATIO};
 
 /// Position agreement over a set of rows.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -72,8 +73,8 @@ pub fn metrics(measured: &[f64], model: &[f64], rows: std::ops::Range<usize>) ->
 #[derive(Debug, thiserror::Error)]
 pub enum DiagnoseError {
     /// A recording or sidecar that cannot be read as one: the message names file, line, column.
-    #[error("{0}")]
-    Recording(String),
+    #[error(transparent)]
+    Recording(#[from] crate::recording::RecordingError),
     /// The model refuses the recording's parameters or cannot replay it.
     #[error("{0}")]
     Model(String),
@@ -398,7 +399,7 @@ fn fit_corrected(data: &Dataset, ev: &Evidence) -> Vec<Fitted> {
             .is_some_and(|w| w.probability * rules::CLOSE_ODDS >= lead)
     };
     match ev.suspects.iter().find(|s| s.moved()) {
-        Some(s) if in_play(&s.fit.label()) && rules::leaves_residual(&s.fit) => {
+        Some(s) if in_play(&s.fit.label()) && compare::leaves_residual(&s.fit) => {
             select::fit_corrected(data, s)
         }
         _ => vec![],
@@ -420,10 +421,10 @@ fn discover_stage(
     };
     let missing = match lead.kind {
         rules::Kind::Other => true,
-        rules::Kind::Effects => sel.winner.as_ref().is_some_and(rules::leaves_residual),
+        rules::Kind::Effects => sel.winner.as_ref().is_some_and(compare::leaves_residual),
         _ => false,
     };
-    if !missing || !rules::visible(ev.nominal) {
+    if !missing || !compare::visible(ev.nominal) {
         progress.advance("discover", 1.0, "not needed");
         return vec![];
     }
@@ -457,7 +458,7 @@ fn final_model(
     let used = discoveries
         .iter()
         .filter(|d| lead == Some(verdict::refined_label(&d.fit).as_str()))
-        .filter(|d| rules::never_worse(&d.fit, nominal))
+        .filter(|d| compare::never_worse(&d.fit, nominal))
         .min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
     match used {
         Some(d) => (d.fit.clone(), Some(d.clone())),
@@ -559,7 +560,7 @@ fn diagnose_stages(
     let singles = select::fit_singles(&data, &|name| {
         progress.advance("fit effects", 1.0 / n_effects, name)
     });
-    let visible = rules::visible(&nominal);
+    let visible = compare::visible(&nominal);
     let suspects = if visible {
         select::fit_suspects(&data, &nominal)
     } else {
@@ -625,7 +626,7 @@ fn diagnose_stages(
         baseline: recordings[0].baseline,
         final_metrics: recordings[0].final_metrics,
         noise_ratio: nominal.window.max_ratio(),
-        unexplained: visible && rules::leaves_residual(&final_fit),
+        unexplained: visible && compare::leaves_residual(&final_fit),
         still_missing: final_fit.window.worst_channel(),
         named: final_fit.hypothesis.effects().to_vec(),
         simulations: simulations(&fitted),

@@ -1,5 +1,7 @@
 //! The rig emulator: synthetic recordings of a rig with hidden effects, for testing the diagnosis
-//! (`hydrowave synth`). A layer of its own beside `diagnose`, which only reads recordings.
+//! (`hydrowave synth`). A layer of its own beside `diagnose`: both stand on the recording format
+//! ([`crate::recording::format`]), which the emulator writes and the diagnosis reads, and on the
+//! effect vocabulary ([`crate::effects`]); neither imports the other.
 //!
 //! The recordings do not share the workflow's exact forms: friction is generated with a LuGre
 //! (bristle) model while the workflow fits the static Stribeck form; the emulator integrates at

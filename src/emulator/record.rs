@@ -8,10 +8,10 @@ use super::truth::truth;
 use crate::files::FileError;
 use crate::model::params::{input, param, Causality, N_INPUTS, VARIABLES};
 use crate::model::{state, Parameters};
+use crate::recording::format::{self, Mode, Sensor, SidecarFile};
 use crate::simulator::Simulator;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde_json::json;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -164,14 +164,23 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
     crate::files::create_dir(dir)?;
     let csv_path = dir.join(format!("{}.csv", spec.name));
     let mut w = csv::Writer::from_path(&csv_path).map_err(FileError::csv(&csv_path))?;
-    let drive_name = if closed {
-        "position_reference"
+    let mode = if closed {
+        Mode::ClosedLoop
     } else {
-        "valve_command"
+        Mode::OpenLoop
     };
-    let mut header = vec!["time", "position", drive_name, "pto_force"];
+    let mut header = vec![
+        format::TIME,
+        format::POSITION,
+        mode.drive_channel(),
+        format::PTO_FORCE,
+    ];
     if !spec.position_only {
-        header.extend(["pressure_a", "pressure_b", "supply_pressure"]);
+        header.extend([
+            format::PRESSURE_A,
+            format::PRESSURE_B,
+            format::SUPPLY_PRESSURE,
+        ]);
     }
     w.write_record(&header).map_err(FileError::csv(&csv_path))?;
     for (k, &t) in times.iter().enumerate() {
@@ -207,7 +216,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
         w.write_record(&row).map_err(FileError::csv(&csv_path))?;
     }
     w.flush().map_err(FileError::io(&csv_path))?;
-    write_sidecar(spec, dir, closed, [pos_noise, pos_q, p_noise, p_q])
+    write_sidecar(spec, dir, mode, [pos_noise, pos_q, p_noise, p_q])
 }
 
 /// The sidecar states what a rig's file knows: every nominal parameter but the effects', one of
@@ -215,7 +224,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
 fn write_sidecar(
     spec: &Spec,
     dir: &Path,
-    closed: bool,
+    mode: Mode,
     noise: [f64; 4],
 ) -> Result<PathBuf, FileError> {
     let [pos_noise, pos_q, p_noise, p_q] = noise;
@@ -240,53 +249,59 @@ fn write_sidecar(
             .set(index, value)
             .map_err(|e| FileError::Content(format!("synthetic rig: {e}")))?;
     }
-    let mut params = serde_json::Map::new();
+    let description = format!(
+        "synthetic {} test, {} Hz",
+        spec.excitation.name(),
+        spec.sample_rate_hz
+    );
+    let mut side = SidecarFile::new(mode, description);
     for v in VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Parameter && !hidden.contains(&v.index))
+        .filter(|v| !v.name.starts_with("initial."))
     {
-        if !v.name.starts_with("initial.") {
-            params.insert(
-                v.name.to_string(),
-                json!(if v.index == param::PTO_DAMPING {
-                    4000.0
-                } else {
-                    nominal.get(v.index)
-                }),
-            );
-        }
+        let value = if v.index == param::PTO_DAMPING {
+            4000.0
+        } else {
+            nominal.get(v.index)
+        };
+        side.parameters.insert(v.name.to_string(), value);
     }
     if !spec.uncertain_viscous {
-        params.insert("load.viscous_friction".into(), json!(1500.0));
+        side.parameters
+            .insert("load.viscous_friction".into(), 1500.0);
     }
     if let Some((index, value)) = spec.wrong_stated {
-        params.insert(
-            crate::model::params::parameter_info(index).name.into(),
-            json!(value),
-        );
+        let name = crate::model::params::parameter_info(index).name;
+        side.parameters.insert(name.into(), value);
     }
-    let mut sidecar = json!({
-        "format": "hydrowave-recording/1",
-        "description": format!("synthetic {} test, {} Hz", spec.excitation.name(), spec.sample_rate_hz),
-        "mode": if closed { "closed_loop" } else { "open_loop" },
-        "parameters": params,
-        "initial": { "position": 0.0, "pressure_a": 5.0e6, "pressure_b": 5.0e6 },
-        "sensors": {
-            "position": { "noise_std": pos_noise, "resolution": pos_q },
-            "pressure_a": { "noise_std": p_noise, "resolution": p_q },
-            "pressure_b": { "noise_std": p_noise, "resolution": p_q },
-            "supply_pressure": { "noise_std": p_noise, "resolution": p_q }
+    side.initial = [
+        (format::POSITION, 0.0),
+        (format::PRESSURE_A, 5.0e6),
+        (format::PRESSURE_B, 5.0e6),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    let sensor = |noise_std, resolution| Sensor {
+        noise_std: Some(noise_std),
+        resolution: Some(resolution),
+    };
+    side.sensors
+        .insert(format::POSITION.into(), sensor(pos_noise, pos_q));
+    if !spec.position_only {
+        for channel in [
+            format::PRESSURE_A,
+            format::PRESSURE_B,
+            format::SUPPLY_PRESSURE,
+        ] {
+            side.sensors.insert(channel.into(), sensor(p_noise, p_q));
         }
-    });
+    }
     if spec.uncertain_viscous {
-        sidecar["uncertain"] = json!({ "load.viscous_friction": [1000.0, 2500.0] });
+        side.uncertain
+            .insert("load.viscous_friction".into(), [1000.0, 2500.0]);
     }
-    if spec.position_only {
-        sidecar["sensors"] = json!({ "position": { "noise_std": pos_noise, "resolution": pos_q } });
-    }
-    let json_path = dir.join(format!("{}.json", spec.name));
-    let text = serde_json::to_string_pretty(&sidecar)
-        .map_err(|e| FileError::Content(format!("{}: {e}", json_path.display())))?;
-    std::fs::write(&json_path, text).map_err(FileError::io(&json_path))?;
+    side.write(&dir.join(format!("{}.json", spec.name)))?;
     Ok(dir.join(format!("{}.csv", spec.name)))
 }

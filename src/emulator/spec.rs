@@ -4,7 +4,7 @@
 use super::input::InputSignal;
 use super::physics::Hidden;
 use super::truth::apply_truth;
-use crate::diagnose::effects::Effect;
+use crate::effects::Effect;
 use crate::model::params::param;
 use crate::model::Parameters;
 

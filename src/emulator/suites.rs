@@ -2,7 +2,7 @@
 
 use super::physics::Hidden;
 use super::spec::{Excitation, Faults, Spec};
-use crate::diagnose::effects::Effect;
+use crate::effects::Effect;
 use crate::model::params::param;
 use crate::model::Parameters;
 

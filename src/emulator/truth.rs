@@ -3,7 +3,7 @@
 
 use super::physics::LuGre;
 use super::spec::Spec;
-use crate::diagnose::effects::Effect;
+use crate::effects::Effect;
 use crate::files::FileError;
 use crate::model::params::param;
 use crate::model::Parameters;

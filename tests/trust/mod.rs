@@ -3,7 +3,7 @@
 //! probabilities, and whether a report's verdict and sentence agree with its probabilities.
 #![allow(dead_code)]
 
-use hydrowave::diagnose::rules::CLOSE_ODDS;
+use hydrowave::diagnose::decision::rules::CLOSE_ODDS;
 use hydrowave::emulator::Spec;
 use hydrowave::model::params::parameter_info;
 use serde_json::Value;

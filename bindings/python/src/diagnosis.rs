@@ -2,7 +2,7 @@
 
 use crate::errors::{DiagnosisError, RecordingError};
 use crate::{fmu, interrupt};
-use hydrowave::diagnose::recording::Recording;
+use hydrowave::recording::Recording;
 use hydrowave::diagnose::{diagnose_with, DiagnoseError};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
@@ -35,7 +35,7 @@ fn read(item: &Bound<'_, PyAny>) -> PyResult<Recording> {
 /// The channels a recording may have (other columns are ignored).
 #[pyfunction]
 fn recording_channels() -> Vec<&'static str> {
-    hydrowave::diagnose::recording::CHANNELS.to_vec()
+    hydrowave::recording::CHANNELS.to_vec()
 }
 
 /// Reads and checks one recording (a path, or (name, sidecar_json, columns)); returns its rows.
@@ -46,7 +46,7 @@ fn check_recording(item: &Bound<'_, PyAny>) -> PyResult<usize> {
 
 fn diagnosis_error(e: DiagnoseError) -> PyErr {
     match e {
-        DiagnoseError::Recording(m) => RecordingError::new_err(m),
+        DiagnoseError::Recording(m) => RecordingError::new_err(m.to_string()),
         DiagnoseError::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err("cancelled"),
         other => DiagnosisError::new_err(other.to_string()),
     }
@@ -77,7 +77,7 @@ fn diagnose(
     .map_err(diagnosis_error)?;
     let secs = wall.elapsed().as_secs_f64();
     write(&recs[0], &d, &out, &library, secs)?;
-    Ok((hydrowave::diagnose::html::headline(&d), secs))
+    Ok((hydrowave::diagnose::output::html::headline(&d), secs))
 }
 
 fn write(
@@ -87,6 +87,6 @@ fn write(
     library: &Path,
     secs: f64,
 ) -> PyResult<()> {
-    hydrowave::diagnose::report::write(rec, d, out, library, secs)
+    hydrowave::diagnose::output::report::write(rec, d, out, library, secs)
         .map_err(|e| DiagnosisError::new_err(e.to_string()))
 }

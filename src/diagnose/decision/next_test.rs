@@ -2,12 +2,12 @@
 //! a library of excitations the rig can play (within its stroke, +-command limit, valve and pump
 //! capacity) and pick the one whose predictions differ most, in noise units per second of test.
 
-use super::fit::{Fitted, FIT_CHANNELS};
-use super::recording::{Mode, Recording};
-use super::replay::{replay, Trace};
+use crate::diagnose::evidence::fit::{Fitted, FIT_CHANNELS};
+use crate::diagnose::evidence::replay::{replay, Trace};
 use crate::files::FileError;
 use crate::model::params::param;
 use crate::model::{Parameters, Rig};
+use crate::recording::{Mode, Recording};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -267,7 +267,7 @@ fn differences(rec: &Recording, a: &Trace, b: &Trace) -> Vec<(&'static str, f64)
 /// Designs the test that separates `a` from `b` on the rig of `rec`.
 pub fn design(rec: &Recording, a: &Fitted, b: &Fitted) -> Option<NextTest> {
     let lim = limits(&rec.params)?;
-    let rate = super::quality::rate_hz(&rec.time).clamp(100.0, 2000.0);
+    let rate = crate::recording::quality::rate_hz(&rec.time).clamp(100.0, 2000.0);
     let mut best: Option<(f64, NextTest)> = None;
     let mut tried = vec![];
     for ex in library(&lim, rate) {
@@ -288,7 +288,10 @@ pub fn design(rec: &Recording, a: &Fitted, b: &Fitted) -> Option<NextTest> {
         if ok && best.as_ref().is_none_or(|b| info > b.0) {
             let channels = diffs
                 .iter()
-                .filter(|d| d.0 == "position" || d.1.sqrt() >= super::rules::SEPARATION)
+                .filter(|d| {
+                    d.0 == "position"
+                        || d.1.sqrt() >= crate::diagnose::evidence::compare::SEPARATION
+                })
                 .map(|d| d.0)
                 .collect();
             let test = NextTest {

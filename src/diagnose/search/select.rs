@@ -1,14 +1,14 @@
 //! The fitting stages of the selection: every single effect, the stated parameters as suspects,
-//! the structure search (effects added one at a time, up to `rules::MAX_EFFECTS`), and a wrong
-//! stated value corrected with an effect on top; each by the rules of `rules.rs`.
+//! the structure search (effects added one at a time, up to `compare::MAX_EFFECTS`), and a wrong
+//! stated value corrected with an effect on top; each by the selection rules of `evidence::compare`.
 
-use super::effects::Scale;
-use super::effects::{Effect, ALL};
-use super::fit::{fit, Dataset, Fitted, Rows};
-use super::hypothesis::{suspect_range, suspects, Hypothesis};
-use super::recording::Mode;
-use super::rules::{self, Comparison};
+use crate::diagnose::evidence::compare::{self, Comparison};
+use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
+use crate::diagnose::evidence::hypothesis::{suspect_range, suspects, Hypothesis};
+use crate::effects::Scale;
+use crate::effects::{Effect, ALL};
 use crate::model::Parameters;
+use crate::recording::Mode;
 use rayon::prelude::*;
 
 /// How many suspects, after a two-point screen, get a full fit.
@@ -33,10 +33,10 @@ impl Suspect {
         let (lo, hi, scale) = suspect_range(self.index, &self.fit.params);
         match scale {
             Scale::Log => {
-                (self.would_be / self.stated).ln().abs() >= rules::WRONG_VALUE_CHANGE.ln_1p()
+                (self.would_be / self.stated).ln().abs() >= compare::WRONG_VALUE_CHANGE.ln_1p()
             }
             Scale::Linear => {
-                (self.would_be - self.stated).abs() >= rules::WRONG_VALUE_CHANGE * (hi - lo) / 2.0
+                (self.would_be - self.stated).abs() >= compare::WRONG_VALUE_CHANGE * (hi - lo) / 2.0
             }
         }
     }
@@ -111,7 +111,7 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             Some(Suspect {
                 stated: rec.params.get(index),
                 would_be: f.params.get(index),
-                explains_percent: rules::explains_percent(nominal, &f),
+                explains_percent: compare::explains_percent(nominal, &f),
                 index,
                 fit: f,
             })
@@ -185,7 +185,7 @@ fn same_effects(a: &[Effect], b: &[Effect]) -> bool {
 
 /// Adds effects one at a time: each structure of one more effect must convince over the one it
 /// extends and over every structure that lacks one of its members (drop-one); up to
-/// `rules::MAX_EFFECTS`, while the current structure still leaves a residual.
+/// `compare::MAX_EFFECTS`, while the current structure still leaves a residual.
 pub fn search_structure(
     data: &Dataset,
     nominal: &Fitted,
@@ -197,9 +197,9 @@ pub fn search_structure(
         return s;
     };
     s.chain.push(first.clone());
-    while s.chain.len() < rules::MAX_EFFECTS {
+    while s.chain.len() < compare::MAX_EFFECTS {
         let current = s.chain[s.chain.len() - 1].clone();
-        if !rules::leaves_residual(&current) {
+        if !compare::leaves_residual(&current) {
             break;
         }
         let tried = extend(data, &current, singles, progress);

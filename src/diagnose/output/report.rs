@@ -3,26 +3,25 @@
 //! cannot decide, and HydroWave.fmu with the final model. Written to a scratch folder first and
 //! moved into place at the end, so that a failure leaves nothing half-written.
 
-use super::fit::Fitted;
-use super::recording::Recording;
-use super::rules;
-use super::Diagnosis;
+use crate::diagnose::decision::rules;
+use crate::diagnose::evidence::compare;
+use crate::diagnose::evidence::fit::{self, Fitted};
+use crate::diagnose::Diagnosis;
 use crate::files::FileError;
 use crate::model::params::parameter_info;
 use crate::plot::{plot_panels, Panel};
+use crate::recording::Recording;
 use plotters::style::{BLACK, BLUE, RED};
 use serde_json::{json, Map, Value};
 use std::path::Path;
 
-/// How the intervals are made (said in the report).
-pub const INTERVAL_METHOD: &str = "curvature of the fit (Gauss-Newton J^T J at the optimum), scaled by the residual variance times the residuals' autocorrelation time plus a model-form tolerance of 0.05 noise standard deviations per row, mapped through the bounded fit coordinates";
 pub const OUTLIER_METHOD: &str = "Hampel filter: 11-sample window, |x - median| > 6 robust deviations and > 8 noise standard deviations; set aside as missing";
 
 fn position_rms_of(f: &Fitted, d: &Diagnosis, rec: &Recording) -> (f64, f64) {
     let measured = rec.channel("position").unwrap_or(&[]);
     let pos = &f.prediction[0].position;
-    let all = super::metrics(measured, pos, 0..pos.len());
-    let held = super::metrics(measured, pos, d.heldout_rows.clone());
+    let all = crate::diagnose::metrics(measured, pos, 0..pos.len());
+    let held = crate::diagnose::metrics(measured, pos, d.heldout_rows.clone());
     (all.position_rms, held.fit_percent)
 }
 
@@ -160,12 +159,12 @@ fn discovered(d: &Diagnosis) -> Vec<Value> {
             let held = |f: &Fitted| f.held.channel_ms("position").sqrt();
             json!({
                 "balance": term.balance.name(),
-                "form": super::discover::library::form_name(&term),
+                "form": crate::diagnose::evidence::terms::form_name(&term),
                 "form_code": term.form.code(),
                 "description": description,
                 "coefficients": coefficients,
-                "explains_percent": without.map(|w| rules::explains_percent(&d.nominal_fit, &disc.fit)
-                    - rules::explains_percent(&d.nominal_fit, w)),
+                "explains_percent": without.map(|w| compare::explains_percent(&d.nominal_fit, &disc.fit)
+                    - compare::explains_percent(&d.nominal_fit, w)),
                 "heldout_gain": without.map(|w| held(w) / held(&disc.fit).max(1e-12)),
                 "acts_alike_here": acts_alike(disc, term),
             })
@@ -176,10 +175,10 @@ fn discovered(d: &Diagnosis) -> Vec<Value> {
 /// The terms dropped for acting like `term` on this recording, each with the test that would
 /// tell them apart.
 fn acts_alike(
-    disc: &super::discover::Discovery,
-    term: super::discover::library::TermForm,
+    disc: &crate::diagnose::search::discover::Discovery,
+    term: crate::diagnose::evidence::terms::TermForm,
 ) -> Value {
-    use super::discover::library::form_name;
+    use crate::diagnose::evidence::terms::form_name;
     disc.alike
         .iter()
         .filter(|(kept, _)| *kept == term)
@@ -188,7 +187,7 @@ fn acts_alike(
             json!({
                 "balance": dropped.balance.name(),
                 "form": d,
-                "why": format!("on this recording {k} and {d} move the prediction alike (|cos| > {}): one coefficient for both, the simpler form kept", super::discover::ALIKE),
+                "why": format!("on this recording {k} and {d} move the prediction alike (|cos| > {}): one coefficient for both, the simpler form kept", crate::diagnose::search::discover::ALIKE),
                 "tells_apart": format!("a test in which {k} and {d} differ (the two signals apart in sign or shape)"),
             })
         })
@@ -199,7 +198,7 @@ fn still_missing(d: &Diagnosis) -> Value {
     let (channel, ratio) = d.still_missing;
     let position = d.final_fit.window.channel_ms("position").sqrt();
     json!({ "position_rms_over_noise": position, "worst_channel": channel, "worst_over_noise": ratio,
-            "visible": ratio > rules::UNEXPLAINED_RATIO })
+            "visible": ratio > compare::UNEXPLAINED_RATIO })
 }
 
 fn data_quality(d: &Diagnosis) -> Value {
@@ -216,8 +215,8 @@ fn next_test_json(d: &Diagnosis) -> Value {
         None => Value::Null,
         Some(t) => json!({
             "separates": t.separates, "input_csv": "next_test.csv",
-            "mode": if t.excitation.mode == super::recording::Mode::OpenLoop { "open_loop" } else { "closed_loop" },
-            "excitation": t.excitation.name, "duration_s": super::next_test::TEST_S,
+            "mode": t.excitation.mode.name(),
+            "excitation": t.excitation.name, "duration_s": crate::diagnose::decision::next_test::TEST_S,
             "channels": t.channels, "predicted_difference_noise_ratio": t.predicted_difference_noise_ratio,
             "tried": t.tried.iter().map(|(n, r, ok)| json!({"excitation": n, "predicted_difference_noise_ratio": r, "within_limits": ok})).collect::<Vec<_>>() }),
     }
@@ -231,7 +230,7 @@ pub fn fitted_parameters(d: &Diagnosis, uncertain: &[usize]) -> Map<String, Valu
         parameters_map(&d.final_fit, false, uncertain)
     };
     if d.named
-        .contains(&super::effects::Effect::SupplyPressureDroop)
+        .contains(&crate::effects::Effect::SupplyPressureDroop)
     {
         fitted.insert("supply.model".into(), json!(1.0));
     }
@@ -281,7 +280,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "discovered": discovered(d),
         "discovered_largest_alikeness": d.carried_discovery().and_then(|x| x.largest_alikeness),
         "probability_notes": standing_notes(d),
-        "parameter_uncertainty_method": INTERVAL_METHOD,
+        "parameter_uncertainty_method": fit::INTERVAL_METHOD,
         "alternatives": alternatives,
         "probabilities": sel.probabilities.iter().map(|w| (w.label.clone(), json!(w.probability))).collect::<Map<_, _>>(),
         "suspect_parameters": suspects,
@@ -298,9 +297,9 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "candidates": candidates(d, rec, &uncertain),
         "unexplained": d.unexplained,
         "noise": { "position_std": d.position_noise, "nominal_residual_over_noise": d.noise_ratio },
-        "thresholds": { "none_below_noise_ratio": rules::NONE_RATIO, "unexplained_above_noise_ratio": rules::UNEXPLAINED_RATIO,
-                        "bic_margin": rules::BIC_MARGIN, "heldout_gain": rules::HELDOUT_GAIN,
-                        "separation_noise_ratio": rules::SEPARATION, "close_odds": rules::CLOSE_ODDS,
+        "thresholds": { "none_below_noise_ratio": compare::NONE_RATIO, "unexplained_above_noise_ratio": compare::UNEXPLAINED_RATIO,
+                        "bic_margin": compare::BIC_MARGIN, "heldout_gain": compare::HELDOUT_GAIN,
+                        "separation_noise_ratio": compare::SEPARATION, "close_odds": rules::CLOSE_ODDS,
                         "other_floor_noise_ratio": rules::OTHER_FLOOR },
         "calibrated_fmu": "HydroWave.fmu",
         "fmu_changed": d.changes_model()
@@ -341,12 +340,12 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), FileError> {
     if let Some(nt) = &d.next_test {
         let mm = |v: &[f64]| v.iter().map(|x| x * 1e3).collect::<Vec<_>>();
         let drive_label = match nt.excitation.mode {
-            super::recording::Mode::OpenLoop => "command [V]",
-            super::recording::Mode::ClosedLoop => "reference [mm]",
+            crate::recording::Mode::OpenLoop => "command [V]",
+            crate::recording::Mode::ClosedLoop => "reference [mm]",
         };
         let drive = match nt.excitation.mode {
-            super::recording::Mode::OpenLoop => nt.excitation.drive.clone(),
-            super::recording::Mode::ClosedLoop => mm(&nt.excitation.drive),
+            crate::recording::Mode::OpenLoop => nt.excitation.drive.clone(),
+            crate::recording::Mode::ClosedLoop => mm(&nt.excitation.drive),
         };
         // Only the inputs the test moves (a hold under load keeps the valve command at zero).
         let mut panels = vec![];
@@ -475,12 +474,15 @@ fn write_all(
     write("report.json", &json)?;
     plots(rec, d, dir)?;
     if let Some(t) = &d.next_test {
-        super::next_test::write_csv(t, &dir.join("next_test.csv"))?;
+        crate::diagnose::decision::next_test::write_csv(t, &dir.join("next_test.csv"))?;
     }
-    write("report.md", &super::html::markdown(d, &report, elapsed_s))?;
+    write(
+        "report.md",
+        &crate::diagnose::output::html::markdown(d, &report, elapsed_s),
+    )?;
     write(
         "report.html",
-        &super::html::html(d, &report, dir, elapsed_s)?,
+        &crate::diagnose::output::html::html(d, &report, dir, elapsed_s)?,
     )?;
     let starts: Vec<(String, f64)> = crate::model::params::VARIABLES
         .iter()

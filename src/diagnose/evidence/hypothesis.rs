@@ -3,8 +3,8 @@
 //! library beyond the vocabulary. Each says which parameters a fit may move and how it changes
 //! the rig's parameters.
 
-use super::discover::library::{coefficient_limit, TermForm};
-use super::effects::{Effect, FitParameter, Scale};
+use crate::diagnose::evidence::terms::{coefficient_limit, TermForm};
+use crate::effects::{Effect, FitParameter, Scale};
 use crate::model::correction::{Form, SLOTS};
 use crate::model::params::{param, parameter_info};
 use crate::model::Parameters;
@@ -71,7 +71,7 @@ pub fn readable_label(label: &str) -> String {
 
 impl Hypothesis {
     /// The name used in reports and probabilities: effect names joined by '+', "none", or
-    /// "stated:<parameter>".
+    /// `"stated:<parameter>"`.
     pub fn label(&self) -> String {
         match self {
             Hypothesis::Nominal => "none".into(),
@@ -88,7 +88,7 @@ impl Hypothesis {
                     format!(
                         "{}:{}",
                         t.balance.name(),
-                        super::discover::library::form_name(t)
+                        crate::diagnose::evidence::terms::form_name(t)
                     )
                 }));
                 parts.join("+")
@@ -143,7 +143,10 @@ impl Hypothesis {
                     free.push(FitParameter::new(i + 1, -c, c, Scale::Linear, &[]));
                     if t.form == Form::Periodic {
                         let pi = std::f64::consts::PI;
-                        let (f, span) = (t.frequency_hz(), super::discover::FREQUENCY_SPAN);
+                        let (f, span) = (
+                            t.frequency_hz(),
+                            crate::diagnose::evidence::terms::FREQUENCY_SPAN,
+                        );
                         free.push(FitParameter::new(
                             i + 2,
                             f * (1.0 - span),

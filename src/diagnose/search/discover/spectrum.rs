@@ -1,8 +1,8 @@
 //! The frequencies the residual's spectrum shows: sharp peaks of the periodogram of the current
 //! model's residual, where the sinusoids of the library are tried (and their frequency refined
-//! by the fit, within `FREQUENCY_SPAN`).
+//! by the fit, within `terms::FREQUENCY_SPAN`).
 
-use super::super::fit::{Dataset, Fitted};
+use crate::diagnose::evidence::fit::{Dataset, Fitted};
 
 /// Frequencies tried, log-spaced.
 const GRID: usize = 400;
@@ -10,8 +10,6 @@ const GRID: usize = 400;
 const PROMINENCE: f64 = 10.0;
 /// Peaks kept at most.
 const PEAKS: usize = 2;
-/// How far a fit may move a sinusoid's frequency from its peak, relative.
-pub const FREQUENCY_SPAN: f64 = 0.05;
 
 /// The periodogram of `r` at times `t` (missing samples left out) at frequency `f`.
 fn power(t: &[f64], r: &[f64], f: f64) -> f64 {

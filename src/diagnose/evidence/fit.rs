@@ -6,11 +6,11 @@
 //! Memory is bounded by design: a fit only simulates each recording's analysis window (at most
 //! `MAX_ANALYSIS_ROWS` rows), and keeps one residual vector and one Jacobian of that size.
 
-use super::effects::{FitParameter, Scale};
-use super::hypothesis::Hypothesis;
-use super::recording::Recording;
-use super::replay::{replay, Trace};
+use crate::diagnose::evidence::hypothesis::Hypothesis;
+use crate::diagnose::evidence::replay::{replay, Trace};
+use crate::effects::{FitParameter, Scale};
 use crate::model::Parameters;
+use crate::recording::Recording;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use std::cell::RefCell;
@@ -714,6 +714,9 @@ fn start_points(
     starts.extend(extra.iter().cloned());
     starts
 }
+
+/// How the intervals are made (said in the report; `intervals` below).
+pub const INTERVAL_METHOD: &str = "curvature of the fit (Gauss-Newton J^T J at the optimum), scaled by the residual variance times the residuals' autocorrelation time plus a model-form tolerance of 0.05 noise standard deviations per row, mapped through the bounded fit coordinates";
 
 /// 95 % intervals from the curvature J^T J at the optimum, scaled by the residual variance and
 /// the residuals' autocorrelation time, mapped through the tanh coordinates (so they stay

@@ -1,13 +1,14 @@
 //! The decision: every hypothesis weighed with its standing, the probability space and the
-//! verdict it gives (both in rules.rs), the model the report's `final` is, the alternatives and
+//! verdict it gives (the space in `rules`, the verdict read from it here), the model the report's `final` is, the alternatives and
 //! what separates them, the two hypotheses a next test must separate, and the sentence that
 //! says why.
 
-use super::effects::Effect;
-use super::fit::{Dataset, Fitted};
-use super::hypothesis::Hypothesis;
-use super::rules::{self, Candidate, Comparison, Kind, Standing, Weight};
-use super::select::{Structures, Suspect};
+use crate::diagnose::decision::rules::{self, Candidate, Kind, Standing, Weight};
+use crate::diagnose::evidence::compare::{self, Comparison};
+use crate::diagnose::evidence::fit::{Dataset, Fitted};
+use crate::diagnose::evidence::hypothesis::Hypothesis;
+use crate::diagnose::search::select::{Structures, Suspect};
+use crate::effects::Effect;
 use crate::model::params::parameter_info;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,7 +96,7 @@ fn best_part(ev: &Evidence, f: &Fitted) -> String {
         .unwrap_or_else(|| "none".into())
 }
 
-/// Every hypothesis weighed, once each, with its standing (rules.rs, module doc).
+/// Every hypothesis weighed, once each, with its standing (`rules`, module doc).
 pub fn candidates<'a>(ev: &'a Evidence) -> Vec<Candidate<'a>> {
     let data = ev.data;
     let mut out = vec![Candidate {
@@ -173,7 +174,7 @@ pub fn candidates<'a>(ev: &'a Evidence) -> Vec<Candidate<'a>> {
 pub fn decide(ev: &Evidence) -> Selection {
     let cands = candidates(ev);
     let space = rules::probabilities(ev.data, &cands);
-    let verdict = rules::verdict(&space);
+    let verdict = verdict(&space);
     let fit_of = |label: &str| {
         cands
             .iter()
@@ -224,7 +225,7 @@ fn separation(lead: Option<&Fitted>, alt: Option<&Fitted>) -> String {
 /// What the final model still leaves, said in the sentence when it is visible.
 pub fn still_missing_clause(f: &Fitted) -> String {
     let (channel, ratio) = f.window.worst_channel();
-    if ratio > rules::UNEXPLAINED_RATIO {
+    if ratio > compare::UNEXPLAINED_RATIO {
         format!(
             "; something is still missing: the final model leaves {ratio:.1} x noise in {channel}"
         )
@@ -291,7 +292,7 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
         .max_by(|a, b| a.log_weight.total_cmp(&b.log_weight))
         .map(|w| w.label.clone())
         .unwrap_or_else(|| "none".into());
-    let said = super::hypothesis::readable_label(&best);
+    let said = crate::diagnose::evidence::hypothesis::readable_label(&best);
     let bound = space.iter().find_map(|w| match &w.standing {
         Standing::AtBound(name) if w.label == best => Some(name.clone()),
         _ => None,
@@ -319,4 +320,26 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
         "no hypothesis of the vocabulary accounts for the residual (other p = {:.2}): the closest, {said}{leaves}{why}",
         rules::probability_of(space, "other")
     )
+}
+
+/// The verdict: a function of the space alone (`rules`' module doc). `space` is most probable first.
+pub fn verdict(space: &[Weight]) -> Verdict {
+    let Some(lead) = space.first() else {
+        return Verdict::None;
+    };
+    let close: Vec<&Weight> = space[1..]
+        .iter()
+        .filter(|w| rules::close_to_leader(space, w))
+        .collect();
+    match lead.kind {
+        Kind::Other | Kind::Stated => Verdict::Unexplained,
+        Kind::None if close.iter().any(|w| w.kind == Kind::Effects) => Verdict::Inconclusive,
+        Kind::None => Verdict::None,
+        Kind::Effects if lead.standing == Standing::Weak => Verdict::Inconclusive,
+        Kind::Effects => match close.first() {
+            None => Verdict::Named,
+            Some(w) if w.kind == Kind::None => Verdict::Inconclusive,
+            Some(_) => Verdict::Ambiguous,
+        },
+    }
 }

@@ -1,7 +1,7 @@
 //! Regime tagging: windows of the recording labelled by what the rig was doing, so that a
 //! residual can be localised ("at velocity reversals", "at step onsets") before it is named.
 
-use super::recording::{Mode, Recording};
+use crate::recording::{Mode, Recording};
 
 pub const REGIMES: [&str; 7] = [
     "velocity_reversal",

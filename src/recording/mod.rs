@@ -1,54 +1,19 @@
 //! A rig recording (docs/diagnosis.md): `NAME.csv` with its sidecar `NAME.json`, checked on
-//! the way in so that every error names the file, the line and the column.
+//! the way in so that every error names the file, the line and the column. The format is
+//! written here once: the emulator writes recordings through it and the diagnosis reads them
+//! through it; `quality` and `regimes` say what a recording holds before any model sees it.
+
+pub mod format;
+pub mod quality;
+pub mod regimes;
+
+pub use format::{Mode, Sensor, CHANNELS};
+use format::{SidecarFile, FORMAT};
 
 use crate::model::params::{variable_by_name, Causality};
 use crate::model::{param, ModelError, Parameters};
-use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// Channels the workflow reads; other columns are ignored.
-pub const CHANNELS: [&str; 9] = [
-    "time",
-    "position",
-    "valve_command",
-    "position_reference",
-    "spool_feedback",
-    "pressure_a",
-    "pressure_b",
-    "supply_pressure",
-    "pto_force",
-];
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
-    OpenLoop,
-    ClosedLoop,
-}
-
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Sensor {
-    pub noise_std: Option<f64>,
-    pub resolution: Option<f64>,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SidecarFile {
-    format: String,
-    #[serde(default)]
-    description: String,
-    mode: String,
-    #[serde(default)]
-    parameters: BTreeMap<String, f64>,
-    #[serde(default)]
-    initial: BTreeMap<String, f64>,
-    #[serde(default)]
-    uncertain: BTreeMap<String, [f64; 2]>,
-    #[serde(default)]
-    sensors: BTreeMap<String, Sensor>,
-}
 
 /// A recording, read and checked.
 #[derive(Clone, Debug)]
@@ -66,11 +31,13 @@ pub struct Recording {
     pub channels: BTreeMap<String, Vec<f64>>,
 }
 
-/// Recording errors are diagnosis errors: one type, one message that names file, line, column.
-pub use super::DiagnoseError as RecordingError;
+/// A recording or sidecar that cannot be read as one: the message names file, line, column.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RecordingError(pub String);
 
 fn err<T>(msg: String) -> Result<T, RecordingError> {
-    Err(RecordingError::Recording(msg))
+    Err(RecordingError(msg))
 }
 
 impl Recording {
@@ -123,7 +90,7 @@ impl Recording {
         }
         let sidecar_path = csv.with_extension("json");
         let text = std::fs::read_to_string(&sidecar_path).map_err(|e| {
-            RecordingError::Recording(format!(
+            RecordingError(format!(
                 "{}: cannot read the sidecar: {e}",
                 sidecar_path.display()
             ))
@@ -173,14 +140,8 @@ impl Recording {
         columns: Vec<Vec<f64>>,
     ) -> Result<Recording, RecordingError> {
         let col = |name: &str| headers.iter().position(|h| h == name);
-        let mode_name = match side.mode {
-            Mode::OpenLoop => "open_loop",
-            Mode::ClosedLoop => "closed_loop",
-        };
-        let required = match side.mode {
-            Mode::OpenLoop => ["time", "position", "valve_command"],
-            Mode::ClosedLoop => ["time", "position", "position_reference"],
-        };
+        let mode_name = side.mode.name();
+        let required = [format::TIME, format::POSITION, side.mode.drive_channel()];
         for r in required {
             if col(r).is_none() {
                 return err(format!(
@@ -318,26 +279,25 @@ impl Sidecar {
     /// `origin` names the sidecar in messages (its path, or what stands for it).
     fn parse(text: &str, origin: &str) -> Result<Sidecar, RecordingError> {
         let side: SidecarFile = serde_json::from_str(text).map_err(|e| {
-            RecordingError::Recording(format!(
+            RecordingError(format!(
                 "{origin}: line {}, column {}: {e}",
                 e.line(),
                 e.column()
             ))
         })?;
-        if side.format != "hydrowave-recording/1" {
+        if side.format != FORMAT {
             return err(format!(
-                "{origin}: format is '{}', expected 'hydrowave-recording/1'",
+                "{origin}: format is '{}', expected '{FORMAT}'",
                 side.format
             ));
         }
-        let mode = match side.mode.as_str() {
-            "open_loop" => Mode::OpenLoop,
-            "closed_loop" => Mode::ClosedLoop,
-            m => {
-                return err(format!(
-                    "{origin}: mode '{m}' is neither open_loop nor closed_loop"
-                ))
-            }
+        let Some(mode) = Mode::from_name(&side.mode) else {
+            return err(format!(
+                "{origin}: mode '{}' is neither {} nor {}",
+                side.mode,
+                Mode::OpenLoop.name(),
+                Mode::ClosedLoop.name()
+            ));
         };
         let line_of = |key: &str| {
             text.lines()
@@ -369,12 +329,12 @@ fn sidecar_parameters(
     origin: &str,
     line_of: &dyn Fn(&str) -> String,
 ) -> Result<Parameters, RecordingError> {
-    let side_err = |e: ModelError| RecordingError::Recording(format!("{origin}: {e}"));
+    let side_err = |e: ModelError| RecordingError(format!("{origin}: {e}"));
     let mut params = Parameters::default();
     for (k, &v) in &side.parameters {
         params
             .set_by_name(k, v)
-            .map_err(|e| RecordingError::Recording(format!("{origin}: {}{e}", line_of(k))))?;
+            .map_err(|e| RecordingError(format!("{origin}: {}{e}", line_of(k))))?;
     }
     for (k, &v) in &side.initial {
         let name = format!("initial.{k}");
@@ -439,10 +399,10 @@ fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), RecordingErr
     let mut rdr = csv::ReaderBuilder::new()
         .flexible(false)
         .from_path(csv)
-        .map_err(|e| RecordingError::Recording(format!("{file}: cannot read: {e}")))?;
+        .map_err(|e| RecordingError(format!("{file}: cannot read: {e}")))?;
     let headers: Vec<String> = rdr
         .headers()
-        .map_err(|e| RecordingError::Recording(format!("{file}: line 1: {e}")))?
+        .map_err(|e| RecordingError(format!("{file}: line 1: {e}")))?
         .iter()
         .map(|h| h.trim().to_string())
         .collect();
@@ -456,8 +416,7 @@ fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), RecordingErr
     let mut columns: Vec<Vec<f64>> = vec![vec![]; headers.len()];
     for (row, rec) in rdr.records().enumerate() {
         let line = row + 2;
-        let rec =
-            rec.map_err(|e| RecordingError::Recording(format!("{file}: line {line}: {e}")))?;
+        let rec = rec.map_err(|e| RecordingError(format!("{file}: line {line}: {e}")))?;
         for (i, column) in columns.iter_mut().enumerate().filter(|(i, _)| wanted[*i]) {
             let cell = rec.get(i).unwrap_or("").trim();
             let name = &headers[i];

@@ -1,8 +1,8 @@
 //! The human-readable reports: report.html (one self-contained page, plots embedded, read first
 //! by the engineer) and report.md, both drawn from the same report.json values.
 
-use super::verdict::Verdict;
-use super::Diagnosis;
+use crate::diagnose::decision::verdict::Verdict;
+use crate::diagnose::Diagnosis;
 use crate::files::FileError;
 use base64::Engine as _;
 use serde_json::Value;
@@ -24,7 +24,7 @@ pub fn headline(d: &Diagnosis) -> String {
     let stated_leads = s
         .probabilities
         .first()
-        .is_some_and(|w| w.kind == super::rules::Kind::Stated);
+        .is_some_and(|w| w.kind == crate::diagnose::decision::rules::Kind::Stated);
     let found = found.join("; ");
     let carries = carries(d, &found);
     let todo = match s.verdict {
@@ -55,7 +55,7 @@ fn carries(d: &Diagnosis, found: &str) -> String {
         return "The FMU is left at the nominal model.".into();
     }
     // Discovered terms (balance:form) are said through `found`; effects and corrected values here.
-    let label = super::hypothesis::readable_label(&d.final_fit.label());
+    let label = crate::diagnose::evidence::hypothesis::readable_label(&d.final_fit.label());
     let effects = label
         .split(" + ")
         .filter(|part| !part.contains(':') && *part != "none")
@@ -82,7 +82,7 @@ fn esc(s: &str) -> String {
 /// A report value in engineering form with its unit.
 fn eng(v: &Value, unit: &str) -> String {
     v.as_f64()
-        .map(|x| super::units::engineering(x, unit))
+        .map(|x| crate::units::engineering(x, unit))
         .unwrap_or_default()
 }
 
@@ -173,13 +173,13 @@ fn probability_rows(report: &Value) -> Vec<Vec<String>> {
             if k == "other" && discovered {
                 n = "outside the vocabulary: its form, found in the correction library, is under \"Found beyond the vocabulary\"".into();
             }
-            vec![super::hypothesis::readable_label(&k), format!("{v:.3}"), n]
+            vec![crate::diagnose::evidence::hypothesis::readable_label(&k), format!("{v:.3}"), n]
         })
         .collect();
     if !small.is_empty() {
         let names: Vec<String> = small
             .iter()
-            .map(|x| super::hypothesis::readable_label(&x.0))
+            .map(|x| crate::diagnose::evidence::hypothesis::readable_label(&x.0))
             .collect();
         rows.push(vec![
             format!("{} more: {}", small.len(), names.join(", ")),
@@ -269,7 +269,7 @@ figure{margin:1em 0}figcaption{color:#555;font-size:.9em}";
 
 /// The summary under the verdict: what the models leave, what remains.
 fn summary(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
-    let mm = |m: f64| super::units::engineering(m, "m");
+    let mm = |m: f64| crate::units::engineering(m, "m");
     let still = &report["still_missing"];
     let left = if still["visible"].as_bool().unwrap_or(false) {
         format!(
@@ -338,7 +338,7 @@ fn model_sections(report: &Value) -> String {
         s.push_str(&table(&["parameter", "value", "95 % interval"], &params));
         s.push_str(&format!(
             "<p>Intervals: {}.</p>",
-            esc(super::report::INTERVAL_METHOD)
+            esc(crate::diagnose::evidence::fit::INTERVAL_METHOD)
         ));
     }
     for b in report["bounds_reached"].as_array().into_iter().flatten() {
@@ -390,7 +390,7 @@ fn where_and_next(d: &Diagnosis, report: &Value, dir: &Path) -> Result<String, F
     )?);
     if let Some(t) = &d.next_test {
         s.push_str(&format!("<h2>What to do next</h2><p>Play <code>next_test.csv</code> ({}, {} s) on the rig, record {}, then run <code>hydrowave diagnose {} NEXT.csv --out OUT</code>. Predicted difference between {} and {}: {:.1} x noise.</p>",
-            esc(&t.excitation.name), super::next_test::TEST_S, esc(&t.channels.join(", ")), esc(&d.recording),
+            esc(&t.excitation.name), crate::diagnose::decision::next_test::TEST_S, esc(&t.channels.join(", ")), esc(&d.recording),
             esc(&t.separates[0]), esc(&t.separates[1]), t.predicted_difference_noise_ratio));
         s.push_str(&image(
             dir,
@@ -446,7 +446,7 @@ fn md_table(s: &mut String, head: &[&str], rows: &[Vec<String>]) {
 /// The same content as Markdown, with the plots beside it.
 pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     let mut s = String::new();
-    let mm = |m: f64| super::units::engineering(m, "m");
+    let mm = |m: f64| crate::units::engineering(m, "m");
     line(
         &mut s,
         &format!("# Diagnosis of {}\n\n**{}**\n", d.recording, headline(d)),

@@ -8,6 +8,9 @@
 
 use crate::model::correction::{Balance, Form, Rate, Shape, Var, BALANCES, RATES, SHAPES, VARS};
 
+/// How far a fit may move a sinusoid's frequency from its spectral peak, relative.
+pub const FREQUENCY_SPAN: f64 = 0.05;
+
 /// One term of the library: a form in a balance (and, for a sinusoid, its frequency).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct TermForm {
@@ -154,7 +157,7 @@ fn form_words(t: &TermForm) -> String {
 
 /// What a term acts on, in words, and its coefficient in engineering units (signed).
 fn subject(balance: Balance, c: f64) -> (&'static str, String) {
-    use super::super::units::engineering;
+    use crate::units::engineering;
     match balance {
         Balance::Spool => ("the valve's effective command", engineering(c, "V")),
         Balance::FlowA => ("the flow into chamber A", engineering(c * 60e3, "L/min")),

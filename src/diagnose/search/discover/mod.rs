@@ -1,8 +1,8 @@
 //! Beyond the vocabulary: when neither an effect nor a stated value explains the residual, find
-//! the form of what is missing among the terms of the correction library (`library.rs`), fit it
+//! the form of what is missing among the terms of the correction library (`evidence::terms`), fit it
 //! by simulation error over every measured channel (as an effect is fitted, never by
 //! differentiating noisy signals), and keep the terms that pass an effect's evidence rules
-//! (`rules.rs`). Forward selection from the nominal model over the library's terms and the
+//! (`evidence::compare`). Forward selection from the nominal model over the library's terms and the
 //! vocabulary's effects alike, one member at a time, each convincing over the model it extends;
 //! then drop-one over every member.
 //!
@@ -11,17 +11,14 @@
 //! terms, and every effect not yet in, Levenberg-Marquardt over every channel) -> accept the one
 //! with the lowest BIC that convinces -> again, up to `MAX_TERMS` terms -> drop-one.
 
-pub mod library;
 mod spectrum;
 
-pub use spectrum::FREQUENCY_SPAN;
-
-use super::effects::ALL;
-use super::fit::{fit, Dataset, Fitted, Rows};
-use super::hypothesis::Hypothesis;
-use super::rules::{self, Comparison};
+use crate::diagnose::evidence::compare::{self, Comparison};
+use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
+use crate::diagnose::evidence::hypothesis::Hypothesis;
+use crate::diagnose::evidence::terms::{self, coefficient_limit, TermForm};
+use crate::effects::ALL;
 use crate::model::correction::Balance;
-use library::{coefficient_limit, TermForm};
 use rayon::prelude::*;
 
 /// Terms a discovery adds at most.
@@ -60,7 +57,7 @@ impl Discovery {
                 (
                     t,
                     slot,
-                    library::describe(&t, p.get(slot + 1), p.get(slot + 2)),
+                    terms::describe(&t, p.get(slot + 1), p.get(slot + 2)),
                 )
             })
             .collect()
@@ -169,7 +166,7 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
     let supply_varies = rec.params.get(crate::model::param::SUPPLY_MODEL) != 0.0;
     let freqs = spectrum::peaks(data, base);
     let have = base.hypothesis.terms();
-    library::library(supply_varies, &freqs)
+    terms::library(supply_varies, &freqs)
         .into_iter()
         .filter(|t| !have.contains(t))
         .filter(|t| {
@@ -199,7 +196,7 @@ fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) 
         .map(|s| (extended(&base.hypothesis, &[s.term]), s.start))
         .collect();
     let have = base.hypothesis.effects();
-    if have.len() < rules::MAX_EFFECTS {
+    if have.len() < compare::MAX_EFFECTS {
         for e in ALL.iter().filter(|e| !have.contains(e)) {
             let mut effects = have.to_vec();
             effects.push(*e);
@@ -246,7 +243,7 @@ fn without(data: &Dataset, f: &Fitted, drop: Member) -> Option<Fitted> {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Member {
-    Effect(super::effects::Effect),
+    Effect(crate::effects::Effect),
     Term(TermForm),
 }
 
@@ -286,7 +283,7 @@ pub fn discover(
 ) -> Option<Discovery> {
     let base = nominal;
     let mut current = start.clone();
-    while rules::leaves_residual(&current) {
+    while compare::leaves_residual(&current) {
         match next_member(data, &current, progress) {
             Some(f) => {
                 progress(&f.label());

@@ -2,7 +2,7 @@
 //! spikes, dropouts, jittered sample times). They are found and set aside before anything is
 //! fitted, and counted in the report's `data_quality`, so that none of them can become an effect.
 
-use super::recording::Recording;
+use crate::recording::Recording;
 
 /// Measured channels screened for outliers (inputs are what the rig was told, never cleaned).
 pub const MEASURED: [&str; 5] = [

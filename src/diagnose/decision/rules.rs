@@ -1,16 +1,6 @@
-//! The selection rules and the verdict, all in this file, all relative to the measured noise
-//! (none of them knows the answer).
-//!
-//! **Evidence** (which structures are accepted). Every hypothesis is compared with the one it
-//! would replace by the same test, *convincing*: BIC on the training rows drops by more than
-//! `BIC_MARGIN`, the noise-weighted residual of the held-out rows drops by at least
-//! `HELDOUT_GAIN`, the challenger's prediction differs visibly from the incumbent's (by at least
-//! `SEPARATION` noise standard deviations RMS in some channel), no measured channel's held-out
-//! residual grows beyond what the noise allows (`never_worse`: no channel is bought with
-//! another), and an effect's main parameter is not at the "absent" end of its range. The first effect must convince over the nominal model;
-//! each further effect (up to `MAX_EFFECTS`) over the structure it extends *and* over every
-//! structure that lacks one of its members (drop-one). A single effect that only *improves*
-//! (the BIC margin and some held-out gain, without the rest) stays weak.
+//! The probability space over every hypothesis weighed, relative to the measured noise (none of
+//! the rules knows the answer). Which structures the evidence accepts is decided in
+//! `evidence::compare`; the verdict read from this space in `verdict`.
 //!
 //! **Probabilities** (one space over every hypothesis weighed: `none`, each effect and fitted
 //! combination, each suspect stated value `stated:NAME`, a stated value corrected with an effect
@@ -48,29 +38,20 @@
 //! keeps) is evidence for those effects, or for `other` when it keeps none: it raises that
 //! label's log-weight to its own, less `TERM_SEARCH_PENALTY` per term.
 //!
-//! **Verdict** (a function of the space alone, `verdict`): the most probable hypothesis leads;
+//! **Verdict** (a function of the space alone, `verdict::verdict`): the most probable hypothesis leads;
 //! another is *close* when its probability is within `CLOSE_ODDS` of the leader's.
 //! `none` leads: `none` (or `inconclusive` if an effect is close). `other` or a `stated:` value
 //! leads: `unexplained`. Effects lead: `named`, unless another hypothesis is close (`ambiguous`;
 //! `inconclusive` when the close one is `none`) or the leader is a weak single effect
 //! (`inconclusive`).
 //!
-//! **Visible**: the nominal residual exceeds `NONE_RATIO` x noise in some channel; **still
-//! missing**: the final model leaves more than `UNEXPLAINED_RATIO` x noise.
-//!
 //! **A wrong stated value** is a hypothesis like any other; only a value refitted at least
 //! `WRONG_VALUE_CHANGE` away from the stated one enters the space (a few percent on a dimension
 //! is a tolerance, and it can mimic almost anything small).
 
-use super::fit::{Dataset, Fitted};
+use crate::diagnose::evidence::compare::{SEPARATION, UNEXPLAINED_RATIO};
+use crate::diagnose::evidence::fit::{Dataset, Fitted};
 
-pub const NONE_RATIO: f64 = 1.5;
-pub const UNEXPLAINED_RATIO: f64 = 1.5;
-pub const BIC_MARGIN: f64 = 10.0;
-pub const HELDOUT_GAIN: f64 = 0.2;
-/// Scatters of a held-out mean square that a channel may lose and still count as no worse.
-pub const HELD_SLACK: f64 = 3.0;
-pub const SEPARATION: f64 = 0.5;
 pub const CLOSE_ODDS: f64 = 20.0;
 /// What `other` reaches in each channel, noise units RMS: the noise and the model-form
 /// tolerance, the level at which a residual is called still missing.
@@ -84,78 +65,8 @@ pub const PENALTY: f64 = 1.5;
 /// Log-weight per discovered term for the search among the library's terms: picking the best of
 /// some 600 is worth about ln 600 of chance fit.
 pub const TERM_SEARCH_PENALTY: f64 = 6.5;
-/// Effects a structure may hold.
-pub const MAX_EFFECTS: usize = 3;
-/// The smallest relative change of a stated value that makes it a suspected mistake.
-pub const WRONG_VALUE_CHANGE: f64 = 0.1;
 /// Suspects listed in the report: those explaining at least this share of the nominal excess.
 pub const SUSPECT_LISTED_PERCENT: f64 = 10.0;
-
-/// How a challenger compares with an incumbent on the data.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Comparison {
-    pub bic_drop: f64,
-    pub heldout_gain: f64,
-    /// RMS difference of the two predictions, noise units, worst channel.
-    pub contribution: f64,
-    pub absent: bool,
-    /// Whether it predicts the held-out rows no worse in any channel (`never_worse`).
-    pub never_worse: bool,
-}
-
-impl Comparison {
-    pub fn of(data: &Dataset, challenger: &Fitted, incumbent: &Fitted) -> Self {
-        Comparison {
-            bic_drop: incumbent.bic - challenger.bic,
-            heldout_gain: 1.0 - challenger.held.rss / incumbent.held.rss.max(1e-300),
-            contribution: data.difference(&challenger.prediction, &incumbent.prediction),
-            absent: challenger.at_absent_bound(),
-            never_worse: never_worse(challenger, incumbent),
-        }
-    }
-
-    pub fn improves(&self) -> bool {
-        !self.absent && self.bic_drop > BIC_MARGIN && self.heldout_gain > 0.0
-    }
-
-    /// Improves, by enough on the held-out rows and visibly, and buys no channel with another.
-    pub fn convincing(&self) -> bool {
-        self.improves()
-            && self.heldout_gain >= HELDOUT_GAIN
-            && self.contribution >= SEPARATION
-            && self.never_worse
-    }
-}
-
-/// Whether `challenger` predicts the held-out rows at least as well as `incumbent` in every
-/// measured channel, within what the noise allows: a mean square over n rows with
-/// autocorrelation time tau scatters by sqrt(2 tau / n) of itself, and `HELD_SLACK` of those
-/// (against at least the noise) are not a loss.
-pub fn never_worse(challenger: &Fitted, incumbent: &Fitted) -> bool {
-    let tau = challenger.tau.max(incumbent.tau).max(1.0);
-    challenger.held.per_channel.iter().all(|&(name, ms, n)| {
-        let before = incumbent.held.channel_ms(name);
-        let scatter = (2.0 * tau / (n.max(1) as f64)).sqrt() * before.max(1.0);
-        ms <= before + HELD_SLACK * scatter
-    })
-}
-
-/// Whether the nominal model's residual stands above the noise.
-pub fn visible(nominal: &Fitted) -> bool {
-    nominal.window.max_ratio() > NONE_RATIO
-}
-
-/// Whether a model still leaves a residual above the noise.
-pub fn leaves_residual(f: &Fitted) -> bool {
-    f.window.max_ratio() > UNEXPLAINED_RATIO
-}
-
-/// Share of the nominal model's excess residual (above the noise floor) that `f` removes, %.
-pub fn explains_percent(nominal: &Fitted, f: &Fitted) -> f64 {
-    let floor = nominal.train.n as f64;
-    let excess = (nominal.train.rss - floor).max(1e-300);
-    (100.0 * (nominal.train.rss - f.train.rss) / excess).clamp(0.0, 100.0)
-}
 
 /// What kind of answer a hypothesis is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -251,7 +162,7 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
         .collect();
     let ms_nominal = candidates
         .iter()
-        .find(|c| c.fit.hypothesis == super::hypothesis::Hypothesis::Nominal)
+        .find(|c| c.fit.hypothesis == crate::diagnose::evidence::hypothesis::Hypothesis::Nominal)
         .map(|c| ms(c.fit))
         .unwrap_or_else(|| ms_best.clone());
     let ms_other: f64 = ms_best
@@ -331,27 +242,4 @@ pub fn close_to_leader(space: &[Weight], alt: &Weight) -> bool {
     space
         .first()
         .is_some_and(|lead| alt.probability * CLOSE_ODDS >= lead.probability)
-}
-
-/// The verdict: a function of the space alone (module doc). `space` is most probable first.
-pub fn verdict(space: &[Weight]) -> super::verdict::Verdict {
-    use super::verdict::Verdict;
-    let Some(lead) = space.first() else {
-        return Verdict::None;
-    };
-    let close: Vec<&Weight> = space[1..]
-        .iter()
-        .filter(|w| close_to_leader(space, w))
-        .collect();
-    match lead.kind {
-        Kind::Other | Kind::Stated => Verdict::Unexplained,
-        Kind::None if close.iter().any(|w| w.kind == Kind::Effects) => Verdict::Inconclusive,
-        Kind::None => Verdict::None,
-        Kind::Effects if lead.standing == Standing::Weak => Verdict::Inconclusive,
-        Kind::Effects => match close.first() {
-            None => Verdict::Named,
-            Some(w) if w.kind == Kind::None => Verdict::Inconclusive,
-            Some(_) => Verdict::Ambiguous,
-        },
-    }
 }

@@ -2,9 +2,9 @@
 //! the controller against `position_reference` (inputs held between rows, as a DAQ holds them;
 //! an open-loop command acts from its row on, which need not be a controller sample).
 
-use super::recording::Recording;
 use crate::model::params::{input, output, N_INPUTS};
 use crate::model::Parameters;
+use crate::recording::Recording;
 use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
 
 /// Modelled channels at every row of the recording.
