@@ -1,7 +1,8 @@
 //! The trust suite: recordings made with hidden effects (LuGre friction, a tighter solver, 500 Hz
 //! or 1 kHz, sensor noise and 16-bit quantisation, sidecars that never say the effect), two and
 //! three effects at once, DAQ faults, wrong stated values, look-alikes in position-only closed
-//! loop, and physics outside the vocabulary. Prints the confusion matrix by verdict, the
+//! loop, physics outside the vocabulary, and another rig's logs (100 Hz from mid-run, a
+//! pressure-compensated valve, a counterbalance valve). Prints the confusion matrix by verdict, the
 //! reliability table of the winners' probabilities and the interval coverage; asserts:
 //! no confidently wrong name, no spurious extra effect, every ambiguous (or rivalled) verdict
 //! holds the truth and its next tests (at most two, each designed from the joint diagnosis so
@@ -15,7 +16,9 @@ use hydrowave::diagnose::decision::next_test::write_csv;
 use hydrowave::diagnose::decision::verdict::Verdict;
 use hydrowave::diagnose::output::report::report_json;
 use hydrowave::diagnose::{diagnose, Diagnosis};
-use hydrowave::emulator::{outside_suite, suite, synthesize, trust_suite, InputSignal, Spec};
+use hydrowave::emulator::{
+    foreign_suite, outside_suite, suite, synthesize, trust_suite, InputSignal, Spec,
+};
 use hydrowave::model::params::param;
 use hydrowave::recording::Recording;
 use rayon::prelude::*;
@@ -193,7 +196,7 @@ fn heldout_shrink(d: &Diagnosis) -> f64 {
 
 /// What the suite demands of physics outside the vocabulary: no effect of it named, and a
 /// discovered term in the balance its physics enters that shrinks the held-out position RMS at
-/// least 3x.
+/// least 3x (of another rig's hardware, only the first: a term is welcome, not owed).
 fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
     let Some(hidden) = spec.hidden.first() else {
         return vec![];
@@ -206,7 +209,7 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
             d.named
         ));
     }
-    let Some(balance) = hidden.balance() else {
+    let Some(balance) = hidden.balance().filter(|_| !hidden.foreign_hardware()) else {
         return f;
     };
     let terms = d.final_fit.hypothesis.terms();
@@ -442,6 +445,7 @@ fn diagnosis_is_never_confidently_wrong_and_its_probabilities_mean_what_they_say
     let mut specs = suite(8.0);
     specs.extend(trust_suite(8.0));
     specs.extend(outside_suite(8.0));
+    specs.extend(foreign_suite(8.0));
     // HYDROWAVE_SUITE_ONLY=name runs the cases whose name holds it (to study them; the
     // reliability assertion then sees only those).
     if let Ok(only) = std::env::var("HYDROWAVE_SUITE_ONLY") {

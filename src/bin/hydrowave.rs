@@ -115,6 +115,10 @@ enum Command {
         /// valve null, a weight on the rod).
         #[arg(long)]
         outside: bool,
+        /// Also write the recordings of another rig: logged at 100 Hz from mid-run, a
+        /// pressure-compensated valve, a counterbalance valve in line B.
+        #[arg(long)]
+        foreign: bool,
         /// DAQ fault: this many outlier spikes per channel.
         #[arg(long, default_value_t = 0)]
         spikes: usize,
@@ -265,6 +269,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             rate,
             trust,
             outside,
+            foreign,
             spikes,
             dropouts,
             jitter,
@@ -286,6 +291,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             }
             if outside {
                 specs.extend(hydrowave::emulator::outside_suite(duration));
+            }
+            if foreign {
+                specs.extend(hydrowave::emulator::foreign_suite(duration));
             }
             for mut spec in specs {
                 if only

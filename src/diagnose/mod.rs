@@ -252,6 +252,15 @@ pub fn progress_percent(line: &str) -> Option<f64> {
 fn screen(recs: &mut [Recording]) -> Vec<DataQuality> {
     let mut found: Vec<DataQuality> = recs.iter_mut().map(quality::screen).collect();
     for (rec, q) in recs.iter_mut().zip(found.iter_mut()) {
+        q.start_from_first_row = rec.start.from_first_row.clone();
+        if let Some(window) = evidence::replay::settling_s(rec) {
+            let volts = evidence::replay::fit_controller_integral(rec, &rec.params, window);
+            rec.start.controller_integral_v = volts.unwrap_or(0.0);
+            quality::leave_out_start(rec, window);
+            q.left_out_at_start_s = window;
+        }
+    }
+    for (rec, q) in recs.iter_mut().zip(found.iter_mut()) {
         let Ok(nominal) = replay(rec, &rec.params, rec.len()) else {
             continue;
         };

@@ -26,4 +26,4 @@ pub use input::InputSignal;
 pub use physics::Hidden;
 pub use record::synthesize;
 pub use spec::{Excitation, Faults, Spec};
-pub use suites::{outside_suite, suite, trust_suite};
+pub use suites::{foreign_suite, outside_suite, suite, trust_suite};

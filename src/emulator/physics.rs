@@ -51,6 +51,14 @@ pub enum Hidden {
     /// The chamber-A pressure transducer reads this factor high (its calibration is off): the
     /// rig is the nominal one, only what the recording says of p_A is wrong.
     PressureSensorGain { gain: f64 },
+    /// Another rig's valve: a pressure compensator ahead of each inlet edge (P->A, P->B) holds
+    /// the pressure drop across it at no more than `margin_pa`, so that the flow follows the
+    /// spool whatever the load (a load-sensing valve's behaviour).
+    PressureCompensated { margin_pa: f64 },
+    /// Another rig's line: a counterbalance valve in line B lets oil out of chamber B only
+    /// against a back pressure `crack_pa` less `pilot_ratio` times p_A (its pilot), oil in
+    /// freely through its check valve.
+    CounterbalanceB { crack_pa: f64, pilot_ratio: f64 },
 }
 
 impl Hidden {
@@ -65,6 +73,8 @@ impl Hidden {
             Hidden::NullDrift { .. } => "null_drift",
             Hidden::Weight { .. } => "vertical_weight",
             Hidden::PressureSensorGain { .. } => "pressure_a_sensor_gain",
+            Hidden::PressureCompensated { .. } => "pressure_compensated_valve",
+            Hidden::CounterbalanceB { .. } => "counterbalance_valve_b",
         }
     }
 
@@ -79,7 +89,19 @@ impl Hidden {
             Hidden::WornEdgePb { .. } => Some(Balance::FlowB),
             Hidden::SupplyOscillation { .. } => Some(Balance::Supply),
             Hidden::PressureSensorGain { .. } => None,
+            Hidden::PressureCompensated { .. } => Some(Balance::FlowA),
+            Hidden::CounterbalanceB { .. } => Some(Balance::FlowB),
         }
+    }
+
+    /// Whether it is another rig's hardware rather than a missing effect of this one: the
+    /// diagnosis must end honestly on it (never worse, nothing at a bound, no vocabulary name),
+    /// and a discovered term is welcome but not owed.
+    pub fn foreign_hardware(self) -> bool {
+        matches!(
+            self,
+            Hidden::PressureCompensated { .. } | Hidden::CounterbalanceB { .. }
+        )
     }
 
     /// The factor by which the chamber-A transducer reads the true pressure.
@@ -129,6 +151,26 @@ impl WithHidden<'_> {
                 }
                 Hidden::WornEdgePb { loss } => {
                     d[state::PRESSURE_B] -= ev.beta_b / ev.volume_b * loss * ev.flows.q_pb;
+                }
+                Hidden::PressureCompensated { margin_pa } => {
+                    // An orifice's flow goes as the square root of its pressure drop.
+                    let share = |drop: f64| (margin_pa / drop.max(margin_pa)).sqrt() - 1.0;
+                    let (q_pa, q_pb) = (ev.flows.q_pa, ev.flows.q_pb);
+                    d[state::PRESSURE_A] += ev.beta_a / ev.volume_a * q_pa * share(ev.p_s - ev.p_a);
+                    d[state::PRESSURE_B] += ev.beta_b / ev.volume_b * q_pb * share(ev.p_s - ev.p_b);
+                }
+                Hidden::CounterbalanceB {
+                    crack_pa,
+                    pilot_ratio,
+                } => {
+                    let q_out = ev.flows.q_bt.max(0.0);
+                    let drop = (ev.p_b - ev.p_t).max(1.0);
+                    let back = (crack_pa - pilot_ratio * ev.p_a).max(0.0);
+                    // What is left of the drop past the back pressure, smoothed over 1 bar.
+                    let x = drop - back;
+                    let left = 0.5 * (x + (x * x + 1e10).sqrt());
+                    let passed = (left / drop).min(1.0).sqrt();
+                    d[state::PRESSURE_B] += ev.beta_b / ev.volume_b * q_out * (1.0 - passed);
                 }
                 _ => {}
             }

@@ -85,7 +85,7 @@ fn quantize(v: f64, step: f64) -> f64 {
 
 /// Sample times: on the grid, or jittered (the recorded times are the true sampling instants).
 fn sample_times(spec: &Spec, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let n = (spec.duration_s * spec.sample_rate_hz).round() as usize + 1;
+    let n = ((spec.duration_s + spec.lead_in_s) * spec.sample_rate_hz).round() as usize + 1;
     let dt = 1.0 / spec.sample_rate_hz;
     let j = spec.faults.jitter_s.min(0.4 * dt);
     (0..n)
@@ -146,6 +146,9 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
     };
     let times = sample_times(spec, &mut rng);
     let clean = simulate(&p, closed, &times, &drive, lugre, &spec.hidden)?;
+    // The rows the logger saw: from the end of the lead-in on.
+    let skip = (spec.lead_in_s * spec.sample_rate_hz).round() as usize;
+    let (times, clean) = (&times[skip..], &clean[skip..]);
     let (pos_noise, p_noise) = if spec.noise == 0 {
         (1e-5, 2e3)
     } else {
@@ -191,7 +194,7 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
                 values.push((noisy(v, &pres, &mut rng), p_noise));
             }
         }
-        let mut row = vec![format!("{t:.6}")];
+        let mut row = vec![format!("{:.6}", t - spec.lead_in_s)];
         for (i, (v, sigma)) in values.into_iter().enumerate() {
             let sign = if rng.gen::<bool>() { 1.0 } else { -1.0 };
             let spiked = if spikes.contains(&k) {
@@ -275,14 +278,20 @@ fn write_sidecar(
         let name = crate::model::params::parameter_info(index).name;
         side.parameters.insert(name.into(), value);
     }
-    side.initial = [
-        (format::POSITION, 0.0),
-        (format::PRESSURE_A, 5.0e6),
-        (format::PRESSURE_B, 5.0e6),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
+    // A log that starts mid-run cannot state where the rod was when the run started.
+    let stated_initial: &[(&str, f64)] = if spec.lead_in_s > 0.0 {
+        &[]
+    } else {
+        &[
+            (format::POSITION, 0.0),
+            (format::PRESSURE_A, 5.0e6),
+            (format::PRESSURE_B, 5.0e6),
+        ]
+    };
+    side.initial = stated_initial
+        .iter()
+        .map(|&(k, v)| (k.to_string(), v))
+        .collect();
     let sensor = |noise_std, resolution| Sensor {
         noise_std: Some(noise_std),
         resolution: Some(resolution),

@@ -66,6 +66,10 @@ pub struct Spec {
     pub position_only: bool,
     /// Play these inputs instead of the excitation (a next_test.csv).
     pub input: Option<InputSignal>,
+    /// Seconds the rig ran before the log starts, as a lab's logger started mid-run: 0 = the log
+    /// starts with the run and the sidecar states the initial values; more = the rod is in
+    /// motion at the first row and the sidecar states none (the log cannot know them).
+    pub lead_in_s: f64,
 }
 
 /// The faults of a data acquisition (spec: never to be named as effects).
@@ -98,6 +102,7 @@ impl Spec {
             rig: vec![],
             position_only: false,
             input: None,
+            lead_in_s: 0.0,
         }
     }
 
@@ -122,6 +127,8 @@ impl Spec {
             seed: self.seed + 5000 * round,
             faults: Faults::default(),
             input: Some(input),
+            // A next test is played on purpose, from rest, and logged from its start.
+            lead_in_s: 0.0,
             ..self.clone()
         }
     }

@@ -284,3 +284,47 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
         case(1608, OpenSteps, Hidden::PressureSensorGain { gain: 1.03 }),
     ]
 }
+
+/// Recordings of a rig that is not the sidecar's, logged the way labs log: at 100 Hz from a
+/// logger started mid-run (the rod in motion at the first row, no initial values stated), and
+/// valves and lines the sidecar does not describe (a pressure-compensated valve, a
+/// counterbalance valve in line B). The stated-geometry cases (a differential cylinder declared
+/// double-rod, an inclined load declared horizontal) are in `trust_suite`. Each must end
+/// honestly: never worse than the nominal model, nothing carried at a bound, no name from the
+/// vocabulary for hardware outside it.
+pub fn foreign_suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let logged = |name: &str, seed, excitation, lead_in_s| Spec {
+        name: name.into(),
+        excitation,
+        duration_s,
+        seed,
+        sample_rate_hz: 100.0,
+        lead_in_s,
+        ..Spec::plain()
+    };
+    let hardware = |seed, hidden: Hidden| Spec {
+        name: format!("foreign_{}", hidden.name()),
+        excitation: OpenSteps,
+        duration_s,
+        seed,
+        hidden: vec![hidden],
+        ..Spec::plain()
+    };
+    vec![
+        logged("log_100hz_moving_none", 1701, ClosedMultisine, 2.37),
+        Spec {
+            effects: vec![Effect::ValveDeadTime],
+            magnitude: 1,
+            ..logged("log_100hz_moving_dead_time", 1702, OpenTriangle, 0.63)
+        },
+        hardware(1703, Hidden::PressureCompensated { margin_pa: 20e5 }),
+        hardware(
+            1704,
+            Hidden::CounterbalanceB {
+                crack_pa: 80e5,
+                pilot_ratio: 1.0,
+            },
+        ),
+    ]
+}

@@ -6,9 +6,11 @@
 pub mod format;
 pub mod quality;
 pub mod regimes;
+pub mod start;
 
 pub use format::{Mode, Sensor, CHANNELS};
 use format::{SidecarFile, FORMAT};
+use start::{start_from_first_row, Start, Stated};
 
 use crate::model::params::{variable_by_name, Causality};
 use crate::model::{param, ModelError, Parameters};
@@ -29,6 +31,8 @@ pub struct Recording {
     pub time: Vec<f64>,
     /// Each channel present in the file; NaN marks an empty cell (a missing sample).
     pub channels: BTreeMap<String, Vec<f64>>,
+    /// Where the replay starts where the sidecar states no initial values.
+    pub start: Start,
 }
 
 /// A recording or sidecar that cannot be read as one: the message names file, line, column.
@@ -167,7 +171,7 @@ impl Recording {
                 time.len()
             ));
         }
-        Ok(Recording {
+        let mut rec = Recording {
             csv: csv.to_path_buf(),
             description: side.description,
             mode: side.mode,
@@ -176,7 +180,20 @@ impl Recording {
             sensors: side.sensors,
             time,
             channels,
-        })
+            start: Start::default(),
+        };
+        let noise = rec.noise(format::POSITION);
+        let mut params = rec.params.clone();
+        rec.start = start_from_first_row(&mut params, side.stated, &rec.time, &rec.channels, noise);
+        params.check_consistency().map_err(|e| {
+            RecordingError(format!(
+                "{}: the initial values from the first row ({}): {e}",
+                origin.name,
+                rec.start.from_first_row.join(", ")
+            ))
+        })?;
+        rec.params = params;
+        Ok(rec)
     }
 }
 
@@ -271,6 +288,7 @@ struct Sidecar {
     description: String,
     mode: Mode,
     params: Parameters,
+    stated: Stated,
     uncertain: Vec<(String, f64, f64)>,
     sensors: BTreeMap<String, Sensor>,
 }
@@ -312,10 +330,18 @@ impl Sidecar {
                 return err(format!("{origin}: unknown sensor '{k}'"));
             }
         }
+        let said = |k: &str| {
+            side.initial.contains_key(k) || side.parameters.contains_key(&format!("initial.{k}"))
+        };
+        let stated = Stated {
+            position: said(format::POSITION),
+            pressures: said(format::PRESSURE_A) || said(format::PRESSURE_B),
+        };
         Ok(Sidecar {
             description: side.description,
             mode,
             params,
+            stated,
             uncertain,
             sensors: side.sensors,
         })
@@ -345,10 +371,6 @@ fn sidecar_parameters(
         }
         params.set_by_name(&name, v).map_err(side_err)?;
     }
-    let stated = ["pressure_a", "pressure_b"].iter().any(|k| {
-        side.initial.contains_key(*k) || side.parameters.contains_key(&format!("initial.{k}"))
-    });
-    crate::model::initial::hold_the_load_unless_stated(&mut params, stated);
     let closed = mode == Mode::ClosedLoop;
     params
         .set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })

@@ -36,6 +36,11 @@ pub struct DataQuality {
     pub rate_hz: f64,
     /// RMS deviation of the sample intervals from their median, s.
     pub time_jitter_s: f64,
+    /// The initial values taken from the first row (the sidecar stated none), in words.
+    pub start_from_first_row: Vec<String>,
+    /// The first seconds of a closed-loop log started in motion, left out of every comparison:
+    /// the rig's controller there still remembers a history the log does not show.
+    pub left_out_at_start_s: f64,
 }
 
 impl DataQuality {
@@ -180,6 +185,20 @@ pub fn screen(rec: &mut Recording) -> DataQuality {
         gaps: gaps(rec, dt),
         rate_hz: 1.0 / dt,
         time_jitter_s: jitter,
+        start_from_first_row: vec![],
+        left_out_at_start_s: 0.0,
+    }
+}
+
+/// Empties the measured channels' cells of the first `seconds` (a start the replay cannot
+/// reproduce), as missing samples are: every comparison leaves them out alike.
+pub fn leave_out_start(rec: &mut Recording, seconds: f64) {
+    let t0 = rec.time[0];
+    let rows = rec.time.iter().take_while(|t| **t - t0 < seconds).count();
+    for name in MEASURED {
+        if let Some(c) = rec.channels.get_mut(name) {
+            c[..rows].iter_mut().for_each(|v| *v = f64::NAN);
+        }
     }
 }
 

@@ -275,6 +275,26 @@ impl Simulator {
         self.s.carried = Carried::every_step(self.s.carried.h_next);
     }
 
+    /// Puts the rod at `position_m`, everything else as it is (a replay that ran on ahead of a
+    /// log's first row to reach the motion there, moved back to where the log says the rod was).
+    /// In closed loop the controller's integral takes up the change of the error, so that the
+    /// command, and with it the motion, goes on as it was.
+    pub fn move_rod_to(&mut self, position_m: f64) {
+        let moved = position_m - self.s.x[crate::model::state::POSITION];
+        self.s.x[crate::model::state::POSITION] = position_m;
+        if self.rig.mode == ControllerMode::ClosedLoop {
+            self.s.pid.integral += self.rig.pid.kp * moved;
+            self.s.pid.previous_error -= moved;
+        }
+        self.s.carried.invalidate();
+    }
+
+    /// Adds `volts` to the controller's integral (a replay starting a mid-run log's closed loop
+    /// with the integral the rig's controller had built, which the log does not show).
+    pub fn add_to_controller_integral(&mut self, volts: f64) {
+        self.s.pid.integral += volts;
+    }
+
     pub fn set_tunable(&mut self, index: usize, value: f64) -> Result<(), SimError> {
         self.rig.set_tunable(index, value)?;
         self.s.carried.invalidate();

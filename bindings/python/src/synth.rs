@@ -3,7 +3,7 @@
 
 use crate::errors::RecordingError;
 use hydrowave::emulator::{
-    outside_suite, suite, synthesize as write, trust_suite, InputSignal, Spec,
+    foreign_suite, outside_suite, suite, synthesize as write, trust_suite, InputSignal, Spec,
 };
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -18,6 +18,7 @@ fn every(duration: f64) -> Vec<Spec> {
     let mut specs = suite(duration);
     specs.extend(trust_suite(duration));
     specs.extend(outside_suite(duration));
+    specs.extend(foreign_suite(duration));
     specs
 }
 

@@ -218,6 +218,8 @@ fn as_recording(rec: &Recording, ex: &Excitation, params: Parameters) -> Recordi
         sensors: rec.sensors.clone(),
         time: ex.time.clone(),
         channels,
+        // A next test is played on purpose, from rest.
+        start: Default::default(),
     }
 }
 

@@ -2,9 +2,9 @@
 //! the controller against `position_reference` (inputs held between rows, as a DAQ holds them;
 //! an open-loop command acts from its row on, which need not be a controller sample).
 
-use crate::model::params::{input, output, N_INPUTS};
+use crate::model::params::{input, output, param, N_INPUTS};
 use crate::model::Parameters;
-use crate::recording::Recording;
+use crate::recording::{Mode, Recording};
 use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
 
 /// Modelled channels at every row of the recording.
@@ -48,13 +48,134 @@ fn inputs_at(rec: &Recording, k: usize, held: &mut [f64; N_INPUTS]) {
     }
 }
 
+/// How long a replay runs ahead of a log's first row where the rod moves there: long against
+/// the valve's and the load's time constants (a few ms to tens of ms), short against a sea's
+/// period; a whole number of controller samples.
+const LEAD_IN_S: f64 = 0.2;
+
+/// A simulator at the recording's first row. From rest at the initial values; where the log
+/// starts with the rod in motion (`Recording::start`), from the motion the first row's inputs
+/// hold: open loop, the first command held for `LEAD_IN_S` from where the rod would have been;
+/// closed loop, the reference continued backwards along its first slope for `LEAD_IN_S`, which
+/// the controller follows into the first row; then the rod put where the first row says (the
+/// command kept: `Simulator::move_rod_to`). What a mid-run log cannot give is the rig's
+/// controller integral at its first row (the history of its errors; its difference decays with
+/// the integrator's time constant kp / ki, 5 s for the paper's gains): the replay adds what the
+/// diagnosis fitted (`fit_controller_integral`).
+/// Returns the simulator and the time of the first row on its clock.
+fn start(
+    rec: &Recording,
+    params: &Parameters,
+    held: &[f64; N_INPUTS],
+) -> Result<(Simulator, f64), SimError> {
+    let Some(v0) = rec.start.moving_m_s else {
+        let mut sim = Simulator::new(params.clone(), *held, 0.0, DEFAULT_TOLERANCE)?;
+        sim.jacobian_every_step();
+        return Ok((sim, 0.0));
+    };
+    let y0 = params.get(param::INITIAL_POSITION);
+    let half = 0.45 * params.get(param::CYLINDER_STROKE);
+    let mut p = params.clone();
+    let reference = rec
+        .channel("position_reference")
+        .filter(|_| rec.mode == Mode::ClosedLoop);
+    let slope = reference.and_then(|r| reference_slope(&rec.time, r));
+    let (r0, s) = match (reference, slope) {
+        (Some(r), Some(s)) => (r[0], s),
+        _ => (y0, v0),
+    };
+    p.set(
+        param::INITIAL_POSITION,
+        (y0 - v0 * LEAD_IN_S).clamp(-half, half),
+    )
+    .map_err(SimError::from)?;
+    let mut sim = Simulator::new(p, *held, 0.0, DEFAULT_TOLERANCE)?;
+    sim.jacobian_every_step();
+    let dt = sim.sample_time();
+    let samples = (LEAD_IN_S / dt).round() as usize;
+    for k in 0..samples {
+        if reference.is_some() {
+            let t_before = (samples - k) as f64 * dt;
+            sim.set_input(input::POSITION_REFERENCE, r0 - s * t_before)?;
+        }
+        sim.step_to((k + 1) as f64 * dt)?;
+    }
+    sim.move_rod_to(y0);
+    sim.add_to_controller_integral(rec.start.controller_integral_v);
+    for (i, &v) in held.iter().enumerate() {
+        sim.set_input(i, v)?;
+    }
+    Ok((sim, samples as f64 * dt))
+}
+
+/// How long a closed-loop log started in motion takes to forget how the replay's lead-in
+/// differs from the rig's history: five of the loop's fast time constants (the command limit
+/// over kp times the rig's velocity capacity; 0.10 s for the paper's rig), s from the first
+/// row. None for a log that starts at rest or in open loop.
+pub fn settling_s(rec: &Recording) -> Option<f64> {
+    if rec.start.moving_m_s.is_none() || rec.mode != Mode::ClosedLoop {
+        return None;
+    }
+    let p = &rec.params;
+    let v_cap = crate::model::Rig::new(p.clone())
+        .ok()?
+        .velocity_capacity_m_s();
+    let tau = p.get(param::VALVE_COMMAND_LIMIT) / (p.get(param::CONTROLLER_KP) * v_cap).max(1e-9);
+    Some(5.0 * tau)
+}
+
+/// The controller integral at a closed-loop log's first row that brings the nominal model's
+/// position nearest the measured one over the rows from `from_s` on, by Gauss-Newton (the
+/// position is nearly linear in it: a few steps of two replays each). A start value, like the
+/// position: every hypothesis replays from it.
+pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64) -> Option<f64> {
+    const PROBE_V: f64 = 0.05;
+    const STEPS: usize = 5;
+    const SMALL_V: f64 = 1e-4;
+    let measured = rec.channel("position")?;
+    let with = |volts: f64| {
+        let mut r = rec.clone();
+        r.start.controller_integral_v = volts;
+        replay(&r, params, rec.len()).ok().map(|t| t.position)
+    };
+    let mut volts = 0.0;
+    for _ in 0..STEPS {
+        let (base, probed) = (with(volts)?, with(volts + PROBE_V)?);
+        let (mut gg, mut gr) = (0.0, 0.0);
+        let rows = measured.iter().zip(&base).zip(&probed).zip(&rec.time);
+        for (((m, b), p), t) in rows {
+            if m.is_finite() && t - rec.time[0] >= from_s {
+                let g = (p - b) / PROBE_V;
+                gg += g * g;
+                gr += g * (m - b);
+            }
+        }
+        if gg <= 0.0 {
+            break;
+        }
+        let step = gr / gg;
+        volts += step;
+        if step.abs() < SMALL_V {
+            break;
+        }
+    }
+    Some(volts)
+}
+
+/// The reference's slope over its first two finite rows, m/s.
+fn reference_slope(time: &[f64], r: &[f64]) -> Option<f64> {
+    let mut rows = time.iter().zip(r).filter(|(_, v)| v.is_finite());
+    let (t0, r0) = rows.next()?;
+    let (t1, r1) = rows.next()?;
+    Some((r1 - r0) / (t1 - t0))
+}
+
 /// Simulates `params` over the first `rows` rows of `rec`.
 pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace, SimError> {
     let t0 = rec.time[0];
     let mut held = [0.0; N_INPUTS];
     inputs_at(rec, 0, &mut held);
-    let mut sim = Simulator::new(params.clone(), held, 0.0, DEFAULT_TOLERANCE)?;
-    sim.jacobian_every_step();
+    let (mut sim, first_row_at) = start(rec, params, &held)?;
     let n = rows.min(rec.len());
     let mut tr = Trace {
         position: Vec::with_capacity(n),
@@ -78,7 +199,7 @@ pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace
         tr.spool_feedback.push(o[output::SPOOL_FEEDBACK]);
         tr.command.push(o[output::COMMAND]);
         if k + 1 < n {
-            sim.step_to(rec.time[k + 1] - t0)?;
+            sim.step_to(first_row_at + (rec.time[k + 1] - t0))?;
         }
     }
     Ok(tr)

@@ -402,7 +402,31 @@ fn where_and_next(d: &Diagnosis, report: &Value, dir: &Path) -> Result<String, F
     s.push_str(&format!("<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {}), {} empty cells, {} outliers set aside, {} gaps.</p>",
         q["rows"], q["rate_hz"].as_f64().unwrap_or(0.0), eng(&q["time_jitter_s"], "s"), q["missing"], q["outliers"],
         q["gaps"].as_array().map(|g| g.len()).unwrap_or(0)));
+    s.push_str(&start_sentence(q));
     Ok(s)
+}
+
+/// What the replay took from the log's first rows, where the sidecar stated no initial values.
+fn start_sentence(q: &Value) -> String {
+    let from_row: Vec<&str> = q["start_from_first_row"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|v| v.as_str())
+        .collect();
+    let mut s = String::new();
+    if !from_row.is_empty() {
+        s.push_str(&format!(
+            "<p>The sidecar states no initial values: the replay starts from the first row's ({}).",
+            esc(&from_row.join(", "))
+        ));
+        let left = q["left_out_at_start_s"].as_f64().unwrap_or(0.0);
+        if left > 0.0 {
+            s.push_str(&format!(" The rod is moving there under closed-loop control: the replay runs on ahead along the reference, fits the controller's integral at the first row to the recording, and leaves the first {} out of every comparison (the rig's controller still remembers a history the log does not show).", esc(&eng(&q["left_out_at_start_s"], "s"))));
+        }
+        s.push_str("</p>");
+    }
+    s
 }
 
 /// The self-contained page.

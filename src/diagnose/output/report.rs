@@ -207,7 +207,8 @@ fn data_quality(d: &Diagnosis) -> Value {
             "outliers_by_channel": q.outliers.iter().map(|(c, n)| (c.to_string(), json!(n))).collect::<Map<_, _>>(),
             "outlier_method": OUTLIER_METHOD,
             "gaps": q.gaps.iter().map(|g| json!([g.0, g.1])).collect::<Vec<_>>(),
-            "rate_hz": q.rate_hz, "time_jitter_s": q.time_jitter_s })
+            "rate_hz": q.rate_hz, "time_jitter_s": q.time_jitter_s,
+            "start_from_first_row": q.start_from_first_row, "left_out_at_start_s": q.left_out_at_start_s })
 }
 
 fn next_test_json(d: &Diagnosis) -> Value {
