@@ -19,6 +19,38 @@ use std::f64::consts::PI;
 pub const BAND_LOW_FP: f64 = 0.5;
 pub const BAND_HIGH_FP: f64 = 3.5;
 
+/// exp(i (phase + k step)) for k = 0, 1, ... by recurrence: one complex product per sample
+/// instead of a sine and a cosine. Its rounding grows by about 1e-16 relative per step, so a
+/// caller restarts it from an exact phase every chunk (`SAMPLE_CHUNK`) or segment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rotation {
+    pub sin: f64,
+    pub cos: f64,
+    step_sin: f64,
+    step_cos: f64,
+}
+
+impl Rotation {
+    pub fn new(phase: f64, step: f64) -> Self {
+        let (sin, cos) = phase.sin_cos();
+        let (step_sin, step_cos) = step.sin_cos();
+        Rotation {
+            sin,
+            cos,
+            step_sin,
+            step_cos,
+        }
+    }
+
+    /// On by one step.
+    #[inline]
+    pub fn advance(&mut self) {
+        let sin = self.sin * self.step_cos + self.cos * self.step_sin;
+        self.cos = self.cos * self.step_cos - self.sin * self.step_sin;
+        self.sin = sin;
+    }
+}
+
 /// Samples per chunk of the rotated irregular sea: each chunk restarts from exact phases, so the
 /// rotation's rounding never grows beyond about 1e-13 relative.
 pub const SAMPLE_CHUNK: usize = 1024;
@@ -190,25 +222,21 @@ impl Reference {
         // Four components at a time: four independent rotations keep the multiplier busy.
         const LANES: usize = 4;
         for group in components.chunks(LANES) {
-            let (mut zs, mut zc, mut rs, mut rc) =
-                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            let mut z = [Rotation::default(); LANES];
             let (mut a, mut aw) = ([0.0; LANES], [0.0; LANES]);
             for (l, c) in group.iter().enumerate() {
                 // Model-scale angular frequency: full-scale times are sqrt(scale) longer.
                 let w = 2.0 * PI * c.frequency_hz * sq;
-                (zs[l], zc[l]) = (w * t0 + c.phase_rad).sin_cos();
-                (rs[l], rc[l]) = (w * ts).sin_cos();
+                z[l] = Rotation::new(w * t0 + c.phase_rad, w * ts);
                 a[l] = c.amplitude_m / scale;
                 aw[l] = a[l] * w;
             }
             for j in 0..n {
                 let (mut ej, mut dej) = (0.0, 0.0);
                 for l in 0..LANES {
-                    ej += a[l] * zc[l];
-                    dej -= aw[l] * zs[l];
-                    let s2 = zs[l] * rc[l] + zc[l] * rs[l];
-                    zc[l] = zc[l] * rc[l] - zs[l] * rs[l];
-                    zs[l] = s2;
+                    ej += a[l] * z[l].cos;
+                    dej -= aw[l] * z[l].sin;
+                    z[l].advance();
                 }
                 e[j] += ej;
                 de[j] += dej;

@@ -2,6 +2,7 @@
 
 use crate::files::FileError;
 use crate::model::params::param;
+use crate::model::waves::Rotation;
 use crate::model::Parameters;
 use crate::scenario::Run;
 use plotters::coord::types::RangedCoordf64;
@@ -25,7 +26,35 @@ pub(crate) fn register_font() {
 /// One panel: several series against time, with a y label.
 pub struct Panel<'a> {
     pub y_label: &'a str,
-    pub series: Vec<(&'a str, Vec<f64>, RGBColor)>,
+    pub series: Vec<Line<'a>>,
+}
+
+/// One line of a panel, drawn in the order given.
+pub struct Line<'a> {
+    pub name: &'a str,
+    pub values: Vec<f64>,
+    pub colour: RGBColor,
+    /// Drawn wide (and, by its colour, light) beneath what follows, so that both stay visible
+    /// where they coincide: a reference, or a measurement under the models of it.
+    pub beneath: bool,
+}
+
+impl<'a> Line<'a> {
+    pub fn new(name: &'a str, values: Vec<f64>, colour: RGBColor) -> Self {
+        Line {
+            name,
+            values,
+            colour,
+            beneath: false,
+        }
+    }
+
+    pub fn beneath(name: &'a str, values: Vec<f64>, colour: RGBColor) -> Self {
+        Line {
+            beneath: true,
+            ..Line::new(name, values, colour)
+        }
+    }
 }
 
 /// An envelope panel: (name, minima, maxima, colour) per series, drawn as a band of vertical
@@ -45,7 +74,7 @@ fn y_range(panel: &Panel) -> (f64, f64) {
     for v in panel
         .series
         .iter()
-        .flat_map(|s| s.1.iter())
+        .flat_map(|s| s.values.iter())
         .filter(|v| v.is_finite())
     {
         lo = lo.min(*v);
@@ -172,22 +201,17 @@ pub fn plot_panels_x(
             x_label,
             panel.y_label,
         )?;
-        for (name, s, color) in &panel.series {
-            // A reference or a measurement is drawn wide (and light, by its colour) under what
-            // follows it, so that both stay visible where they coincide.
-            let width = if matches!(*name, "reference" | "measured") {
-                6
-            } else {
-                2
-            };
+        for line in &panel.series {
+            let width = if line.beneath { 6 } else { 2 };
             // A missing sample breaks the line instead of sending it off the axes.
-            for run in finite_runs(t, s) {
+            for run in finite_runs(t, &line.values) {
                 chart
-                    .draw_series(LineSeries::new(run, color.stroke_width(width)))
+                    .draw_series(LineSeries::new(run, line.colour.stroke_width(width)))
                     .map_err(FileError::plot(path))?;
             }
         }
-        let entries: Vec<(&str, RGBColor)> = panel.series.iter().map(|s| (s.0, s.2)).collect();
+        let entries: Vec<(&str, RGBColor)> =
+            panel.series.iter().map(|s| (s.name, s.colour)).collect();
         legend(&legend_area, path, &entries)?;
     }
     root.present().map_err(FileError::plot(path))
@@ -230,17 +254,17 @@ pub fn plot_run(
         panels.push(Panel {
             y_label: "position [mm]",
             series: vec![
-                (
+                Line::beneath(
                     "reference",
                     pick(&mm(&run.series("reference"))),
                     RGBColor(255, 140, 140),
                 ),
-                ("position", pick(&mm(&run.series("position"))), BLUE),
+                Line::new("position", pick(&mm(&run.series("position"))), BLUE),
             ],
         });
         panels.push(Panel {
             y_label: "tracking error [mm]",
-            series: vec![(
+            series: vec![Line::new(
                 "reference - position",
                 pick(&mm(&run.series("tracking_error"))),
                 RED,
@@ -249,7 +273,7 @@ pub fn plot_run(
     } else {
         panels.push(Panel {
             y_label: "spool [mm]",
-            series: vec![(
+            series: vec![Line::new(
                 "spool position",
                 pick(&mm(&run.series("spool_position"))),
                 BLUE,
@@ -257,20 +281,24 @@ pub fn plot_run(
         });
         panels.push(Panel {
             y_label: "position [mm]",
-            series: vec![("position", pick(&mm(&run.series("position"))), BLUE)],
+            series: vec![Line::new(
+                "position",
+                pick(&mm(&run.series("position"))),
+                BLUE,
+            )],
         });
     }
     panels.push(Panel {
         y_label: "command [V]",
-        series: vec![("command", pick(&run.series("command")), BLACK)],
+        series: vec![Line::new("command", pick(&run.series("command")), BLACK)],
     });
     let bar = |v: Vec<f64>| v.into_iter().map(|x| x * 1e-5).collect::<Vec<_>>();
     panels.push(Panel {
         y_label: "pressure [bar]",
         series: vec![
-            ("p_A", pick(&bar(run.series("pressure_a"))), BLUE),
-            ("p_B", pick(&bar(run.series("pressure_b"))), RED),
-            ("p_S", pick(&bar(run.series("supply_pressure"))), GREEN),
+            Line::new("p_A", pick(&bar(run.series("pressure_a"))), BLUE),
+            Line::new("p_B", pick(&bar(run.series("pressure_b"))), RED),
+            Line::new("p_S", pick(&bar(run.series("supply_pressure"))), GREEN),
         ],
     });
     let zoom_title = if end > LONG_RUN_S {
@@ -323,7 +351,12 @@ pub fn plot_bands(path: &Path, title: &str, t: &[f64], panels: &[Bands]) -> Resu
             series: panel
                 .bands
                 .iter()
-                .flat_map(|b| [(b.0, b.1.clone(), b.3), (b.0, b.2.clone(), b.3)])
+                .flat_map(|b| {
+                    [
+                        Line::new(b.0, b.1.clone(), b.3),
+                        Line::new(b.0, b.2.clone(), b.3),
+                    ]
+                })
                 .collect(),
         };
         let (lo, hi) = y_range(&as_series);
@@ -404,15 +437,14 @@ fn welch(x: &[f64], dt: f64, segment: usize, f: &[f64]) -> Vec<f64> {
         let mean = seg.iter().sum::<f64>() / segment as f64;
         let windowed: Vec<f64> = seg.iter().zip(&w).map(|(s, wk)| (s - mean) * wk).collect();
         for (j, &fj) in f.iter().enumerate() {
-            // exp(-i step k) by rotation: one complex product per sample instead of a sine and
-            // a cosine (over one segment the rounding stays near 1e-13).
-            let (rs, rc) = (2.0 * std::f64::consts::PI * fj * dt).sin_cos();
-            let (mut zs, mut zc) = (0.0, 1.0);
+            // exp(-i step k) by rotation, restarted every segment (its rounding stays near
+            // 1e-13 over one).
+            let mut z = Rotation::new(0.0, 2.0 * std::f64::consts::PI * fj * dt);
             let (mut re, mut im) = (0.0, 0.0);
             for &v in &windowed {
-                re += v * zc;
-                im -= v * zs;
-                (zs, zc) = (zs * rc + zc * rs, zc * rc - zs * rs);
+                re += v * z.cos;
+                im -= v * z.sin;
+                z.advance();
             }
             acc[j] += 2.0 * dt * (re * re + im * im) / u;
         }
@@ -463,9 +495,9 @@ fn spectrum(
     let panels = [Panel {
         y_label: "density [cm2 s]",
         series: vec![
-            ("target JONSWAP", to_cm2(target), BLACK),
-            ("reference", to_cm2(welch(&r, dt, segment, &f)), RED),
-            ("position", to_cm2(welch(&x, dt, segment, &f)), BLUE),
+            Line::new("target JONSWAP", to_cm2(target), BLACK),
+            Line::beneath("reference", to_cm2(welch(&r, dt, segment, &f)), RED),
+            Line::new("position", to_cm2(welch(&x, dt, segment, &f)), BLUE),
         ],
     }];
     let out = sibling(path, "spectrum");

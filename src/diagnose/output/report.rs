@@ -9,7 +9,7 @@ use crate::diagnose::evidence::fit::{self, Fitted};
 use crate::diagnose::Diagnosis;
 use crate::files::FileError;
 use crate::model::params::parameter_info;
-use crate::plot::{plot_panels, Panel};
+use crate::plot::{plot_panels, Line, Panel};
 use crate::recording::Recording;
 use plotters::style::{BLACK, BLUE, RED};
 use serde_json::{json, Map, Value};
@@ -353,20 +353,24 @@ fn plots(rec: &Recording, d: &Diagnosis, dir: &Path) -> Result<(), FileError> {
         if drive.iter().any(|v| *v != 0.0) {
             panels.push(Panel {
                 y_label: drive_label,
-                series: vec![("input", drive, BLACK)],
+                series: vec![Line::new("input", drive, BLACK)],
             });
         }
         if nt.excitation.pto_force.iter().any(|f| *f != 0.0) {
             panels.push(Panel {
                 y_label: "PTO load [N]",
-                series: vec![("pto_force", nt.excitation.pto_force.clone(), BLACK)],
+                series: vec![Line::new(
+                    "pto_force",
+                    nt.excitation.pto_force.clone(),
+                    BLACK,
+                )],
             });
         }
         panels.push(Panel {
             y_label: "position [mm]",
             series: vec![
-                (nt.separates[0].as_str(), mm(&nt.predicted[0]), BLUE),
-                (nt.separates[1].as_str(), mm(&nt.predicted[1]), RED),
+                Line::new(nt.separates[0].as_str(), mm(&nt.predicted[0]), BLUE),
+                Line::new(nt.separates[1].as_str(), mm(&nt.predicted[1]), RED),
             ],
         });
         plot_panels(
@@ -395,13 +399,13 @@ fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<
             Panel {
                 y_label: "position [mm]",
                 series: vec![
-                    ("measured", pick(meas, 1e3), MEASURED),
-                    ("nominal = final", pick(&d.nominal.position, 1e3), RED),
+                    Line::beneath("measured", pick(meas, 1e3), MEASURED),
+                    Line::new("nominal = final", pick(&d.nominal.position, 1e3), RED),
                 ],
             },
             Panel {
                 y_label: "residual [mm]",
-                series: vec![("nominal = final", res(&d.nominal.position), RED)],
+                series: vec![Line::new("nominal = final", res(&d.nominal.position), RED)],
             },
         ];
     }
@@ -409,16 +413,16 @@ fn position_panels<'a>(meas: &[f64], d: &Diagnosis, idx: &[usize]) -> Vec<Panel<
         Panel {
             y_label: "position [mm]",
             series: vec![
-                ("measured", pick(meas, 1e3), MEASURED),
-                ("nominal", pick(&d.nominal.position, 1e3), RED),
-                ("final", pick(&d.corrected.position, 1e3), BLUE),
+                Line::beneath("measured", pick(meas, 1e3), MEASURED),
+                Line::new("nominal", pick(&d.nominal.position, 1e3), RED),
+                Line::new("final", pick(&d.corrected.position, 1e3), BLUE),
             ],
         },
         Panel {
             y_label: "residual [mm]",
             series: vec![
-                ("nominal", res(&d.nominal.position), RED),
-                ("final", res(&d.corrected.position), BLUE),
+                Line::new("nominal", res(&d.nominal.position), RED),
+                Line::new("final", res(&d.corrected.position), BLUE),
             ],
         },
     ]

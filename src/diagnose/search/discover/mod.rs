@@ -17,6 +17,7 @@ use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, TermForm};
+use crate::effects::FitParameter;
 use crate::effects::ALL;
 use crate::model::correction::Balance;
 use rayon::prelude::*;
@@ -124,8 +125,7 @@ fn screen_one(
             extra.push((i, ph));
         }
         let v = values_for(data, &h, base, &extra);
-        let pred = data.predict_rows(&h, &data.free(&h), &v, Rows::Train)?;
-        Some((data.residuals(Some(&pred), Rows::Train) - r0) / probe)
+        residual_column(data, &h, &data.free(&h), &v, r0, probe)
     };
     let j = jac(0.0)?;
     let (a, gain_s) = step(&j, r0);
@@ -343,10 +343,27 @@ fn term_columns(data: &Dataset, f: &Fitted) -> Vec<(TermForm, nalgebra::DVector<
             let delta = PROBE * coefficient_limit(t.balance);
             let mut v = base.clone();
             v[u] += delta;
-            let pred = data.predict_rows(&f.hypothesis, &free, &v, Rows::Train)?;
-            Some((t, (data.residuals(Some(&pred), Rows::Train) - &r0) / delta))
+            Some((
+                t,
+                residual_column(data, &f.hypothesis, &free, &v, &r0, delta)?,
+            ))
         })
         .collect()
+}
+
+/// How the training residual moves per unit of a coefficient that `v` holds `delta` beyond the
+/// values `r0` was predicted at (one simulation): a column of the fit's Jacobian. The screen
+/// takes it for a term not yet fitted, the alikeness test for the terms fitted.
+fn residual_column(
+    data: &Dataset,
+    h: &Hypothesis,
+    free: &[FitParameter],
+    v: &[f64],
+    r0: &nalgebra::DVector<f64>,
+    delta: f64,
+) -> Option<nalgebra::DVector<f64>> {
+    let pred = data.predict_rows(h, free, v, Rows::Train)?;
+    Some((data.residuals(Some(&pred), Rows::Train) - r0) / delta)
 }
 
 /// The two terms of `columns` that act most alike, and their |cosine|.
