@@ -22,6 +22,7 @@ pub mod fmi;
 pub mod model;
 pub mod package;
 pub mod package3;
+pub mod parquet_columns;
 pub mod plot;
 pub mod recording;
 pub mod scenario;

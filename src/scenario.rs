@@ -185,6 +185,11 @@ impl Run {
         w.flush().map_err(FileError::io(path))
     }
 
+    /// Writes the run as Parquet: the CSV's columns as DOUBLE, straight from the column buffers.
+    pub fn write_parquet(&self, path: &Path) -> Result<(), crate::files::FileError> {
+        crate::parquet_columns::write(path, &self.columns, &self.values)
+    }
+
     fn csv_rows(&self, rows: std::ops::Range<usize>) -> String {
         let mut text = String::with_capacity(rows.len() * self.values.len() * 20);
         let mut numbers = ryu::Buffer::new();

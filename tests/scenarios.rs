@@ -181,3 +181,35 @@ fn a_run_written_as_csv_reads_back_to_the_same_numbers() {
     assert_eq!(rows, run.len());
     assert!(rows > 8192 * 2);
 }
+
+#[test]
+fn a_run_written_as_parquet_reads_back_to_the_same_numbers_in_the_same_columns() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let (path, s) = scenario(
+        "parquet_round_trip",
+        "mode = \"closed_loop\"\nstop_time = 3.0\n[parameters]\n\"reference.kind\" = 3\n",
+    );
+    let run = s.unwrap().run(|_| {}).unwrap();
+    let table = path.with_extension("parquet");
+    run.write_parquet(&table).unwrap();
+    let reader = SerializedFileReader::new(std::fs::File::open(&table).unwrap()).unwrap();
+    let schema = reader.metadata().file_metadata().schema_descr();
+    let names: Vec<&str> = schema.columns().iter().map(|c| c.name()).collect();
+    assert_eq!(names, run.columns);
+    assert_eq!(
+        reader.metadata().file_metadata().num_rows() as usize,
+        run.len()
+    );
+    let mut rows = 0;
+    for row in reader.get_row_iter(None).unwrap() {
+        let row = row.unwrap();
+        for (c, (_, field)) in row.get_column_iter().enumerate() {
+            let parquet::record::Field::Double(v) = field else {
+                panic!("column {} is not a double: {field:?}", run.columns[c]);
+            };
+            assert_eq!(v.to_bits(), run.values[c][rows].to_bits());
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, run.len());
+}

@@ -43,6 +43,9 @@ enum Command {
         /// One CSV row per this many seconds (overrides the scenario's output_interval).
         #[arg(long)]
         output_interval: Option<f64>,
+        /// Also write NAME.parquet: the CSV's columns as DOUBLE, from the same buffers.
+        #[arg(long)]
+        parquet: bool,
     },
     /// Run the checks of the paper's figures and print a table.
     Check,
@@ -223,7 +226,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             scenario: path,
             out,
             output_interval,
-        } => simulate(&path, &out, output_interval)?,
+            parquet,
+        } => simulate(&path, &out, output_interval, parquet)?,
         Command::Sea {
             hs,
             tp,
@@ -398,6 +402,7 @@ fn simulate(
     path: &std::path::Path,
     out: &std::path::Path,
     output_interval: Option<f64>,
+    parquet: bool,
 ) -> Result<(), CliError> {
     let mut sc = scenario::Scenario::from_file(path)?;
     if let Some(dt) = output_interval {
@@ -438,13 +443,18 @@ fn simulate(
     hydrowave::files::create_dir(out)?;
     let csv = out.join(format!("{stem}.csv"));
     let png = out.join(format!("{stem}.png"));
-    // The CSV and the plots read the same finished run: written side by side.
+    let table = parquet.then(|| out.join(format!("{stem}.parquet")));
+    // The tables and the plots read the same finished run: written side by side.
     let (written, plots) = rayon::join(
-        || run.write_csv(&csv),
+        || {
+            run.write_csv(&csv)?;
+            table.as_ref().map_or(Ok(()), |t| run.write_parquet(t))
+        },
         || plot::plot_run(&run, &params, &png, &format!("HydroWave: {stem}")),
     );
     written?;
-    let plots = plots?;
+    let mut plots = plots?;
+    plots.extend(table);
     let s = hydrowave::summary::summarize(&run, &params);
     println!(
         "{stem}: {} s simulated in {secs:.2} s wall ({:.0}x real time)",
