@@ -163,8 +163,6 @@ pub(super) fn write_parquet<'a>(
     rows: impl Iterator<Item = &'a Vec<String>> + Clone,
 ) -> Result<(), FileError> {
     use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
-    let err =
-        |e: parquet::errors::ParquetError| FileError::Content(format!("{}: {e}", path.display()));
     let fields: Vec<String> = header
         .iter()
         .map(|h| match column_kind(h) {
@@ -173,49 +171,39 @@ pub(super) fn write_parquet<'a>(
             Column::Float => format!("OPTIONAL DOUBLE {h};"),
         })
         .collect();
-    let schema = parquet::schema::parser::parse_message_type(&format!(
-        "message hydrowave_envelope {{ {} }}",
-        fields.join(" ")
-    ))
-    .map_err(err)?;
-    let tmp = path.with_extension("parquet.partial");
-    let file = std::fs::File::create(&tmp).map_err(FileError::io(&tmp))?;
-    let props = parquet::file::properties::WriterProperties::builder().build();
-    let mut writer =
-        parquet::file::writer::SerializedFileWriter::new(file, schema.into(), props.into())
-            .map_err(err)?;
-    let mut group = writer.next_row_group().map_err(err)?;
-    for (k, name) in header.iter().enumerate() {
-        let Some(mut col) = group.next_column().map_err(err)? else {
-            break;
-        };
-        let cells: Vec<&str> = rows
-            .clone()
-            .map(|r| r.get(k).map_or("", |s| s.as_str()))
-            .collect();
-        match column_kind(name) {
-            Column::Integer => {
-                let (v, levels) = present(&cells, |c| c.parse::<i64>().ok());
-                col.typed::<Int64Type>()
-                    .write_batch(&v, Some(&levels), None)
-            }
-            Column::Text => {
-                let (v, levels) = present(&cells, |c| Some(ByteArray::from(c.as_bytes().to_vec())));
-                col.typed::<ByteArrayType>()
-                    .write_batch(&v, Some(&levels), None)
-            }
-            Column::Float => {
-                let (v, levels) = present(&cells, |c| c.parse::<f64>().ok());
-                col.typed::<DoubleType>()
-                    .write_batch(&v, Some(&levels), None)
-            }
+    crate::parquet_columns::write_table(path, "hydrowave_envelope", &fields, |writer| {
+        let mut group = writer.next_row_group()?;
+        for (k, name) in header.iter().enumerate() {
+            let Some(mut col) = group.next_column()? else {
+                break;
+            };
+            let cells: Vec<&str> = rows
+                .clone()
+                .map(|r| r.get(k).map_or("", |s| s.as_str()))
+                .collect();
+            match column_kind(name) {
+                Column::Integer => {
+                    let (v, levels) = present(&cells, |c| c.parse::<i64>().ok());
+                    col.typed::<Int64Type>()
+                        .write_batch(&v, Some(&levels), None)
+                }
+                Column::Text => {
+                    let (v, levels) =
+                        present(&cells, |c| Some(ByteArray::from(c.as_bytes().to_vec())));
+                    col.typed::<ByteArrayType>()
+                        .write_batch(&v, Some(&levels), None)
+                }
+                Column::Float => {
+                    let (v, levels) = present(&cells, |c| c.parse::<f64>().ok());
+                    col.typed::<DoubleType>()
+                        .write_batch(&v, Some(&levels), None)
+                }
+            }?;
+            col.close()?;
         }
-        .map_err(err)?;
-        col.close().map_err(err)?;
-    }
-    group.close().map_err(err)?;
-    writer.close().map_err(err)?;
-    std::fs::rename(&tmp, path).map_err(FileError::io(path))
+        group.close()?;
+        Ok(())
+    })
 }
 
 /// The values of the non-empty cells that parse, and the definition level (1 present, 0 null) of
