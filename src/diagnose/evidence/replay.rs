@@ -79,11 +79,9 @@ fn start(
     let reference = rec
         .channel("position_reference")
         .filter(|_| rec.mode == Mode::ClosedLoop);
-    let slope = reference.and_then(|r| reference_slope(&rec.time, r));
-    let (r0, s) = match (reference, slope) {
-        (Some(r), Some(s)) => (r[0], s),
-        _ => (y0, v0),
-    };
+    let (r0, s) = reference
+        .and_then(|r| reference_start(&rec.time, r))
+        .unwrap_or((y0, v0));
     p.set(
         param::INITIAL_POSITION,
         (y0 - v0 * LEAD_IN_S).clamp(-half, half),
@@ -162,12 +160,12 @@ pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64
     Some(volts)
 }
 
-/// The reference's slope over its first two finite rows, m/s.
-fn reference_slope(time: &[f64], r: &[f64]) -> Option<f64> {
+/// The reference's first finite value, m, and its slope to the next one, m/s.
+fn reference_start(time: &[f64], r: &[f64]) -> Option<(f64, f64)> {
     let mut rows = time.iter().zip(r).filter(|(_, v)| v.is_finite());
     let (t0, r0) = rows.next()?;
     let (t1, r1) = rows.next()?;
-    Some((r1 - r0) / (t1 - t0))
+    Some((*r0, (r1 - r0) / (t1 - t0)))
 }
 
 /// Simulates `params` over the first `rows` rows of `rec`.
