@@ -2,8 +2,8 @@
 
 use crate::errors::{DiagnosisError, RecordingError};
 use crate::{fmu, interrupt};
-use hydrowave::recording::Recording;
 use hydrowave::diagnose::{diagnose_with, DiagnoseError};
+use hydrowave::recording::Recording;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
