@@ -182,7 +182,13 @@ impl Recording {
             channels,
             start: Start::default(),
         };
-        let noise = rec.noise(format::POSITION);
+        // Only a log that does not say where the rod starts needs the noise (to tell a moving
+        // start from a still one); estimating it sorts the whole position channel.
+        let noise = if side.stated.position {
+            0.0
+        } else {
+            rec.noise(format::POSITION)
+        };
         let mut params = rec.params.clone();
         rec.start = start_from_first_row(&mut params, side.stated, &rec.time, &rec.channels, noise);
         params.check_consistency().map_err(|e| {
