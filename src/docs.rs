@@ -67,7 +67,11 @@ pub fn correction_forms_markdown() -> String {
          multiplies (0 = off; docs/diagnosis.md, \"Beyond the vocabulary\"). \
          Codes 1, 2, 3: a constant, a drift t / 10 s, and sin(2 pi f t + phase) with the slot's frequency \
          and phase. Code 100 + 10 var + shape: shape(var). Code 1000 + 100 rate + 10 var + shape: \
-         shape(var) times the sign of the rate (a friction-like term).\n\n| var | z |\n|---|---|\n",
+         shape(var) times the sign of the rate (a friction-like term). \
+         Code 3000 + 100 var + knee (1 to 99): sign(z) max(|z| - knee / 100, 0), the excess of z \
+         beyond a knee in hundredths of its scale (with a coefficient against it, a saturation). \
+         Code 4000 + the code of a 100 or 1000 form: that form times t / 10 s (a coefficient that \
+         grows in time).\n\n| var | z |\n|---|---|\n",
     );
     for (i, v) in VARS.iter().enumerate() {
         s.push_str(&format!("| {i} | {} |\n", Var::symbol(*v)));
@@ -90,7 +94,11 @@ pub fn correction_forms_markdown() -> String {
     }
     let example = Form::Signed(Var::Position, Shape::PositivePart, Rate::Velocity).code();
     s.push_str(&format!(
-        "\nFor example {example} is max(y / (L/2), 0) sign(v): a drag that grows from mid-stroke to the top.\n"
+        "\nFor example {example} is max(y / (L/2), 0) sign(v): a drag that grows from mid-stroke to the top; \
+         {} is the excess of p_A / p_S0 beyond 0.6 (a relief valve's flow, with a negative coefficient); \
+         {} is the valve command's gain changing in time.\n",
+        Form::Beyond(Var::PressureA, 60).code(),
+        Form::Drifting(Var::Command, Shape::Linear, None).code()
     ));
     s
 }

@@ -115,7 +115,8 @@ enum Command {
         trust: bool,
         /// Also write the recordings of physics outside the vocabulary (valve hysteresis, a seal
         /// dragging by position, turbulent leakage, a worn edge, an oscillating supply, a drifting
-        /// valve null, a weight on the rod).
+        /// valve null, a weight on the rod, a coil warming, a relief valve on chamber A, a damper
+        /// engaging above a speed).
         #[arg(long)]
         outside: bool,
         /// Also write the recordings of another rig: logged at 100 Hz from mid-run, a

@@ -51,6 +51,15 @@ pub enum Hidden {
     /// The chamber-A pressure transducer reads this factor high (its calibration is off): the
     /// rig is the nominal one, only what the recording says of p_A is wrong.
     PressureSensorGain { gain: f64 },
+    /// The solenoid's coil warming up: its resistance rises and the valve's gain falls by this
+    /// share every 10 s of the test (a coefficient that changes during the test).
+    CoilWarming { loss_per_10s: f64 },
+    /// A relief valve on chamber A that cracks at `crack_pa` and passes `conductance` m3/(s Pa)
+    /// above it (a value that saturates: p_A is held near the crack pressure).
+    ReliefA { crack_pa: f64, conductance: f64 },
+    /// A damper in the load that engages only above `knee_m_s` of rod speed, with `damping`
+    /// N s/m beyond it (a rate that saturates: the rod's speed is held back above the knee).
+    SpeedDamper { knee_m_s: f64, damping: f64 },
     /// Another rig's valve: a pressure compensator ahead of each inlet edge (P->A, P->B) holds
     /// the pressure drop across it at no more than `margin_pa`, so that the flow follows the
     /// spool whatever the load (a load-sensing valve's behaviour).
@@ -73,6 +82,9 @@ impl Hidden {
             Hidden::NullDrift { .. } => "null_drift",
             Hidden::Weight { .. } => "vertical_weight",
             Hidden::PressureSensorGain { .. } => "pressure_a_sensor_gain",
+            Hidden::CoilWarming { .. } => "coil_warming",
+            Hidden::ReliefA { .. } => "relief_valve_a",
+            Hidden::SpeedDamper { .. } => "speed_damper",
             Hidden::PressureCompensated { .. } => "pressure_compensated_valve",
             Hidden::CounterbalanceB { .. } => "counterbalance_valve_b",
         }
@@ -83,9 +95,13 @@ impl Hidden {
     pub fn balance(self) -> Option<crate::model::correction::Balance> {
         use crate::model::correction::Balance;
         match self {
-            Hidden::ValveHysteresis { .. } | Hidden::NullDrift { .. } => Some(Balance::Spool),
-            Hidden::PositionSeal { .. } | Hidden::Weight { .. } => Some(Balance::Force),
-            Hidden::TurbulentLeakA { .. } => Some(Balance::FlowA),
+            Hidden::ValveHysteresis { .. }
+            | Hidden::NullDrift { .. }
+            | Hidden::CoilWarming { .. } => Some(Balance::Spool),
+            Hidden::PositionSeal { .. } | Hidden::Weight { .. } | Hidden::SpeedDamper { .. } => {
+                Some(Balance::Force)
+            }
+            Hidden::TurbulentLeakA { .. } | Hidden::ReliefA { .. } => Some(Balance::FlowA),
             Hidden::WornEdgePb { .. } => Some(Balance::FlowB),
             Hidden::SupplyOscillation { .. } => Some(Balance::Supply),
             Hidden::PressureSensorGain { .. } => None,
@@ -148,6 +164,21 @@ impl WithHidden<'_> {
                     let p = ev.p_a.max(0.0);
                     let q = coefficient * p / (p * p + 1e8).powf(0.25);
                     d[state::PRESSURE_A] -= ev.beta_a / ev.volume_a * q;
+                }
+                Hidden::ReliefA {
+                    crack_pa,
+                    conductance,
+                } => {
+                    // Its opening smoothed over 0.1 bar, as a real poppet's is.
+                    let x = ev.p_a - crack_pa;
+                    let q = conductance * 0.5 * (x + (x * x + 1e8).sqrt());
+                    d[state::PRESSURE_A] -= ev.beta_a / ev.volume_a * q;
+                }
+                Hidden::SpeedDamper { knee_m_s, damping } => {
+                    let v = s[state::VELOCITY];
+                    let smooth = |x: f64| 0.5 * (x + (x * x + 1e-8).sqrt());
+                    let excess = smooth(v - knee_m_s) - smooth(-v - knee_m_s);
+                    d[state::VELOCITY] -= damping * excess / rig.rod.mass_kg;
                 }
                 Hidden::WornEdgePb { loss } => {
                     d[state::PRESSURE_B] -= ev.beta_b / ev.volume_b * loss * ev.flows.q_pb;
@@ -230,6 +261,9 @@ impl HiddenIntervals {
                     d.command_v = *out;
                 }
                 Hidden::NullDrift { v_per_s } => d.command_v += v_per_s * t,
+                Hidden::CoilWarming { loss_per_10s } => {
+                    d.command_v *= 1.0 - loss_per_10s * t / 10.0;
+                }
                 Hidden::Weight { force_n } => d.pto_force_n += force_n,
                 _ => {}
             }

@@ -282,6 +282,23 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
         case(1606, OpenSteps, Hidden::NullDrift { v_per_s: 0.05 }),
         case(1607, OpenSteps, Hidden::Weight { force_n: 300.0 }),
         case(1608, OpenSteps, Hidden::PressureSensorGain { gain: 1.03 }),
+        case(1609, OpenSteps, Hidden::CoilWarming { loss_per_10s: 0.05 }),
+        case(
+            1610,
+            OpenSteps,
+            Hidden::ReliefA {
+                crack_pa: 51e5,
+                conductance: 4e-12,
+            },
+        ),
+        case(
+            1611,
+            OpenTriangle,
+            Hidden::SpeedDamper {
+                knee_m_s: 0.043,
+                damping: 4e4,
+            },
+        ),
     ]
 }
 

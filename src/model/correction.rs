@@ -13,7 +13,9 @@
 //!
 //! A form phi is dimensionless: a shape of one model variable over its reference scale
 //! (`Scales`), that shape times the sign of a velocity (friction-like terms), a constant, a
-//! drift over `DRIFT_S`, or a sinusoid. Time-dependent forms use the time of the last
+//! drift over `DRIFT_S`, a sinusoid, either of the first two times the drift (a coefficient
+//! that grows in time, as when the oil or a coil warms), or a variable's excess beyond a knee
+//! (a saturation of a value or a rate: with the coefficient against it, a limit). Time-dependent forms use the time of the last
 //! controller sample, so that every interface sees the same right-hand side (docs/fmu.md).
 
 use super::params::{param, ModelError, Parameters};
@@ -166,11 +168,16 @@ pub enum Form {
     Unary(Var, Shape),
     /// shape(var) times the sign of the rate.
     Signed(Var, Shape, Rate),
+    /// shape(var), times the sign of the rate where one is given, times t / DRIFT_S.
+    Drifting(Var, Shape, Option<Rate>),
+    /// sign(z) max(|z| - knee, 0) of z = var over its scale, the knee in hundredths of the scale.
+    Beyond(Var, u8),
 }
 
 impl Form {
     /// The integer of `correction.*_form`: 1 constant, 2 drift, 3 periodic, 100 + 10 var + shape,
-    /// 1000 + 100 rate + 10 var + shape (0 is off).
+    /// 1000 + 100 rate + 10 var + shape, 3000 + 100 var + knee (in hundredths, 1 to 99), and
+    /// `DRIFTING` + the code of the form that drifts (0 is off).
     pub fn code(self) -> i64 {
         let pos = |v: Var| VARS.iter().position(|&x| x == v).unwrap_or(0) as i64;
         let sh = |s: Shape| SHAPES.iter().position(|&x| x == s).unwrap_or(0) as i64;
@@ -183,6 +190,9 @@ impl Form {
                 let r = RATES.iter().position(|&x| x == r).unwrap_or(0) as i64;
                 1000 + 100 * r + 10 * pos(v) + sh(s)
             }
+            Form::Drifting(v, s, None) => DRIFTING + Form::Unary(v, s).code(),
+            Form::Drifting(v, s, Some(r)) => DRIFTING + Form::Signed(v, s, r).code(),
+            Form::Beyond(v, knee) => 3000 + 100 * pos(v) + i64::from(knee),
         }
     }
 
@@ -204,14 +214,43 @@ impl Form {
                     rate,
                 ))
             }
+            3000..=3999 if (1..=99).contains(&(code % 100)) => Some(Form::Beyond(
+                var((code - 3000) / 100)?,
+                u8::try_from(code % 100).ok()?,
+            )),
+            c if c > DRIFTING => match Form::from_code(c - DRIFTING)? {
+                Form::Unary(v, s) => Some(Form::Drifting(v, s, None)),
+                Form::Signed(v, s, r) => Some(Form::Drifting(v, s, Some(r))),
+                _ => None,
+            },
             _ => None,
         }
     }
 
     pub fn depends_on_time(self) -> bool {
-        matches!(self, Form::Drift | Form::Periodic)
+        matches!(self, Form::Drift | Form::Periodic | Form::Drifting(..))
+    }
+
+    /// The same form with its coefficient growing as t / DRIFT_S, where it has one.
+    pub fn drifting(self) -> Option<Form> {
+        match self {
+            Form::Unary(v, s) => Some(Form::Drifting(v, s, None)),
+            Form::Signed(v, s, r) => Some(Form::Drifting(v, s, Some(r))),
+            _ => None,
+        }
+    }
+
+    /// A saturation's knee over the variable's scale.
+    pub fn knee(self) -> Option<f64> {
+        match self {
+            Form::Beyond(_, k) => Some(f64::from(k) / 100.0),
+            _ => None,
+        }
     }
 }
+
+/// What a drifting form adds to the code of the form that drifts.
+const DRIFTING: i64 = 4000;
 
 /// The reference scale of each variable and the smoothing of the signs, from the parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -389,6 +428,25 @@ impl Term {
                 let g = std::array::from_fn(|i| df * gz[i] * t + f * gt[i]);
                 (f * t, g)
             }
+            Form::Drifting(v, s, rate) => {
+                let steady = Term {
+                    form: match rate {
+                        None => Form::Unary(v, s),
+                        Some(r) => Form::Signed(v, s, r),
+                    },
+                    ..*self
+                };
+                let (f, g) = steady.form_value(x, command_v, t_s, sc);
+                let k = t_s / DRIFT_S;
+                (f * k, g.map(|gi| gi * k))
+            }
+            Form::Beyond(v, knee) => {
+                let (z, gz) = variable(v, x, command_v, sc);
+                let k = f64::from(knee) / 100.0;
+                let (above, da) = Shape::PositivePart.at(z - k);
+                let (below, db) = Shape::NegativePart.at(z + k);
+                (above + below, gz.map(|g| g * (da + db)))
+            }
         }
     }
 }
@@ -481,17 +539,23 @@ mod tests {
     fn every_form_code_reads_back_and_unknown_codes_do_not() {
         let mut forms = vec![Form::Constant, Form::Drift, Form::Periodic];
         for v in VARS {
+            forms.extend([Form::Beyond(v, 1), Form::Beyond(v, 37), Form::Beyond(v, 99)]);
             for s in SHAPES {
                 forms.push(Form::Unary(v, s));
+                forms.push(Form::Drifting(v, s, None));
                 for r in RATES {
                     forms.push(Form::Signed(v, s, r));
+                    forms.push(Form::Drifting(v, s, Some(r)));
                 }
             }
         }
         for f in &forms {
             assert_eq!(Form::from_code(f.code()), Some(*f), "{f:?}");
+            assert!(f.code() <= 9999, "{f:?}: the model description's range");
         }
-        for bad in [0, 4, 99, 190, 197, 999, 1090, 1200, -3] {
+        for bad in [
+            0, 4, 99, 190, 197, 999, 1090, 1200, -3, 3000, 3100, 3900, 4001, 4003, 4190, 5200,
+        ] {
             assert_eq!(Form::from_code(bad), None, "{bad}");
         }
     }
@@ -509,5 +573,59 @@ mod tests {
                 );
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod form_tests {
+    use super::*;
+
+    fn value(form: Form, x: &State, t_s: f64) -> f64 {
+        let p = Parameters::default();
+        let term = Term {
+            balance: Balance::Force,
+            form,
+            coefficient: 1.0,
+            frequency_hz: 0.0,
+            phase_rad: 0.0,
+        };
+        term.form_value(x, 0.0, t_s, &Scales::new(&p)).0
+    }
+
+    #[test]
+    fn a_saturation_is_nothing_inside_its_knee_and_the_excess_beyond_it_either_way() {
+        let sc = Scales::new(&Parameters::default());
+        let at = |share: f64| {
+            let mut x = [0.0; N_STATES];
+            x[state::PRESSURE_A] = share * sc.pressure_pa;
+            value(Form::Beyond(Var::PressureA, 60), &x, 0.0)
+        };
+        assert!(at(0.3).abs() < 1e-6 && at(-0.59).abs() < 1e-3);
+        assert!((at(0.8) - 0.2).abs() < 1e-5, "{}", at(0.8));
+        assert!((at(-0.9) + 0.3).abs() < 1e-5, "{}", at(-0.9));
+        assert_eq!(Form::Beyond(Var::PressureA, 60).knee(), Some(0.6));
+    }
+
+    #[test]
+    fn a_drifting_form_is_its_steady_form_grown_over_the_drift_time() {
+        let mut x = [0.0; N_STATES];
+        x[state::VELOCITY] = 0.05;
+        let steady = value(Form::Unary(Var::Velocity, Shape::SignedSquare), &x, 7.0);
+        let drifting = value(
+            Form::Drifting(Var::Velocity, Shape::SignedSquare, None),
+            &x,
+            7.0,
+        );
+        assert!((drifting - steady * 7.0 / DRIFT_S).abs() < 1e-15);
+        assert_eq!(
+            value(
+                Form::Drifting(Var::Velocity, Shape::Sign, Some(Rate::Velocity)),
+                &x,
+                0.0
+            ),
+            0.0
+        );
+        assert!(Form::Drifting(Var::Velocity, Shape::Sign, None).depends_on_time());
+        assert_eq!(Form::Constant.drifting(), None);
     }
 }

@@ -171,10 +171,23 @@ mod tests {
         Rig::new(p).unwrap()
     }
 
-    /// A rig with a correction term in every balance (both slots), ideal or pump supply.
-    fn corrected(pump: bool) -> Rig {
+    /// A rig with a correction term in every balance (both slots), ideal or pump supply; `late`
+    /// puts the drifting and saturation forms in them.
+    fn corrected(pump: bool, late: bool) -> Rig {
         use crate::model::correction::{Balance, Form, Rate, Shape, Var, BALANCES};
-        let forms = [
+        let later = [
+            Form::Beyond(Var::SpoolVelocity, 30),
+            Form::Drifting(Var::Command, Shape::Linear, None),
+            Form::Beyond(Var::PressureA, 60),
+            Form::Drifting(Var::PressureA, Shape::SignedRoot, None),
+            Form::Drifting(Var::PressureB, Shape::Abs, Some(Rate::SpoolVelocity)),
+            Form::Beyond(Var::PressureB, 45),
+            Form::Beyond(Var::Velocity, 12),
+            Form::Drifting(Var::Velocity, Shape::Sign, Some(Rate::Velocity)),
+            Form::Beyond(Var::SupplyPressure, 90),
+            Form::Drifting(Var::Position, Shape::PositivePart, None),
+        ];
+        let earlier = [
             Form::Signed(Var::Position, Shape::PositivePart, Rate::Velocity),
             Form::Unary(Var::PressureA, Shape::SignedRoot),
             Form::Unary(Var::LoadPressure, Shape::SignedSquare),
@@ -186,6 +199,7 @@ mod tests {
             Form::Unary(Var::SupplyPressure, Shape::Linear),
             Form::Unary(Var::Command, Shape::Linear),
         ];
+        let forms = if late { later } else { earlier };
         let size = |b: Balance| match b {
             Balance::Spool => 0.2,
             Balance::FlowA | Balance::FlowB => 2e-6,
@@ -244,8 +258,10 @@ mod tests {
                 (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_2),
                 (param::LOAD_MASS, 100.0),
             ]),
-            corrected(false),
-            corrected(true),
+            corrected(false, false),
+            corrected(true, false),
+            corrected(false, true),
+            corrected(true, true),
         ];
         let states: [State; 4] = [
             [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5],

@@ -1,8 +1,8 @@
 """`hydrowave diagnose` end to end on recordings of the effects, of none, and of physics outside
 the vocabulary (synthetic, see src/emulator/): report.json in the spec's format (version 3), the
 right effect named or, outside the vocabulary, none named and the discovered terms carried, and
-the corrected HydroWave.fmu reproducing the report's `final` in fmpy (correction terms, and a
-time-dependent one, included)."""
+the corrected HydroWave.fmu reproducing the report's `final` in fmpy (correction terms, and
+time-dependent ones, a drift and a coefficient growing in time, included)."""
 import json
 import os
 import subprocess
@@ -23,6 +23,7 @@ CASES = {
     "none_closed_multisine": None,
     "outside_vertical_weight": "other",
     "outside_null_drift": "other",
+    "outside_coil_warming": "other",
 }
 
 

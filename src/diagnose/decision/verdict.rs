@@ -310,9 +310,18 @@ fn unexplained_reason(ev: &Evidence, space: &[Weight]) -> String {
             format!(", still leaves {r:.1} x noise in {c}")
         })
         .unwrap_or_default();
+    let declared = |name: &str| {
+        ev.data
+            .parts
+            .iter()
+            .any(|p| p.rec.uncertain.iter().any(|(n, _, _)| n == name))
+    };
     let why = match bound {
-        Some(name) => format!(
+        Some(name) if declared(&name) => format!(
             "; {name} ends at the bound of its declared range: the range or the model is wrong"
+        ),
+        Some(name) => format!(
+            "; {name} ends at the bound of the range the effect allows it: the effect in that form is not what is missing"
         ),
         None => String::new(),
     };

@@ -67,6 +67,7 @@ fn start(
     rec: &Recording,
     params: &Parameters,
     held: &[f64; N_INPUTS],
+    controller_integral_v: f64,
 ) -> Result<(Simulator, f64), SimError> {
     let Some(v0) = rec.start.moving_m_s else {
         let mut sim = Simulator::new(params.clone(), *held, 0.0, DEFAULT_TOLERANCE)?;
@@ -99,7 +100,7 @@ fn start(
         sim.step_to((k + 1) as f64 * dt)?;
     }
     sim.move_rod_to(y0);
-    sim.add_to_controller_integral(rec.start.controller_integral_v);
+    sim.add_to_controller_integral(controller_integral_v);
     for (i, &v) in held.iter().enumerate() {
         sim.set_input(i, v)?;
     }
@@ -132,9 +133,9 @@ pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64
     const SMALL_V: f64 = 1e-4;
     let measured = rec.channel("position")?;
     let with = |volts: f64| {
-        let mut r = rec.clone();
-        r.start.controller_integral_v = volts;
-        replay(&r, params, rec.len()).ok().map(|t| t.position)
+        replay_with_integral(rec, params, rec.len(), volts)
+            .ok()
+            .map(|t| t.position)
     };
     let mut volts = 0.0;
     for _ in 0..STEPS {
@@ -170,10 +171,21 @@ fn reference_start(time: &[f64], r: &[f64]) -> Option<(f64, f64)> {
 
 /// Simulates `params` over the first `rows` rows of `rec`.
 pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace, SimError> {
+    replay_with_integral(rec, params, rows, rec.start.controller_integral_v)
+}
+
+/// `replay` with the rig controller's integral at the first row given (a mid-run closed-loop
+/// log's), not the recording's.
+fn replay_with_integral(
+    rec: &Recording,
+    params: &Parameters,
+    rows: usize,
+    controller_integral_v: f64,
+) -> Result<Trace, SimError> {
     let t0 = rec.time[0];
     let mut held = [0.0; N_INPUTS];
     inputs_at(rec, 0, &mut held);
-    let (mut sim, first_row_at) = start(rec, params, &held)?;
+    let (mut sim, first_row_at) = start(rec, params, &held, controller_integral_v)?;
     let n = rows.min(rec.len());
     let mut tr = Trace {
         position: Vec::with_capacity(n),

@@ -1,12 +1,19 @@
 //! The library of candidate terms, built systematically from the model's own variables (never
 //! from the test cases): for each balance equation of model.md (spool, flow into A, flow into B,
 //! the rod's force, the supply) every shape of every variable, every magnitude shape of every
-//! variable times the sign of each velocity (friction-like), a constant, a drift, and a
-//! sinusoid at each frequency the residual's spectrum shows. The forms themselves, and how the
+//! variable times the sign of each velocity (friction-like), a constant, a drift, a sinusoid at
+//! each frequency the residual's spectrum shows, and each state's excess beyond a knee at every
+//! tenth of its scale in the balance that drives that state (a saturation of a value or a rate:
+//! the spool's position and velocity in the spool's, the chamber pressures in their flows', the
+//! rod's velocity in the force's, the supply line's in the supply's). The drifting twin of a
+//! form (its coefficient growing in time) is tried where the form itself screens well
+//! (`search::discover`). The forms themselves, and how the
 //! model computes them, are `model::correction`'s; this file says which to try, how far, and how
 //! a hydraulic engineer would say what a fitted one does.
 
-use crate::model::correction::{Balance, Form, Rate, Shape, Var, BALANCES, RATES, SHAPES, VARS};
+use crate::model::correction::{
+    Balance, Form, Rate, Scales, Shape, Var, BALANCES, RATES, SHAPES, VARS,
+};
 
 /// How far a fit may move a sinusoid's frequency from its spectral peak, relative.
 pub const FREQUENCY_SPAN: f64 = 0.05;
@@ -45,6 +52,20 @@ pub fn coefficient_limit(balance: Balance) -> f64 {
     }
 }
 
+/// The knees a saturation is tried at, in hundredths of its variable's scale.
+const KNEES: [u8; 9] = [10, 20, 30, 40, 50, 60, 70, 80, 90];
+
+/// The states whose saturation the balance that drives them can hold.
+fn saturable(balance: Balance) -> &'static [Var] {
+    match balance {
+        Balance::Spool => &[Var::SpoolPosition, Var::SpoolVelocity],
+        Balance::FlowA => &[Var::PressureA],
+        Balance::FlowB => &[Var::PressureB],
+        Balance::Force => &[Var::Velocity],
+        Balance::Supply => &[Var::SupplyPressure],
+    }
+}
+
 /// Every term of the library for a rig whose supply line pressure `supply_varies` (a constant
 /// variable would only repeat the constant term), with sinusoids at `frequencies_hz`.
 pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
@@ -67,6 +88,16 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
             form,
             frequency_mhz: 0,
         }));
+        for &v in saturable(balance) {
+            if v == Var::SupplyPressure && !supply_varies {
+                continue;
+            }
+            out.extend(KNEES.iter().map(|&k| TermForm {
+                balance,
+                form: Form::Beyond(v, k),
+                frequency_mhz: 0,
+            }));
+        }
         for &f in frequencies_hz {
             out.push(TermForm {
                 balance,
@@ -100,7 +131,30 @@ pub fn form_name(t: &TermForm) -> String {
         Form::Periodic => format!("periodic_{:.2}_hz", t.frequency_hz()),
         Form::Unary(v, s) => format!("{}_of_{}", shape(s), var(v)),
         Form::Signed(v, s, r) => format!("{}_of_{}_times_sign_of_{}", shape(s), var(v), rate(r)),
+        Form::Drifting(..) => format!("drifting_{}", form_name(&steady(t))),
+        Form::Beyond(v, k) => format!("excess_of_{}_beyond_0.{k:02}", var(v)),
     }
+}
+
+/// The form a drifting one is the growing twin of (any other, itself).
+fn steady(t: &TermForm) -> TermForm {
+    let form = match t.form {
+        Form::Drifting(v, s, None) => Form::Unary(v, s),
+        Form::Drifting(v, s, Some(r)) => Form::Signed(v, s, r),
+        f => f,
+    };
+    TermForm { form, ..*t }
+}
+
+/// The variable's value at `share` of its reference scale, in engineering units.
+fn at_scale(v: Var, share: f64, scales: &Scales) -> String {
+    let unit = match v {
+        Var::SpoolPosition | Var::Position => "m",
+        Var::SpoolVelocity | Var::Velocity => "m/s",
+        Var::Command => "V",
+        _ => "Pa",
+    };
+    crate::units::engineering(share * scales.of(v), unit)
 }
 
 /// The variable in words.
@@ -142,7 +196,8 @@ fn form_words(t: &TermForm) -> String {
         ),
     };
     match t.form {
-        Form::Constant | Form::Drift | Form::Periodic => String::new(),
+        Form::Constant | Form::Drift | Form::Periodic | Form::Beyond(..) => String::new(),
+        Form::Drifting(..) => form_words(&steady(t)),
         Form::Unary(v, s) => shape(s, v),
         Form::Signed(v, s, r) => format!(
             "{}, and in the direction of {} (a friction-like term)",
@@ -168,12 +223,35 @@ fn subject(balance: Balance, c: f64) -> (&'static str, String) {
 }
 
 /// What a fitted term does, in a hydraulic engineer's words: what it acts on, by how much
-/// (`coefficient` in the balance's unit, at the form's reference scale), and how it varies
-/// (`frequency_hz`, the fitted one, for a sinusoid).
-pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64) -> String {
+/// (`coefficient` in the balance's unit, at the form's reference scale of `scales`), and how it
+/// varies (`frequency_hz`, the fitted one, for a sinusoid).
+pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64, scales: &Scales) -> String {
     let (what, amount) = subject(t.balance, coefficient);
     let (_, size) = subject(t.balance, coefficient.abs());
     match t.form {
+        Form::Drifting(..) => format!(
+            "{what} is offset by {amount} at full scale 10 s into the test, growing from nothing \
+             at its start (a coefficient that changes in time, as when the oil or a coil warms), {}",
+            form_words(t)
+        ),
+        Form::Beyond(v, _) => {
+            let knee = t.form.knee().unwrap_or(0.0);
+            let limit = if coefficient < 0.0 {
+                "a saturation: the term holds it back"
+            } else {
+                "the term pushes it further"
+            };
+            let beyond = match v {
+                Var::PressureA | Var::PressureB | Var::LoadPressure | Var::SupplyPressure => {
+                    format!("above {}", at_scale(v, knee, scales))
+                }
+                _ => format!("beyond \u{b1}{}", at_scale(v, knee, scales)),
+            };
+            format!(
+                "{beyond}, {} offsets {what} by {amount} per full scale of the excess ({limit})",
+                var_words(v)
+            )
+        }
         Form::Constant => format!("{what} is offset by {amount}, at all times"),
         Form::Drift => format!("{what} drifts by {amount} every 10 s"),
         Form::Periodic => format!("{what} oscillates by \u{b1}{size} at {frequency_hz:.2} Hz"),
@@ -187,5 +265,64 @@ pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64) -> String {
             "{what} is offset by {amount} at full scale, {}",
             form_words(t)
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saturations_sit_in_the_balance_that_drives_their_state_and_names_are_unique() {
+        let lib = library(false, &[2.5]);
+        let beyond: Vec<&TermForm> = lib
+            .iter()
+            .filter(|t| matches!(t.form, Form::Beyond(..)))
+            .collect();
+        // Spool position and velocity, p_A, p_B, the rod's velocity; no supply line when fixed.
+        assert_eq!(beyond.len(), 5 * KNEES.len());
+        for t in &beyond {
+            let Form::Beyond(v, _) = t.form else {
+                unreachable!()
+            };
+            assert!(saturable(t.balance).contains(&v), "{t:?}");
+        }
+        let mut names: Vec<String> = lib
+            .iter()
+            .map(|t| format!("{} {}", t.balance.name(), form_name(t)))
+            .collect();
+        let n = names.len();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), n, "two library terms share a report name");
+        assert_eq!(
+            library(true, &[]).len() - library(false, &[]).len(),
+            // The supply line's own forms in every balance, and its saturation.
+            5 * (SHAPES.len() + RATES.len() * MAGNITUDES.len()) + KNEES.len()
+        );
+    }
+
+    #[test]
+    fn a_saturation_and_a_drift_say_what_they_do_in_units() {
+        let p = crate::model::params::Parameters::default();
+        let scales = Scales::new(&p);
+        let relief = TermForm {
+            balance: Balance::FlowA,
+            form: Form::Beyond(Var::PressureA, 51),
+            frequency_mhz: 0,
+        };
+        let words = describe(&relief, -1e-4, 0.0, &scales);
+        assert!(words.starts_with("above 51"), "{words}");
+        assert!(words.contains("holds it back"), "{words}");
+        let warming = TermForm {
+            balance: Balance::Spool,
+            form: Form::Drifting(Var::Command, Shape::Linear, None),
+            frequency_mhz: 0,
+        };
+        let words = describe(&warming, -0.5, 0.0, &scales);
+        assert!(words.contains("10 s into the test"), "{words}");
+        assert!(words.contains("valve command"), "{words}");
+        assert_eq!(form_name(&warming), "drifting_linear_of_command");
+        assert_eq!(form_name(&relief), "excess_of_pressurea_beyond_0.51");
     }
 }

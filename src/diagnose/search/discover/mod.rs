@@ -7,7 +7,8 @@
 //! then drop-one over every member.
 //!
 //! spectrum (the frequencies the current model's residual shows) -> screen (one simulation per
-//! library term: the Gauss-Newton drop of the training residual) -> fit (the most promising
+//! library term: the Gauss-Newton drop of the training residual; then the drifting twins of the
+//! best) -> fit (the most promising
 //! terms, and every effect not yet in, Levenberg-Marquardt over every channel) -> accept the one
 //! with the lowest BIC that convinces -> again, up to `MAX_TERMS` terms -> drop-one.
 
@@ -19,13 +20,19 @@ use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, TermForm};
 use crate::effects::FitParameter;
 use crate::effects::ALL;
-use crate::model::correction::Balance;
+use crate::model::correction::{Balance, Form};
 use rayon::prelude::*;
 
 /// Terms a discovery adds at most.
 pub const MAX_TERMS: usize = 3;
 /// Screened terms that get a full fit.
 const FITTED: usize = 6;
+/// Best-screened forms whose drifting twin is screened too.
+const TWINS: usize = 8;
+/// Drifting twins fitted at most, beside the `FITTED` best screened.
+const FITTED_TWINS: usize = 2;
+/// How much better than its steady form a drifting twin must screen to be fitted.
+const TWIN_MARGIN: f64 = 1.2;
 /// The screen's probe, a share of the term's coefficient limit.
 const PROBE: f64 = 0.02;
 /// Two terms whose effects on the training residual have a cosine beyond this act alike on
@@ -50,6 +57,7 @@ impl Discovery {
     /// coefficient and frequency.
     pub fn described(&self) -> Vec<(TermForm, usize, String)> {
         let p = &self.fit.params;
+        let scales = crate::model::correction::Scales::new(p);
         self.fit
             .hypothesis
             .term_slots()
@@ -58,7 +66,7 @@ impl Discovery {
                 (
                     t,
                     slot,
-                    terms::describe(&t, p.get(slot + 1), p.get(slot + 2)),
+                    terms::describe(&t, p.get(slot + 1), p.get(slot + 2), &scales),
                 )
             })
             .collect()
@@ -175,6 +183,80 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
         .collect()
 }
 
+/// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`,
+/// screened, and the `FITTED_TWINS` best of those that screen better than their steady form by
+/// `TWIN_MARGIN`: a coefficient that changes during the test shows first as its form at the mean
+/// value, and a twin that does no better than its form is that form extrapolated (fitted beside
+/// the steady forms, never instead of them).
+fn drifting_twins(
+    data: &Dataset,
+    base: &Fitted,
+    r0: &nalgebra::DVector<f64>,
+    screened: &[Screened],
+) -> Vec<Screened> {
+    let pairs: Vec<(TermForm, f64)> = screened
+        .iter()
+        .filter_map(|s| {
+            let twin = TermForm {
+                form: s.term.form.drifting()?,
+                ..s.term
+            };
+            Some((twin, s.gain))
+        })
+        .filter(|(t, _)| !base.hypothesis.terms().contains(t))
+        .take(TWINS)
+        .collect();
+    let mut twins: Vec<Screened> = pairs
+        .par_iter()
+        .filter_map(|&(t, steady)| {
+            screen_one(data, base, r0, t).filter(|s| s.gain > TWIN_MARGIN * steady)
+        })
+        .collect();
+    twins.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+    twins.truncate(FITTED_TWINS);
+    twins
+}
+
+/// Each saturation among `screened` at the knee, within a tenth of its scale either way in
+/// hundredths, that screens best: the library's knees are a tenth apart, and a knee a hundredth
+/// off already moves a state that lives near it (a pressure held at its standing value).
+fn refine_knees(
+    data: &Dataset,
+    base: &Fitted,
+    r0: &nalgebra::DVector<f64>,
+    screened: Vec<Screened>,
+) -> Vec<Screened> {
+    let refine = |s: Screened| -> Screened {
+        let Form::Beyond(v, knee) = s.term.form else {
+            return s;
+        };
+        let near = (knee.saturating_sub(9).max(1)..=(knee + 9).min(99)).filter(|&k| k != knee);
+        let tries: Vec<Screened> = near
+            .collect::<Vec<u8>>()
+            .par_iter()
+            .filter_map(|&k| {
+                let term = TermForm {
+                    form: Form::Beyond(v, k),
+                    ..s.term
+                };
+                screen_one(data, base, r0, term)
+            })
+            .collect();
+        tries
+            .into_iter()
+            .chain(std::iter::once(s))
+            .max_by(|a, b| a.gain.total_cmp(&b.gain))
+            .expect("the screened term itself")
+    };
+    let mut out: Vec<Screened> = vec![];
+    for s in screened.into_iter().map(refine) {
+        if !out.iter().any(|o| o.term == s.term) {
+            out.push(s);
+        }
+    }
+    out
+}
+
 /// The best member to add to `base`: the library's terms screened, the most promising fitted,
 /// and every effect of the vocabulary not yet in; the one with the lowest BIC among those that
 /// convince over `base`.
@@ -188,9 +270,15 @@ fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) 
     } else {
         vec![]
     };
-    progress(&format!("{} library terms screened", screened.len()));
     screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+    let twins = drifting_twins(data, base, &r0, &screened);
+    progress(&format!(
+        "{} library terms screened",
+        screened.len() + TWINS
+    ));
     screened.truncate(FITTED);
+    let mut screened = refine_knees(data, base, &r0, screened);
+    screened.extend(twins);
     let mut tries: Vec<(Hypothesis, Vec<f64>)> = screened
         .into_iter()
         .map(|s| (extended(&base.hypothesis, &[s.term]), s.start))
