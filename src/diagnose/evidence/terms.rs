@@ -248,8 +248,9 @@ pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64, scales: &Scal
                 _ => format!("beyond \u{b1}{}", at_scale(v, knee, scales)),
             };
             format!(
-                "{beyond}, {} offsets {what} by {amount} per full scale of the excess ({limit})",
-                var_words(v)
+                "{beyond}, {} offsets {what} by {amount} per {} of excess ({limit})",
+                var_words(v),
+                at_scale(v, 1.0, scales)
             )
         }
         Form::Constant => format!("{what} is offset by {amount}, at all times"),
@@ -314,6 +315,7 @@ mod tests {
         let words = describe(&relief, -1e-4, 0.0, &scales);
         assert!(words.starts_with("above 51"), "{words}");
         assert!(words.contains("holds it back"), "{words}");
+        assert!(words.contains("per 100 bar of excess"), "{words}");
         let warming = TermForm {
             balance: Balance::Spool,
             form: Form::Drifting(Var::Command, Shape::Linear, None),
