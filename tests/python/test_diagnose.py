@@ -2,7 +2,7 @@
 the vocabulary (synthetic, see src/emulator/): report.json in the spec's format (version 3), the
 right effect named or, outside the vocabulary, none named and the discovered terms carried, and
 the corrected HydroWave.fmu reproducing the report's `final` in fmpy (correction terms, and
-time-dependent ones, a drift and a coefficient growing in time, included)."""
+a time-dependent one and a saturation beyond a knee included)."""
 import json
 import os
 import subprocess
@@ -23,7 +23,7 @@ CASES = {
     "none_closed_multisine": None,
     "outside_vertical_weight": "other",
     "outside_null_drift": "other",
-    "outside_coil_warming": "other",
+    "outside_speed_damper": "other",
 }
 
 
