@@ -15,8 +15,9 @@
 //! (`Scales`), that shape times the sign of a velocity (friction-like terms), a constant, a
 //! drift over `DRIFT_S`, a sinusoid, either of the first two times the drift (a coefficient
 //! that grows in time, as when the oil or a coil warms), or a variable's excess beyond a knee
-//! (a saturation of a value or a rate: with the coefficient against it, a limit). Time-dependent forms use the time of the last
-//! controller sample, so that every interface sees the same right-hand side (docs/fmu.md).
+//! (a saturation of a value or a rate: with the coefficient against it, a limit).
+//! Time-dependent forms use the time of the last controller sample, so that every interface sees
+//! the same right-hand side (docs/fmu.md).
 
 use super::params::{param, ModelError, Parameters};
 use super::state;
@@ -190,8 +191,7 @@ impl Form {
                 let r = RATES.iter().position(|&x| x == r).unwrap_or(0) as i64;
                 1000 + 100 * r + 10 * pos(v) + sh(s)
             }
-            Form::Drifting(v, s, None) => DRIFTING + Form::Unary(v, s).code(),
-            Form::Drifting(v, s, Some(r)) => DRIFTING + Form::Signed(v, s, r).code(),
+            Form::Drifting(..) => DRIFTING + self.steady().code(),
             Form::Beyond(v, knee) => 3000 + 100 * pos(v) + i64::from(knee),
         }
     }
@@ -237,6 +237,15 @@ impl Form {
             Form::Unary(v, s) => Some(Form::Drifting(v, s, None)),
             Form::Signed(v, s, r) => Some(Form::Drifting(v, s, Some(r))),
             _ => None,
+        }
+    }
+
+    /// The form a drifting one is the growing twin of (any other form: itself).
+    pub fn steady(self) -> Form {
+        match self {
+            Form::Drifting(v, s, None) => Form::Unary(v, s),
+            Form::Drifting(v, s, Some(r)) => Form::Signed(v, s, r),
+            f => f,
         }
     }
 
@@ -428,12 +437,9 @@ impl Term {
                 let g = std::array::from_fn(|i| df * gz[i] * t + f * gt[i]);
                 (f * t, g)
             }
-            Form::Drifting(v, s, rate) => {
+            Form::Drifting(..) => {
                 let steady = Term {
-                    form: match rate {
-                        None => Form::Unary(v, s),
-                        Some(r) => Form::Signed(v, s, r),
-                    },
+                    form: self.form.steady(),
                     ..*self
                 };
                 let (f, g) = steady.form_value(x, command_v, t_s, sc);

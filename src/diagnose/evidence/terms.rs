@@ -136,14 +136,12 @@ pub fn form_name(t: &TermForm) -> String {
     }
 }
 
-/// The form a drifting one is the growing twin of (any other, itself).
+/// The term a drifting one is the growing twin of (any other, itself).
 fn steady(t: &TermForm) -> TermForm {
-    let form = match t.form {
-        Form::Drifting(v, s, None) => Form::Unary(v, s),
-        Form::Drifting(v, s, Some(r)) => Form::Signed(v, s, r),
-        f => f,
-    };
-    TermForm { form, ..*t }
+    TermForm {
+        form: t.form.steady(),
+        ..*t
+    }
 }
 
 /// The variable's value at `share` of its reference scale, in engineering units.

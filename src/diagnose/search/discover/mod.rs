@@ -183,17 +183,17 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
         .collect()
 }
 
-/// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`,
-/// screened, and the `FITTED_TWINS` best of those that screen better than their steady form by
-/// `TWIN_MARGIN`: a coefficient that changes during the test shows first as its form at the mean
-/// value, and a twin that does no better than its form is that form extrapolated (fitted beside
-/// the steady forms, never instead of them).
+/// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`, are
+/// screened; returns how many, and the `FITTED_TWINS` best of those that screen better than
+/// their steady form by `TWIN_MARGIN`: a coefficient that changes during the test shows first
+/// as its form at the mean value, and a twin that does no better than its form is that form
+/// extrapolated (fitted beside the steady forms, never instead of them).
 fn drifting_twins(
     data: &Dataset,
     base: &Fitted,
     r0: &nalgebra::DVector<f64>,
     screened: &[Screened],
-) -> Vec<Screened> {
+) -> (usize, Vec<Screened>) {
     let pairs: Vec<(TermForm, f64)> = screened
         .iter()
         .filter_map(|s| {
@@ -214,7 +214,7 @@ fn drifting_twins(
         .collect();
     twins.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     twins.truncate(FITTED_TWINS);
-    twins
+    (pairs.len(), twins)
 }
 
 /// Each saturation among `screened` at the knee, within a tenth of its scale either way in
@@ -271,10 +271,10 @@ fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) 
         vec![]
     };
     screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
-    let twins = drifting_twins(data, base, &r0, &screened);
+    let (twins_screened, twins) = drifting_twins(data, base, &r0, &screened);
     progress(&format!(
         "{} library terms screened",
-        screened.len() + TWINS
+        screened.len() + twins_screened
     ));
     screened.truncate(FITTED);
     let mut screened = refine_knees(data, base, &r0, screened);
