@@ -140,6 +140,12 @@ impl Hidden {
     }
 }
 
+/// max(x, 0), rounded over a width whose square is `width_sq` (in x's unit squared): how a
+/// valve or a damper engages, smoothly enough for the implicit integrator.
+fn smooth_positive_part(x: f64, width_sq: f64) -> f64 {
+    0.5 * (x + (x * x + width_sq).sqrt())
+}
+
 /// Rig plus the LuGre bristle state (index 7, still without LuGre), friction off in the rig
 /// itself, and the hidden physics that enter the equations.
 struct WithHidden<'a> {
@@ -170,14 +176,13 @@ impl WithHidden<'_> {
                     conductance,
                 } => {
                     // Its opening smoothed over 0.1 bar, as a real poppet's is.
-                    let x = ev.p_a - crack_pa;
-                    let q = conductance * 0.5 * (x + (x * x + 1e8).sqrt());
+                    let q = conductance * smooth_positive_part(ev.p_a - crack_pa, 1e8);
                     d[state::PRESSURE_A] -= ev.beta_a / ev.volume_a * q;
                 }
                 Hidden::SpeedDamper { knee_m_s, damping } => {
                     let v = s[state::VELOCITY];
-                    let smooth = |x: f64| 0.5 * (x + (x * x + 1e-8).sqrt());
-                    let excess = smooth(v - knee_m_s) - smooth(-v - knee_m_s);
+                    let excess = smooth_positive_part(v - knee_m_s, 1e-8)
+                        - smooth_positive_part(-v - knee_m_s, 1e-8);
                     d[state::VELOCITY] -= damping * excess / rig.rod.mass_kg;
                 }
                 Hidden::WornEdgePb { loss } => {
@@ -198,8 +203,7 @@ impl WithHidden<'_> {
                     let drop = (ev.p_b - ev.p_t).max(1.0);
                     let back = (crack_pa - pilot_ratio * ev.p_a).max(0.0);
                     // What is left of the drop past the back pressure, smoothed over 1 bar.
-                    let x = drop - back;
-                    let left = 0.5 * (x + (x * x + 1e10).sqrt());
+                    let left = smooth_positive_part(drop - back, 1e10);
                     let passed = (left / drop).min(1.0).sqrt();
                     d[state::PRESSURE_B] += ev.beta_b / ev.volume_b * q_out * (1.0 - passed);
                 }
