@@ -267,6 +267,11 @@ fn report_failures(d: &Diagnosis) -> Vec<String> {
     if d.changes_model() && !at_bound.is_empty() {
         f.push(format!("carried at a bound: {at_bound:?}"));
     }
+    for (t, slot) in d.final_fit.hypothesis.term_slots() {
+        if d.final_fit.at_either_bound(slot + 1) {
+            f.push(format!("a discovered term carried at its bound: {t:?}"));
+        }
+    }
     if let Some(a) = d
         .carried_discovery()
         .and_then(|x| x.largest_alikeness)

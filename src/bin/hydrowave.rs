@@ -115,12 +115,13 @@ enum Command {
         trust: bool,
         /// Also write the recordings of physics outside the vocabulary (valve hysteresis, a seal
         /// dragging by position, turbulent leakage, a worn edge, an oscillating supply, a drifting
-        /// valve null, a weight on the rod, a coil warming, a relief valve on chamber A, a damper
-        /// engaging above a speed).
+        /// valve null, a weight on the rod and a heavier one, a coil warming, a relief valve on
+        /// chamber A, a damper engaging above a speed).
         #[arg(long)]
         outside: bool,
-        /// Also write the recordings of another rig: logged at 100 Hz from mid-run, a
-        /// pressure-compensated valve, a counterbalance valve in line B.
+        /// Also write the recordings of another rig: logged at 100 Hz from mid-run (a differential
+        /// cylinder declared double-rod among them), a pressure-compensated valve, a
+        /// counterbalance valve in line B.
         #[arg(long)]
         foreign: bool,
         /// DAQ fault: this many outlier spikes per channel.

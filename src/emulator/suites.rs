@@ -299,14 +299,21 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
                 damping: 4e4,
             },
         ),
+        // More than the 5 kN a force term is searched within first: its range widens to what
+        // the rig reaches (supply pressure on the piston, 12.6 kN).
+        Spec {
+            name: "outside_heavy_weight".into(),
+            ..case(1612, OpenSteps, Hidden::Weight { force_n: 6000.0 })
+        },
     ]
 }
 
 /// Recordings of a rig that is not the sidecar's, logged the way labs log: at 100 Hz from a
 /// logger started mid-run (the rod in motion at the first row, no initial values stated), and
 /// valves and lines the sidecar does not describe (a pressure-compensated valve, a
-/// counterbalance valve in line B). The stated-geometry cases (a differential cylinder declared
-/// double-rod, an inclined load declared horizontal) are in `trust_suite`. Each must end
+/// counterbalance valve in line B), and a differential cylinder declared double-rod logged that
+/// way (the stated-geometry cases logged at 1 kHz from rest, that differential and an inclined
+/// load declared horizontal, are in `trust_suite`). Each must end
 /// honestly: never worse than the nominal model, nothing carried at a bound, no name from the
 /// vocabulary for hardware outside it.
 pub fn foreign_suite(duration_s: f64) -> Vec<Spec> {
@@ -334,6 +341,17 @@ pub fn foreign_suite(duration_s: f64) -> Vec<Spec> {
             effects: vec![Effect::ValveDeadTime],
             magnitude: 1,
             ..logged("log_100hz_moving_dead_time", 1702, OpenTriangle, 0.63)
+        },
+        Spec {
+            // The lab's vertical differential cylinder of `trust_suite`, logged at 100 Hz from
+            // mid-run: the stated cylinder.rod_a is still what to check.
+            rig: vec![
+                (param::CYLINDER_ROD_A, 0.0),
+                (param::LOAD_INCLINATION, std::f64::consts::FRAC_PI_2),
+                (param::LOAD_MASS, 60.0),
+            ],
+            wrong_stated: Some((param::CYLINDER_ROD_A, 0.03)),
+            ..logged("log_100hz_moving_differential", 1705, OpenSteps, 1.41)
         },
         hardware(1703, Hidden::PressureCompensated { margin_pa: 20e5 }),
         hardware(

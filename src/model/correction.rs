@@ -19,6 +19,8 @@
 //! Time-dependent forms use the time of the last controller sample, so that every interface sees
 //! the same right-hand side (docs/fmu.md).
 
+use super::chamber::piston_areas;
+use super::orifice::Orifices;
 use super::params::{param, ModelError, Parameters};
 use super::state;
 use super::State;
@@ -76,6 +78,26 @@ impl Balance {
 
     fn index(self) -> usize {
         self as usize
+    }
+
+    /// The most this rig can do in the balance, in its unit: the command limit (spool), the
+    /// fully open valve's edge at supply pressure (flows), the supply pressure on the larger
+    /// piston area (force) and the supply pressure itself (supply). A correction term larger
+    /// than that asks more of the equation than the hardware holds, so it bounds the fit.
+    pub fn rig_limit(self, p: &Parameters) -> f64 {
+        let p_s = p.get(param::SUPPLY_PRESSURE);
+        match self {
+            Balance::Spool => p.get(param::VALVE_COMMAND_LIMIT),
+            Balance::FlowA | Balance::FlowB => {
+                let dp = p_s - p.get(param::SUPPLY_TANK_PRESSURE);
+                Orifices::new(p).full_open_flow(p.get(param::VALVE_MAX_STROKE), dp)
+            }
+            Balance::Force => {
+                let (a_a, a_b) = piston_areas(p);
+                p_s * a_a.max(a_b)
+            }
+            Balance::Supply => p_s,
+        }
     }
 
     /// The index of `correction.<balance>_<slot>_form`; the coefficient, frequency and phase
@@ -610,6 +632,31 @@ mod form_tests {
         assert!((at(0.8) - 0.2).abs() < 1e-5, "{}", at(0.8));
         assert!((at(-0.9) + 0.3).abs() < 1e-5, "{}", at(-0.9));
         assert_eq!(Form::Beyond(Var::PressureA, 60).knee(), Some(0.6));
+    }
+
+    #[test]
+    fn the_rig_limits_are_the_command_limit_the_open_valve_and_the_supply_on_the_piston() {
+        let p = Parameters::default();
+        let lim = |b: Balance| b.rig_limit(&p);
+        assert_eq!(lim(Balance::Spool), 10.0);
+        assert_eq!(lim(Balance::Supply), 100e5);
+        let area = std::f64::consts::FRAC_PI_4 * (0.05f64.powi(2) - 0.03f64.powi(2));
+        assert!(
+            (lim(Balance::Force) - 100e5 * area).abs() < 1e-6,
+            "{}",
+            lim(Balance::Force)
+        );
+        // Two fully open edges in series across the supply, with no load, drop half of it each:
+        // the rod's velocity capacity times the piston area is the limit over sqrt(2).
+        let rig = crate::model::Rig::new(p.clone()).expect("defaults are valid");
+        let q = rig.velocity_capacity_m_s() * area;
+        let flow = lim(Balance::FlowA);
+        assert!(
+            (q * 2f64.sqrt() / flow - 1.0).abs() < 1e-3,
+            "{q} against {flow}"
+        );
+        assert!((60e3 * flow - 20.7).abs() < 0.1, "{} L/min", 60e3 * flow);
+        assert_eq!(flow, lim(Balance::FlowB));
     }
 
     #[test]

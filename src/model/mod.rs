@@ -194,11 +194,10 @@ impl Rig {
 
     fn capacities_from_parameters(&self) -> (f64, f64) {
         let o = &self.orifices;
-        let a = o.area(self.valve.max_stroke_m - o.overlap_m);
         let dp = self.supply.pressure_pa - self.supply.tank_pressure_pa;
         // Turbulent edges: Q = k sqrt(dp); with Q_in = A_in v and Q_out = A_out v, the force
         // balance A_in p_in - A_out p_out = F gives v^2 = (A_in dp - F) k^2 / (A_in^3 + A_out^3).
-        let k2 = o.flow(a, dp).powi(2) / dp;
+        let k2 = o.full_open_flow(self.valve.max_stroke_m, dp).powi(2) / dp;
         let (a_a, a_b) = (self.chambers.area_a_m2, self.chambers.area_b_m2);
         let weight = self.rod.weight_n;
         let one_way = |a_in: f64, a_out: f64, force: f64| {

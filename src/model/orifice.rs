@@ -96,6 +96,12 @@ impl Orifices {
         [neg, pos, pos, neg]
     }
 
+    /// The flow of one edge of a valve whose spool is at its stroke `max_stroke_m`, under `dp`:
+    /// the most a metering edge passes.
+    pub fn full_open_flow(&self, max_stroke_m: f64, dp: f64) -> f64 {
+        self.flow(self.area(max_stroke_m - self.overlap_m), dp)
+    }
+
     /// Regularised orifice flow through area `a` under pressure drop `dp`.
     pub fn flow(&self, a: f64, dp: f64) -> f64 {
         self.flow_constant * a * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()

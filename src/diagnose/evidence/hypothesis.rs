@@ -139,7 +139,7 @@ impl Hypothesis {
                 let mut free: Vec<FitParameter> = e.iter().flat_map(|e| e.parameters()).collect();
                 for (t, slot) in terms.iter().zip(term_slots(terms)) {
                     let i = t.balance.slot_parameter(slot);
-                    let c = coefficient_limit(t.balance);
+                    let c = coefficient_limit(t, stated);
                     free.push(FitParameter::new(i + 1, -c, c, Scale::Linear, &[]));
                     if t.form == Form::Periodic {
                         let pi = std::f64::consts::PI;

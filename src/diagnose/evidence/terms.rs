@@ -25,11 +25,22 @@ pub struct TermForm {
     pub form: Form,
     /// For a sinusoid: its frequency in mHz (an integer, so that the term can be a key).
     pub frequency_mhz: u64,
+    /// Whether its coefficient's range is the rig's reach in the balance rather than the
+    /// balance's typical size (`coefficient_limit`).
+    pub wide: bool,
 }
 
 impl TermForm {
     pub fn frequency_hz(&self) -> f64 {
         self.frequency_mhz as f64 * 1e-3
+    }
+
+    /// Whether `other` is this term whatever the range of its coefficient.
+    pub fn same_form(&self, other: &TermForm) -> bool {
+        TermForm {
+            wide: self.wide,
+            ..*other
+        } == *self
     }
 }
 
@@ -41,15 +52,38 @@ const MAGNITUDES: [Shape; 4] = [
     Shape::NegativePart,
 ];
 
-/// The largest coefficient a fit may give a term of `balance` (the search range is symmetric):
-/// of the order of the balance's own terms.
-pub fn coefficient_limit(balance: Balance) -> f64 {
+/// The size of a term of `balance` that the screen probes with: of the order of the balance's
+/// own terms, where the one-step linearisation of the screen holds.
+pub fn typical_magnitude(balance: Balance) -> f64 {
     match balance {
         Balance::Spool => 3.0,
         Balance::FlowA | Balance::FlowB => 1e-4,
         Balance::Force => 5000.0,
         Balance::Supply => 40e5,
     }
+}
+
+/// The largest coefficient a fit may give `term` on the rig `stated` (the range is symmetric):
+/// the balance's typical size, and for a term that needed more (`wide`), what the rig itself
+/// reaches in that balance (`Balance::rig_limit`); never more than the rig reaches. The
+/// fits' coordinates stretch with the range, so a range wider than a term needs would move
+/// every fit of the library: it is widened only where a coefficient ran into the typical one.
+pub fn coefficient_limit(term: &TermForm, stated: &crate::model::Parameters) -> f64 {
+    let rig = term.balance.rig_limit(stated);
+    if term.wide {
+        rig
+    } else {
+        typical_magnitude(term.balance).min(rig)
+    }
+}
+
+/// `term` with the rig's range, if that is wider than the one it has.
+pub fn widened(term: &TermForm, stated: &crate::model::Parameters) -> Option<TermForm> {
+    let wide = TermForm {
+        wide: true,
+        ..*term
+    };
+    (coefficient_limit(&wide, stated) > coefficient_limit(term, stated)).then_some(wide)
 }
 
 /// The knees a saturation is tried at, in hundredths of its variable's scale.
@@ -87,6 +121,7 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
             balance,
             form,
             frequency_mhz: 0,
+            wide: false,
         }));
         for &v in saturable(balance) {
             if v == Var::SupplyPressure && !supply_varies {
@@ -96,6 +131,7 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
                 balance,
                 form: Form::Beyond(v, k),
                 frequency_mhz: 0,
+                wide: false,
             }));
         }
         for &f in frequencies_hz {
@@ -103,6 +139,7 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
                 balance,
                 form: Form::Periodic,
                 frequency_mhz: (f * 1e3).round() as u64,
+                wide: false,
             });
         }
     }
@@ -309,6 +346,7 @@ mod tests {
             balance: Balance::FlowA,
             form: Form::Beyond(Var::PressureA, 51),
             frequency_mhz: 0,
+            wide: false,
         };
         let words = describe(&relief, -1e-4, 0.0, &scales);
         assert!(words.starts_with("above 51"), "{words}");
@@ -318,6 +356,7 @@ mod tests {
             balance: Balance::Spool,
             form: Form::Drifting(Var::Command, Shape::Linear, None),
             frequency_mhz: 0,
+            wide: false,
         };
         let words = describe(&warming, -0.5, 0.0, &scales);
         assert!(words.contains("10 s into the test"), "{words}");

@@ -17,7 +17,7 @@ mod spectrum;
 use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
-use crate::diagnose::evidence::terms::{self, coefficient_limit, TermForm};
+use crate::diagnose::evidence::terms::{self, coefficient_limit, typical_magnitude, TermForm};
 use crate::effects::FitParameter;
 use crate::effects::ALL;
 use crate::model::correction::{Balance, Form};
@@ -125,7 +125,7 @@ fn screen_one(
     // A sinusoid's frequency starts at its peak (`enable` set it) and its phase is screened.
     let (coef, phase) = (*new.first()?, new.get(2).copied());
     let frequency = new.get(1).map(|&i| (i, term.frequency_hz()));
-    let probe = PROBE * coefficient_limit(term.balance);
+    let probe = PROBE * typical_magnitude(term.balance);
     let jac = |ph: f64| -> Option<nalgebra::DVector<f64>> {
         let mut extra = vec![(coef, probe)];
         extra.extend(frequency);
@@ -145,7 +145,7 @@ fn screen_one(
             ((a * a + b * b).sqrt(), Some(b.atan2(a)))
         }
     };
-    let limit = 0.9 * coefficient_limit(term.balance);
+    let limit = 0.9 * coefficient_limit(&term, &data.parts[0].rec.params);
     let mut extra = vec![(coef, c.clamp(-limit, limit))];
     extra.extend(frequency);
     if let (Some(i), Some(p)) = (phase, ph) {
@@ -383,8 +383,11 @@ pub fn discover(
     if current.hypothesis.terms().is_empty() {
         return None;
     }
-    let (fit, alike, largest_alikeness) =
-        one_of_alike(data, without_terms_at_bound(data, drop_one(data, current))?);
+    // The one kept of two alike terms is refitted alone and may then end at its bound.
+    let fit = without_terms_at_bound(data, drop_one(data, current), base)?;
+    let (fit, alike, largest_alikeness) = one_of_alike(data, fit);
+    let fit = without_terms_at_bound(data, fit, base)?;
+    let alike = kept_alike(&fit, alike);
     let without: Vec<(TermForm, Fitted)> = fit
         .hypothesis
         .terms()
@@ -403,18 +406,54 @@ pub fn discover(
 }
 
 /// `f` without the terms whose coefficient ended at the limit of its range, refitted: a term at
-/// its limit says the form is not what is missing (or not alone), and is never carried.
-/// None when no term is left.
-fn without_terms_at_bound(data: &Dataset, mut f: Fitted) -> Option<Fitted> {
+/// its limit says the form is not what is missing (or not alone), and is never carried. A term
+/// at the balance's typical size is first fitted again with the rig's reach as its range, and
+/// kept if it then convinces over the model without it. None when no term is left.
+fn without_terms_at_bound(data: &Dataset, mut f: Fitted, nominal: &Fitted) -> Option<Fitted> {
     while let Some((t, _)) = f
         .hypothesis
         .term_slots()
         .into_iter()
         .find(|(_, slot)| f.at_either_bound(slot + 1))
     {
-        f = without(data, &f, Member::Term(t))?;
+        f = match with_wider_range(data, &f, t, nominal) {
+            Some(wide) => wide,
+            None => without(data, &f, Member::Term(t))?,
+        };
     }
     (!f.hypothesis.terms().is_empty()).then_some(f)
+}
+
+/// The pairs of `alike` whose kept term `f` still carries, that term as `f` carries it (its
+/// range may have widened since).
+fn kept_alike(f: &Fitted, alike: Vec<(TermForm, TermForm)>) -> Vec<(TermForm, TermForm)> {
+    alike
+        .into_iter()
+        .filter_map(|(kept, dropped)| {
+            let now = f.hypothesis.terms().iter().find(|t| t.same_form(&kept))?;
+            Some((*now, dropped))
+        })
+        .collect()
+}
+
+/// `f` with term `t`'s range widened to the rig's reach and refitted from `f`'s values, if that
+/// range is wider and the refit convinces over the model without `t` (`nominal` when `t` is
+/// all there is).
+fn with_wider_range(data: &Dataset, f: &Fitted, t: TermForm, nominal: &Fitted) -> Option<Fitted> {
+    let wide = terms::widened(&t, &data.parts[0].rec.params)?;
+    let swapped: Vec<TermForm> = f
+        .hypothesis
+        .terms()
+        .iter()
+        .map(|&x| if x == t { wide } else { x })
+        .collect();
+    let h = Hypothesis::Discovered(f.hypothesis.effects().to_vec(), swapped);
+    let start = values_for(data, &h, f, &[]);
+    let refit = fit(data, &h, &[start])?;
+    let rest = without(data, f, Member::Term(t)).unwrap_or_else(|| nominal.clone());
+    Comparison::of(data, &refit, &rest)
+        .convincing()
+        .then_some(refit)
 }
 
 /// How the training residual moves per unit of each term's coefficient at `f`'s values (one
@@ -428,7 +467,7 @@ fn term_columns(data: &Dataset, f: &Fitted) -> Vec<(TermForm, nalgebra::DVector<
         .into_iter()
         .filter_map(|(t, slot)| {
             let u = free.iter().position(|p| p.index == slot + 1)?;
-            let delta = PROBE * coefficient_limit(t.balance);
+            let delta = PROBE * typical_magnitude(t.balance);
             let mut v = base.clone();
             v[u] += delta;
             Some((
@@ -504,6 +543,7 @@ mod tests {
             balance: Balance::Force,
             form,
             frequency_mhz: 0,
+            wide: false,
         }
     }
 
