@@ -6,8 +6,8 @@
 //! tenth of its scale in the balance that drives that state (a saturation of a value or a rate:
 //! the spool's position and velocity in the spool's, the chamber pressures in their flows', the
 //! rod's velocity in the force's, the supply line's in the supply's). The drifting twin of a
-//! form (its coefficient growing in time) is tried where the form itself screens well
-//! (`search::discover`). The forms themselves, and how the
+//! form (its coefficient growing in time) is tried where the form itself screens well, and each
+//! variable's own drifting twin in those balances (`search::discover`). The forms themselves, and how the
 //! model computes them, are `model::correction`'s; this file says which to try, how far, and how
 //! a hydraulic engineer would say what a fitted one does.
 

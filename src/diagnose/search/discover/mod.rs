@@ -183,8 +183,8 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
         .collect()
 }
 
-/// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`, are
-/// screened; returns how many, and the `FITTED_TWINS` best of those that screen better than
+/// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`, and
+/// of every variable itself in their balances, are screened; returns how many, and the `FITTED_TWINS` best of those that screen better than
 /// their steady form by `TWIN_MARGIN`: a coefficient that changes during the test shows first
 /// as its form at the mean value, and a twin that does no better than its form is that form
 /// extrapolated (fitted beside the steady forms, never instead of them).
@@ -194,18 +194,41 @@ fn drifting_twins(
     r0: &nalgebra::DVector<f64>,
     screened: &[Screened],
 ) -> (usize, Vec<Screened>) {
-    let pairs: Vec<(TermForm, f64)> = screened
+    let twin_of = |t: &TermForm| {
+        let twin = TermForm {
+            form: t.form.drifting()?,
+            ..*t
+        };
+        (!base.hypothesis.terms().contains(&twin)).then_some(twin)
+    };
+    let mut pairs: Vec<(TermForm, f64)> = screened
         .iter()
-        .filter_map(|s| {
-            let twin = TermForm {
-                form: s.term.form.drifting()?,
-                ..s.term
-            };
-            Some((twin, s.gain))
-        })
-        .filter(|(t, _)| !base.hypothesis.terms().contains(t))
+        .filter_map(|s| Some((twin_of(&s.term)?, s.gain)))
         .take(TWINS)
         .collect();
+    // A gain that changes in time (a coil or the oil warming) is each variable itself drifting,
+    // in the balances the best forms are in: screened whether or not its steady form ranks.
+    let steady_gain = |t: &TermForm| {
+        screened
+            .iter()
+            .find(|s| s.term == *t)
+            .map_or(0.0, |s| s.gain)
+    };
+    let balances: std::collections::BTreeSet<Balance> =
+        pairs.iter().map(|(t, _)| t.balance).collect();
+    for balance in balances {
+        for v in crate::model::correction::VARS {
+            let steady = TermForm {
+                balance,
+                form: Form::Unary(v, crate::model::correction::Shape::Linear),
+                frequency_mhz: 0,
+                wide: false,
+            };
+            if let Some(twin) = twin_of(&steady).filter(|t| pairs.iter().all(|p| p.0 != *t)) {
+                pairs.push((twin, steady_gain(&steady)));
+            }
+        }
+    }
     let mut twins: Vec<Screened> = pairs
         .par_iter()
         .filter_map(|&(t, steady)| {
