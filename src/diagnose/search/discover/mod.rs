@@ -184,10 +184,11 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
 }
 
 /// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`, and
-/// of every variable itself in their balances, are screened; returns how many, and the `FITTED_TWINS` best of those that screen better than
-/// their steady form by `TWIN_MARGIN`: a coefficient that changes during the test shows first
-/// as its form at the mean value, and a twin that does no better than its form is that form
-/// extrapolated (fitted beside the steady forms, never instead of them).
+/// of every variable itself in their balances, are screened; returns how many, and the
+/// `FITTED_TWINS` best of those that screen better than their steady form by `TWIN_MARGIN`: a
+/// coefficient that changes during the test shows first as its form at the mean value, and a
+/// twin that does no better than its form is that form extrapolated (fitted beside the steady
+/// forms, never instead of them).
 fn drifting_twins(
     data: &Dataset,
     base: &Fitted,
