@@ -35,6 +35,16 @@ impl TermForm {
         self.frequency_mhz as f64 * 1e-3
     }
 
+    /// A term that is not a sinusoid, at the balance's typical range.
+    pub fn steady(balance: Balance, form: Form) -> Self {
+        TermForm {
+            balance,
+            form,
+            frequency_mhz: 0,
+            wide: false,
+        }
+    }
+
     /// Whether `other` is this term whatever the range of its coefficient.
     pub fn same_form(&self, other: &TermForm) -> bool {
         TermForm {
@@ -117,22 +127,16 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
     }
     let mut out = vec![];
     for balance in BALANCES {
-        out.extend(forms.iter().map(|&form| TermForm {
-            balance,
-            form,
-            frequency_mhz: 0,
-            wide: false,
-        }));
+        out.extend(forms.iter().map(|&form| TermForm::steady(balance, form)));
         for &v in saturable(balance) {
             if v == Var::SupplyPressure && !supply_varies {
                 continue;
             }
-            out.extend(KNEES.iter().map(|&k| TermForm {
-                balance,
-                form: Form::Beyond(v, k),
-                frequency_mhz: 0,
-                wide: false,
-            }));
+            out.extend(
+                KNEES
+                    .iter()
+                    .map(|&k| TermForm::steady(balance, Form::Beyond(v, k))),
+            );
         }
         for &f in frequencies_hz {
             out.push(TermForm {
@@ -342,22 +346,15 @@ mod tests {
     fn a_saturation_and_a_drift_say_what_they_do_in_units() {
         let p = crate::model::params::Parameters::default();
         let scales = Scales::new(&p);
-        let relief = TermForm {
-            balance: Balance::FlowA,
-            form: Form::Beyond(Var::PressureA, 51),
-            frequency_mhz: 0,
-            wide: false,
-        };
+        let relief = TermForm::steady(Balance::FlowA, Form::Beyond(Var::PressureA, 51));
         let words = describe(&relief, -1e-4, 0.0, &scales);
         assert!(words.starts_with("above 51"), "{words}");
         assert!(words.contains("holds it back"), "{words}");
         assert!(words.contains("per 100 bar of excess"), "{words}");
-        let warming = TermForm {
-            balance: Balance::Spool,
-            form: Form::Drifting(Var::Command, Shape::Linear, None),
-            frequency_mhz: 0,
-            wide: false,
-        };
+        let warming = TermForm::steady(
+            Balance::Spool,
+            Form::Drifting(Var::Command, Shape::Linear, None),
+        );
         let words = describe(&warming, -0.5, 0.0, &scales);
         assert!(words.contains("10 s into the test"), "{words}");
         assert!(words.contains("valve command"), "{words}");

@@ -219,12 +219,10 @@ fn drifting_twins(
         pairs.iter().map(|(t, _)| t.balance).collect();
     for balance in balances {
         for v in crate::model::correction::VARS {
-            let steady = TermForm {
+            let steady = TermForm::steady(
                 balance,
-                form: Form::Unary(v, crate::model::correction::Shape::Linear),
-                frequency_mhz: 0,
-                wide: false,
-            };
+                Form::Unary(v, crate::model::correction::Shape::Linear),
+            );
             if let Some(twin) = twin_of(&steady).filter(|t| pairs.iter().all(|p| p.0 != *t)) {
                 pairs.push((twin, steady_gain(&steady)));
             }
@@ -563,12 +561,7 @@ mod tests {
     use nalgebra::DVector;
 
     fn term(form: Form) -> TermForm {
-        TermForm {
-            balance: Balance::Force,
-            form,
-            frequency_mhz: 0,
-            wide: false,
-        }
+        TermForm::steady(Balance::Force, form)
     }
 
     #[test]
