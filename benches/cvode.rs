@@ -26,7 +26,7 @@ impl User {
             drive: Drive {
                 command_v: self.command_v,
                 pto_force_n: 0.0,
-                time_s: 0.0,
+                ..Drive::default()
             },
         }
     }

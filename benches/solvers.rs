@@ -29,7 +29,7 @@ fn diffsol_run(cmd: &[f64], tol: f64, method: Method) -> Vec<f64> {
             drive: Drive {
                 command_v: cmd_at(t),
                 pto_force_n: 0.0,
-                time_s: 0.0,
+                ..Drive::default()
             },
         };
         let mut xa = [0.0; N_STATES];
@@ -45,7 +45,7 @@ fn diffsol_run(cmd: &[f64], tol: f64, method: Method) -> Vec<f64> {
             drive: Drive {
                 command_v: cmd_at(t),
                 pto_force_n: 0.0,
-                time_s: 0.0,
+                ..Drive::default()
             },
         };
         let nv = v

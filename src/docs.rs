@@ -71,7 +71,13 @@ pub fn correction_forms_markdown() -> String {
          Code 3000 + 100 var + knee (1 to 99): sign(z) max(|z| - knee / 100, 0), the excess of z \
          beyond a knee in hundredths of its scale (with a coefficient against it, a saturation). \
          Code 4000 + the code of a 100 or 1000 form: that form times t / 10 s (a coefficient that \
-         grows in time).\n\n| var | z |\n|---|---|\n",
+         grows in time). Code 6000 + 100 var + width (1 to 99): the deflection through a play \
+         (backlash) of that width in thousandths of z's scale, clamp((z - m) / r, -1, 1) with r half \
+         the width and m where the play stands, moved at each controller sample to stay within r of \
+         z (a hysteresis loop; a load behind a clearance). Code 7000 + 100 var + width, var 0 or 7: \
+         the rate of z (spool or rod velocity over its scale) times (1 - d^8) with d that \
+         deflection, the rate while inside the play (what a load behind the clearance does not feel). \
+         The play's position is part of the FMU state.\n\n| var | z |\n|---|---|\n",
     );
     for (i, v) in VARS.iter().enumerate() {
         s.push_str(&format!("| {i} | {} |\n", Var::symbol(*v)));

@@ -165,7 +165,7 @@ proptest! {
         let mut h = 1e-6;
         let floored = std::cell::Cell::new(false);
         for (k, &u) in commands.iter().enumerate() {
-            let drive = Drive { command_v: rig.valve.clamp_command(u), pto_force_n: 0.0, time_s: 0.0 };
+            let drive = Drive { command_v: rig.valve.clamp_command(u), ..Drive::default() };
             let sys = WithMass { rig: &rig, drive, beta, floored: &floored };
             let r = solver.integrate(&sys, &mut x, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut h);
             prop_assume!(r.is_ok());

@@ -193,10 +193,16 @@ fn eight_threads_give_the_single_threaded_results() {
 
 #[test]
 fn serialized_state_continues_bit_for_bit_in_a_new_instance() {
+    // On a regular wave, with correction terms that have memory (a play on the command, the rate
+    // inside a play of the rod): where the plays stand is part of the state.
     let p = [
-        ("reference.kind", 1.0),
+        ("reference.kind", 2.0),
         ("initial.position", -0.185),
         ("valve.dead_time", 0.0042),
+        ("correction.spool_1_form", 6240.0),
+        ("correction.spool_1_coefficient", -0.2),
+        ("correction.force_1_form", 7716.0),
+        ("correction.force_1_coefficient", 800.0),
     ];
     let a = Fmu::new(&p);
     a.run(0.0, 1234);

@@ -116,7 +116,7 @@ enum Command {
         /// Also write the recordings of physics outside the vocabulary (valve hysteresis, a seal
         /// dragging by position, turbulent leakage, a worn edge, an oscillating supply, a drifting
         /// valve null, a weight on the rod and a heavier one, a coil warming, a relief valve on
-        /// chamber A, a damper engaging above a speed).
+        /// chamber A, a damper engaging above a speed, play between the rod and its load).
         #[arg(long)]
         outside: bool,
         /// Also write the recordings of another rig: logged at 100 Hz from mid-run (a differential

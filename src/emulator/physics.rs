@@ -60,6 +60,11 @@ pub enum Hidden {
     /// A damper in the load that engages only above `knee_m_s` of rod speed, with `damping`
     /// N s/m beyond it (a rate that saturates: the rod's speed is held back above the knee).
     SpeedDamper { knee_m_s: f64, damping: f64 },
+    /// Play between the rod and the load: the PTO (its damper, spring and co-simulated force)
+    /// acts on `load_kg` of the rig's moving mass, coupled to the rod through a clearance of
+    /// `gap_m` (a clevis pin's), with a stiff contact at either side. The rod carries the rest
+    /// of the mass alone across the gap at each reversal.
+    RodLoadPlay { gap_m: f64, load_kg: f64 },
     /// Another rig's valve: a pressure compensator ahead of each inlet edge (P->A, P->B) holds
     /// the pressure drop across it at no more than `margin_pa`, so that the flow follows the
     /// spool whatever the load (a load-sensing valve's behaviour).
@@ -83,6 +88,7 @@ impl Hidden {
             Hidden::Weight { .. } => "vertical_weight",
             Hidden::PressureSensorGain { .. } => "pressure_a_sensor_gain",
             Hidden::CoilWarming { .. } => "coil_warming",
+            Hidden::RodLoadPlay { .. } => "rod_load_play",
             Hidden::ReliefA { .. } => "relief_valve_a",
             Hidden::SpeedDamper { .. } => "speed_damper",
             Hidden::PressureCompensated { .. } => "pressure_compensated_valve",
@@ -98,9 +104,10 @@ impl Hidden {
             Hidden::ValveHysteresis { .. }
             | Hidden::NullDrift { .. }
             | Hidden::CoilWarming { .. } => Some(Balance::Spool),
-            Hidden::PositionSeal { .. } | Hidden::Weight { .. } | Hidden::SpeedDamper { .. } => {
-                Some(Balance::Force)
-            }
+            Hidden::PositionSeal { .. }
+            | Hidden::Weight { .. }
+            | Hidden::SpeedDamper { .. }
+            | Hidden::RodLoadPlay { .. } => Some(Balance::Force),
             Hidden::TurbulentLeakA { .. } | Hidden::ReliefA { .. } => Some(Balance::FlowA),
             Hidden::WornEdgePb { .. } => Some(Balance::FlowB),
             Hidden::SupplyOscillation { .. } => Some(Balance::Supply),
@@ -146,8 +153,26 @@ fn smooth_positive_part(x: f64, width_sq: f64) -> f64 {
     0.5 * (x + (x * x + width_sq).sqrt())
 }
 
-/// Rig plus the LuGre bristle state (index 7, still without LuGre), friction off in the rig
-/// itself, and the hidden physics that enter the equations.
+/// The contact of a rod and a load across a clearance: stiff enough that the load follows
+/// within a few micrometres once engaged, damped near critically for a 10 kg load.
+const CONTACT_STIFFNESS_N_M: f64 = 5e6;
+const CONTACT_DAMPING_N_S_M: f64 = 7e3;
+
+/// The force the rod passes the load through a clearance of half-width `r`, at the rod's lead
+/// `lead` over the load and the two's relative speed `closing` (both rod minus load): a spring
+/// beyond either side, its damper acting as far as the contact is engaged, rounded over 2 um.
+fn contact_force(lead: f64, closing: f64, r: f64) -> f64 {
+    let w_sq = 4e-12;
+    let push = smooth_positive_part(lead - r, w_sq) - smooth_positive_part(-lead - r, w_sq);
+    let engaged = 0.5
+        * (2.0 + (lead - r) / ((lead - r).powi(2) + w_sq).sqrt()
+            - (lead + r) / ((lead + r).powi(2) + w_sq).sqrt());
+    CONTACT_STIFFNESS_N_M * push + CONTACT_DAMPING_N_S_M * closing * engaged
+}
+
+/// Rig plus the LuGre bristle state (index 7, still without LuGre) and, with a play between
+/// rod and load, the load's position and velocity (8, 9), friction off in the rig itself, and
+/// the hidden physics that enter the equations.
 struct WithHidden<'a> {
     inner: DrivenRig<'a>,
     lugre: Option<LuGre>,
@@ -213,8 +238,27 @@ impl WithHidden<'_> {
     }
 }
 
-impl OdeSystem<8> for WithHidden<'_> {
-    fn rhs(&self, x: &[f64; 8], dx: &mut [f64; 8]) {
+impl WithHidden<'_> {
+    /// The rod's and the load's accelerations with the PTO behind a clearance: the rig's own
+    /// dv/dt (`rod_rate`, with the whole mass and the PTO on the rod) taken apart.
+    fn play(&self, x: &[f64], rod_rate: f64, dx: &mut [f64]) -> Option<f64> {
+        let (gap_m, load_kg) = self.hidden.iter().find_map(|h| match *h {
+            Hidden::RodLoadPlay { gap_m, load_kg } => Some((gap_m, load_kg)),
+            _ => None,
+        })?;
+        let rig = self.inner.rig;
+        let (y, v, y_l, v_l) = (x[state::POSITION], x[state::VELOCITY], x[8], x[9]);
+        let pto = |y: f64, v: f64| rig.pto.load(y, v, self.inner.drive.pto_force_n);
+        let f_c = contact_force(y - y_l, v - v_l, 0.5 * gap_m);
+        let m = rig.rod.mass_kg;
+        dx[8] = v_l;
+        dx[9] = (f_c - pto(y_l, v_l)) / load_kg;
+        Some((m * rod_rate + pto(y, v) - f_c) / (m - load_kg))
+    }
+}
+
+impl<const N: usize> OdeSystem<N> for WithHidden<'_> {
+    fn rhs(&self, x: &[f64; N], dx: &mut [f64; N]) {
         let mut s: State = [0.0; N_STATES];
         s.copy_from_slice(&x[..N_STATES]);
         let mut d = [0.0; N_STATES];
@@ -230,10 +274,15 @@ impl OdeSystem<8> for WithHidden<'_> {
         if !self.hidden.is_empty() {
             self.add_hidden(&s, &mut d);
         }
+        if N > 8 {
+            if let Some(rate) = self.play(x, d[state::VELOCITY], dx) {
+                d[state::VELOCITY] = rate;
+            }
+        }
         dx[..N_STATES].copy_from_slice(&d);
     }
 
-    fn project(&self, x: &mut [f64; 8]) -> bool {
+    fn project(&self, x: &mut [f64; N]) -> bool {
         let mut s: State = [0.0; N_STATES];
         s.copy_from_slice(&x[..N_STATES]);
         let changed = self.inner.rig.project_to_floor(&mut s);
@@ -250,6 +299,8 @@ pub(super) struct HiddenIntervals {
     pub(super) hidden: Vec<Hidden>,
     /// The output of the hysteresis play: the command the spool follows.
     pub(super) played_v: Option<f64>,
+    /// The load's position and velocity behind a play between rod and load.
+    pub(super) load: Option<(f64, f64)>,
 }
 
 impl HiddenIntervals {
@@ -286,6 +337,57 @@ impl HiddenIntervals {
     }
 }
 
+impl HiddenIntervals {
+    /// One interval of the rig with its hidden states, N of them in all (8: the bristle; 10:
+    /// the load behind a play as well).
+    fn integrate_n<const N: usize>(
+        &mut self,
+        rig: &Rig,
+        drive: Drive,
+        solver: &Rosenbrock23<N_STATES>,
+        x: &mut State,
+        span: (f64, f64),
+        h_next: &mut f64,
+    ) -> Result<SolverStats, SolverError> {
+        let mut atol = [1e-10; N];
+        atol[..N_STATES].copy_from_slice(&solver.atol);
+        let mut xn = [0.0; N];
+        xn[..N_STATES].copy_from_slice(x);
+        xn[7] = self.bristle;
+        if N > 8 {
+            atol[8] = solver.atol[state::POSITION];
+            atol[9] = solver.atol[state::VELOCITY];
+            let (y, v) = *self
+                .load
+                .get_or_insert((x[state::POSITION], x[state::VELOCITY]));
+            xn[8] = y;
+            xn[9] = v;
+        }
+        let solver_n = Rosenbrock23::<N> {
+            rtol: solver.rtol,
+            atol,
+            max_steps: solver.max_steps,
+        };
+        let drive = self.drive(drive, span.0);
+        let shifted = self.rig_at(rig, 0.5 * (span.0 + span.1));
+        let sys = WithHidden {
+            inner: DrivenRig {
+                rig: shifted.as_ref().unwrap_or(rig),
+                drive,
+            },
+            lugre: self.lugre,
+            hidden: &self.hidden,
+        };
+        let stats = solver_n.integrate(&sys, &mut xn, span.0, span.1, h_next)?;
+        x.copy_from_slice(&xn[..N_STATES]);
+        self.bristle = xn[7];
+        if N > 8 {
+            self.load = Some((xn[8], xn[9]));
+        }
+        Ok(stats)
+    }
+}
+
 impl IntervalIntegrator for HiddenIntervals {
     fn integrate(
         &mut self,
@@ -297,29 +399,15 @@ impl IntervalIntegrator for HiddenIntervals {
         // The hidden states make their own system: a Jacobian at every step, as recorded.
         carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError> {
-        let mut atol = [1e-10; 8];
-        atol[..N_STATES].copy_from_slice(&solver.atol);
-        let solver8 = Rosenbrock23::<8> {
-            rtol: solver.rtol,
-            atol,
-            max_steps: solver.max_steps,
-        };
-        let mut x8 = [0.0; 8];
-        x8[..N_STATES].copy_from_slice(x);
-        x8[7] = self.bristle;
-        let drive = self.drive(drive, span.0);
-        let shifted = self.rig_at(rig, 0.5 * (span.0 + span.1));
-        let sys = WithHidden {
-            inner: DrivenRig {
-                rig: shifted.as_ref().unwrap_or(rig),
-                drive,
-            },
-            lugre: self.lugre,
-            hidden: &self.hidden,
-        };
-        let stats = solver8.integrate(&sys, &mut x8, span.0, span.1, &mut carried.h_next)?;
-        x.copy_from_slice(&x8[..N_STATES]);
-        self.bristle = x8[7];
-        Ok(stats)
+        let h = &mut carried.h_next;
+        if self
+            .hidden
+            .iter()
+            .any(|h| matches!(h, Hidden::RodLoadPlay { .. }))
+        {
+            self.integrate_n::<10>(rig, drive, solver, x, span, h)
+        } else {
+            self.integrate_n::<8>(rig, drive, solver, x, span, h)
+        }
     }
 }

@@ -47,6 +47,7 @@ fn simulate(
         bristle: 0.0,
         hidden: hidden.to_vec(),
         played_v: None,
+        load: None,
     });
     let mut out = Vec::with_capacity(times.len());
     for (k, &t) in times.iter().enumerate() {
@@ -247,6 +248,9 @@ fn write_sidecar(
         param::LOAD_VISCOUS_FRICTION,
     ];
     let mut nominal = Parameters::default();
+    nominal
+        .set(param::PTO_DAMPING, super::truth::SYNTHETIC_PTO_DAMPING)
+        .map_err(|e| FileError::Content(format!("synthetic rig: {e}")))?;
     for &(index, value) in &spec.rig {
         nominal
             .set(index, value)
@@ -263,12 +267,8 @@ fn write_sidecar(
         .filter(|v| v.causality == Causality::Parameter && !hidden.contains(&v.index))
         .filter(|v| !v.name.starts_with("initial."))
     {
-        let value = if v.index == param::PTO_DAMPING {
-            4000.0
-        } else {
-            nominal.get(v.index)
-        };
-        side.parameters.insert(v.name.to_string(), value);
+        side.parameters
+            .insert(v.name.to_string(), nominal.get(v.index));
     }
     if !spec.uncertain_viscous {
         side.parameters

@@ -299,6 +299,19 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
                 damping: 4e4,
             },
         ),
+        // A clevis with 3 mm of clearance: a stiff PTO damper (stated) behind it, on 10 of the
+        // 25 kg.
+        Spec {
+            rig: vec![(param::PTO_DAMPING, 3e4)],
+            ..case(
+                1613,
+                OpenSteps,
+                Hidden::RodLoadPlay {
+                    gap_m: 3e-3,
+                    load_kg: 10.0,
+                },
+            )
+        },
         // More than the 5 kN a force term is searched within first: its range widens to what
         // the rig reaches (supply pressure on the piston, 12.6 kN).
         Spec {

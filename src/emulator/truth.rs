@@ -35,6 +35,10 @@ pub(super) fn apply_truth(effect: Effect, magnitude: usize, p: &mut Parameters) 
     None
 }
 
+/// The PTO damping of the synthetic rigs unless a spec's rig says otherwise, N s/m: lighter
+/// than model.md's default, so that the rig's own dynamics show in every test.
+pub(super) const SYNTHETIC_PTO_DAMPING: f64 = 4000.0;
+
 /// The rig's true parameters and the LuGre friction of `spec`'s hidden effects.
 pub(super) fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileError> {
     let mut p = Parameters::default();
@@ -43,7 +47,8 @@ pub(super) fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileErro
     p.set(param::CONTROLLER_MODE, if closed { 1.0 } else { 0.0 })
         .map_err(e)?;
     p.set(param::REFERENCE_KIND, 0.0).map_err(e)?;
-    p.set(param::PTO_DAMPING, 4000.0).map_err(e)?;
+    p.set(param::PTO_DAMPING, SYNTHETIC_PTO_DAMPING)
+        .map_err(e)?;
     for &(index, value) in &spec.rig {
         p.set(index, value).map_err(e)?;
     }

@@ -3,14 +3,15 @@
 
 use super::instance::{Experiment, Phase, Snapshot};
 use crate::model::controller::PidState;
+use crate::model::correction::ALL_SLOTS;
 use crate::model::params::{Parameters, GUID, N_INPUTS, N_PARAMS};
 use crate::model::valve::CommandDelay;
 use crate::model::N_STATES;
 use crate::simulator::{Demand, EventCounts, SimState};
 use crate::solver::{Carried, SolverStats};
 
-/// Version 2 carries the integrator's kept Jacobian.
-const MAGIC: &[u8; 8] = b"HYDROWV2";
+/// Version 2 carries the integrator's kept Jacobian, version 3 the correction terms' plays.
+const MAGIC: &[u8; 8] = b"HYDROWV3";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
@@ -162,6 +163,9 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
             }
             w.u(jac.age as u64);
             w.u(jac.max_age as u64);
+            for &v in &sim.memory {
+                w.f(v);
+            }
             let st = &sim.stats;
             for v in [
                 st.steps,
@@ -263,6 +267,10 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, StateError> {
                 *v = r.f()?;
             }
             let carried = read_carried(&mut r)?;
+            let mut memory = [0.0; ALL_SLOTS];
+            for v in &mut memory {
+                *v = r.f()?;
+            }
             let stats = SolverStats {
                 steps: r.u()?,
                 rejected: r.u()?,
@@ -290,6 +298,7 @@ pub fn decode(bytes: &[u8]) -> Result<Snapshot, StateError> {
                 delay,
                 inputs: sim_inputs,
                 carried,
+                memory,
                 stats,
                 events,
                 demand,

@@ -15,19 +15,28 @@
 //! (`Scales`), that shape times the sign of a velocity (friction-like terms), a constant, a
 //! drift over `DRIFT_S`, a sinusoid, either of the first two times the drift (a coefficient
 //! that grows in time, as when the oil or a coil warms), or a variable's excess beyond a knee
-//! (a saturation of a value or a rate: with the coefficient against it, a limit).
-//! Time-dependent forms use the time of the last controller sample, so that every interface sees
-//! the same right-hand side (docs/fmu.md).
+//! (a saturation of a value or a rate: with the coefficient against it, a limit), or a form with
+//! memory: a variable's deflection through a play of a given width (a hysteresis loop, a load
+//! behind a clearance), or its rate while inside that play (what a load behind the clearance
+//! does not feel).
+//! Time-dependent forms use the time of the last controller sample, and the play's memory moves
+//! at controller samples only, so that every interface sees the same right-hand side
+//! (docs/fmu.md).
 
 use super::chamber::piston_areas;
 use super::orifice::Orifices;
 use super::params::{param, ModelError, Parameters};
 use super::state;
-use super::State;
 use super::N_STATES;
+use super::{Drive, State};
 
 /// Slots per balance.
 pub const SLOTS: usize = 2;
+/// Every slot of every balance: the length of the play memory (`Memory`).
+pub const ALL_SLOTS: usize = 5 * SLOTS;
+/// Where each slot's play stands, over its variable's scale (unused by forms without memory):
+/// a discrete state, moved at controller samples (`Corrections::advance_memory`).
+pub type Memory = [f64; ALL_SLOTS];
 /// The time over which a drift term changes by its coefficient, s.
 pub const DRIFT_S: f64 = 10.0;
 /// Velocity scale of the rod, m/s (about half what the valve can deliver).
@@ -195,6 +204,13 @@ pub enum Form {
     Drifting(Var, Shape, Option<Rate>),
     /// sign(z) max(|z| - knee, 0) of z = var over its scale, the knee in hundredths of the scale.
     Beyond(Var, u8),
+    /// The deflection through a play (backlash) of this width, in thousandths of var's scale:
+    /// d = clamp((z - m) / r, -1, 1) with r half the width and m where the play stands (it
+    /// follows z once z pushes against either side). A hysteresis loop of that width.
+    Play(Var, u8),
+    /// The rate of var while inside its play, (dz/dt over its scale) (1 - |d|^8): what a load
+    /// behind the clearance misses of the rod's motion (only the rod position has a rate state).
+    Slack(Var, u8),
 }
 
 impl Form {
@@ -215,6 +231,8 @@ impl Form {
             }
             Form::Drifting(..) => DRIFTING + self.steady().code(),
             Form::Beyond(v, knee) => 3000 + 100 * pos(v) + i64::from(knee),
+            Form::Play(v, w) => PLAY + 100 * pos(v) + i64::from(w),
+            Form::Slack(v, w) => SLACK + 100 * pos(v) + i64::from(w),
         }
     }
 
@@ -240,7 +258,16 @@ impl Form {
                 var((code - 3000) / 100)?,
                 u8::try_from(code % 100).ok()?,
             )),
-            c if c > DRIFTING => match Form::from_code(c - DRIFTING)? {
+            c if (PLAY..SLACK + 1000).contains(&c) && (1..=99).contains(&(code % 100)) => {
+                let v = var((c % 1000) / 100)?;
+                let w = u8::try_from(code % 100).ok()?;
+                match c / 1000 * 1000 {
+                    PLAY => Some(Form::Play(v, w)),
+                    _ if matches!(v, Var::Position | Var::SpoolPosition) => Some(Form::Slack(v, w)),
+                    _ => None,
+                }
+            }
+            c if c > DRIFTING && c < PLAY => match Form::from_code(c - DRIFTING)? {
                 Form::Unary(v, s) => Some(Form::Drifting(v, s, None)),
                 Form::Signed(v, s, r) => Some(Form::Drifting(v, s, Some(r))),
                 _ => None,
@@ -271,6 +298,14 @@ impl Form {
         }
     }
 
+    /// Half a play's width over its variable's scale, for the forms with memory.
+    pub fn play_radius(self) -> Option<f64> {
+        match self {
+            Form::Play(_, w) | Form::Slack(_, w) => Some(f64::from(w) / 2000.0),
+            _ => None,
+        }
+    }
+
     /// A saturation's knee over the variable's scale.
     pub fn knee(self) -> Option<f64> {
         match self {
@@ -282,6 +317,9 @@ impl Form {
 
 /// What a drifting form adds to the code of the form that drifts.
 const DRIFTING: i64 = 4000;
+/// The codes of a play's deflection and of the rate inside it: + 100 var + width.
+const PLAY: i64 = 6000;
+const SLACK: i64 = 7000;
 
 /// The reference scale of each variable and the smoothing of the signs, from the parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -426,6 +464,25 @@ fn sign_of(rate: Rate, x: &State, sc: &Scales) -> (f64, State) {
     (t, g)
 }
 
+/// The rate state of a variable that has one, and its scale.
+fn rate_of(v: Var, sc: &Scales) -> Option<(usize, f64)> {
+    match v {
+        Var::Position => Some((state::VELOCITY, sc.velocity_m_s)),
+        Var::SpoolPosition => Some((state::SPOOL_VELOCITY, sc.spool_velocity_m_s)),
+        _ => None,
+    }
+}
+
+/// A play's deflection at z standing at m (both over their scale), radius r, and its slope dz.
+fn deflection(z: f64, m: f64, r: f64) -> (f64, f64) {
+    let d = (z - m) / r;
+    if d.abs() < 1.0 {
+        (d, 1.0 / r)
+    } else {
+        (d.signum(), 0.0)
+    }
+}
+
 /// One active correction term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Term {
@@ -434,12 +491,16 @@ pub struct Term {
     pub coefficient: f64,
     pub frequency_hz: f64,
     pub phase_rad: f64,
+    /// Its slot over all balances: where its play's memory is kept (`Memory`).
+    pub slot: usize,
 }
 
 impl Term {
-    /// phi at state `x`, command `command_v` and time `t_s`, and its gradient over the states.
-    pub fn form_value(&self, x: &State, command_v: f64, t_s: f64, sc: &Scales) -> (f64, State) {
+    /// phi at state `x` under `drive` (its command, sample time and play memory), and its
+    /// gradient over the states.
+    pub fn form_value(&self, x: &State, drive: &Drive, sc: &Scales) -> (f64, State) {
         let zero = [0.0; N_STATES];
+        let (command_v, t_s) = (drive.command_v, drive.time_s);
         match self.form {
             Form::Constant => (1.0, zero),
             Form::Drift => (t_s / DRIFT_S, zero),
@@ -464,7 +525,7 @@ impl Term {
                     form: self.form.steady(),
                     ..*self
                 };
-                let (f, g) = steady.form_value(x, command_v, t_s, sc);
+                let (f, g) = steady.form_value(x, drive, sc);
                 let k = t_s / DRIFT_S;
                 (f * k, g.map(|gi| gi * k))
             }
@@ -475,7 +536,28 @@ impl Term {
                 let (below, db) = Shape::NegativePart.at(z + k);
                 (above + below, gz.map(|g| g * (da + db)))
             }
+            Form::Play(v, _) | Form::Slack(v, _) => self.through_play(v, x, drive, sc),
         }
+    }
+
+    /// A play's deflection (`Form::Play`) or the rate inside it (`Form::Slack`).
+    fn through_play(&self, v: Var, x: &State, drive: &Drive, sc: &Scales) -> (f64, State) {
+        let r = self.form.play_radius().unwrap_or(1.0);
+        let (z, gz) = variable(v, x, drive.command_v, sc);
+        let (d, dd) = deflection(z, drive.memory[self.slot], r);
+        if let Form::Play(..) = self.form {
+            return (d, gz.map(|g| g * dd));
+        }
+        let Some((i, scale)) = rate_of(v, sc) else {
+            return (0.0, [0.0; N_STATES]);
+        };
+        // Engaged as |d| reaches 1: the eighth power leaves the middle of the play free and
+        // closes it over its last tenth, smoothly enough for the implicit integrator.
+        let engaged = d.powi(8);
+        let rate = x[i] / scale;
+        let mut g = gz.map(|g| -rate * 8.0 * d.powi(7) * dd * g);
+        g[i] += (1.0 - engaged) / scale;
+        (rate * (1.0 - engaged), g)
     }
 }
 
@@ -526,6 +608,7 @@ impl Corrections {
                     coefficient: p.get(i + 1),
                     frequency_hz: p.get(i + 2),
                     phase_rad: p.get(i + 3),
+                    slot: SLOTS * b.index() + slot,
                 });
             }
         }
@@ -544,11 +627,11 @@ impl Corrections {
         self.terms.iter().any(|t| t.form.depends_on_time())
     }
 
-    /// What the terms add to each balance at `x`, command `command_v`, time `t_s`.
-    pub fn amounts(&self, x: &State, command_v: f64, t_s: f64) -> Amounts {
+    /// What the terms add to each balance at `x` under `drive`.
+    pub fn amounts(&self, x: &State, drive: &Drive) -> Amounts {
         let mut a = Amounts::default();
         for term in &self.terms {
-            let (f, g) = term.form_value(x, command_v, t_s, &self.scales);
+            let (f, g) = term.form_value(x, drive, &self.scales);
             let k = term.balance.index();
             a.value[k] += term.coefficient * f;
             for (acc, gi) in a.gradient[k].iter_mut().zip(g) {
@@ -556,6 +639,52 @@ impl Corrections {
             }
         }
         a
+    }
+}
+
+impl Corrections {
+    /// Each play centred on its variable's value at `x` with command `command_v` (the start).
+    pub fn initial_memory(&self, x: &State, command_v: f64) -> Memory {
+        let mut m = [0.0; ALL_SLOTS];
+        for (term, v) in self.plays() {
+            m[term.slot] = variable(v, x, command_v, &self.scales).0;
+        }
+        m
+    }
+
+    /// The memory after a controller sample at `x` under `drive`: each play pushed along by
+    /// its variable where that stands against either side (a play operator, sampled).
+    pub fn advance_memory(&self, x: &State, drive: &Drive) -> Memory {
+        let mut m = drive.memory;
+        for (term, v) in self.plays() {
+            let r = term.form.play_radius().unwrap_or(0.0);
+            let z = variable(v, x, drive.command_v, &self.scales).0;
+            m[term.slot] = m[term.slot].clamp(z - r, z + r);
+        }
+        m
+    }
+
+    /// The memory after the rod is moved by `moved_m` (a replay put back where a log starts).
+    pub fn moved_memory(&self, memory: &Memory, moved_m: f64) -> Memory {
+        let mut m = *memory;
+        for (term, v) in self.plays() {
+            if v == Var::Position {
+                m[term.slot] += moved_m / self.scales.position_m;
+            }
+        }
+        m
+    }
+
+    /// Whether a term has memory (then its play moves at every controller sample).
+    pub fn have_memory(&self) -> bool {
+        self.plays().next().is_some()
+    }
+
+    fn plays(&self) -> impl Iterator<Item = (&Term, Var)> {
+        self.terms.iter().filter_map(|t| match t.form {
+            Form::Play(v, _) | Form::Slack(v, _) => Some((t, v)),
+            _ => None,
+        })
     }
 }
 
@@ -568,6 +697,7 @@ mod tests {
         let mut forms = vec![Form::Constant, Form::Drift, Form::Periodic];
         for v in VARS {
             forms.extend([Form::Beyond(v, 1), Form::Beyond(v, 37), Form::Beyond(v, 99)]);
+            forms.extend([Form::Play(v, 1), Form::Play(v, 99)]);
             for s in SHAPES {
                 forms.push(Form::Unary(v, s));
                 forms.push(Form::Drifting(v, s, None));
@@ -577,12 +707,14 @@ mod tests {
                 }
             }
         }
+        forms.extend([Var::Position, Var::SpoolPosition].map(|v| Form::Slack(v, 8)));
         for f in &forms {
             assert_eq!(Form::from_code(f.code()), Some(*f), "{f:?}");
             assert!(f.code() <= 9999, "{f:?}: the model description's range");
         }
         for bad in [
             0, 4, 99, 190, 197, 999, 1090, 1200, -3, 3000, 3100, 3900, 4001, 4003, 4190, 5200,
+            6000, 6900, 7108, 7808, 8000,
         ] {
             assert_eq!(Form::from_code(bad), None, "{bad}");
         }
@@ -616,8 +748,13 @@ mod form_tests {
             coefficient: 1.0,
             frequency_hz: 0.0,
             phase_rad: 0.0,
+            slot: 0,
         };
-        term.form_value(x, 0.0, t_s, &Scales::new(&p)).0
+        let drive = Drive {
+            time_s: t_s,
+            ..Drive::default()
+        };
+        term.form_value(x, &drive, &Scales::new(&p)).0
     }
 
     #[test]
@@ -657,6 +794,68 @@ mod form_tests {
         );
         assert!((60e3 * flow - 20.7).abs() < 0.1, "{} L/min", 60e3 * flow);
         assert_eq!(flow, lim(Balance::FlowB));
+    }
+
+    #[test]
+    fn a_play_deflects_over_its_width_and_moves_only_when_pushed_against_a_side() {
+        let mut p = Parameters::default();
+        let slot = Balance::Force.slot_parameter(1);
+        p.set(slot, Form::Play(Var::Position, 8).code() as f64)
+            .expect("a form code");
+        p.set(slot + 1, 1.0).expect("a coefficient");
+        let c = Corrections::new(&p).expect("a valid correction");
+        // 8 thousandths of the 0.25 m half stroke: 2 mm of play, 1 mm either side.
+        let at = |y_m: f64, memory: Memory| {
+            let mut x = [0.0; N_STATES];
+            x[state::POSITION] = y_m;
+            let drive = Drive {
+                memory,
+                ..Drive::default()
+            };
+            (
+                c.amounts(&x, &drive).of(Balance::Force),
+                c.advance_memory(&x, &drive),
+            )
+        };
+        let start = c.initial_memory(&[0.0; N_STATES], 0.0);
+        let (d, m) = at(0.5e-3, start);
+        assert!(
+            (d - 0.5).abs() < 1e-12 && m == start,
+            "{d}: inside, the play stays"
+        );
+        let (d, pushed) = at(3e-3, m);
+        assert_eq!(d, 1.0);
+        assert!(
+            (pushed[7] * 0.25 - 2e-3).abs() < 1e-15,
+            "{pushed:?}: pushed along"
+        );
+        // Back by 1 mm: half-way through the play, the other way.
+        let (d, _) = at(2e-3, pushed);
+        assert!(d.abs() < 1e-12, "{d}");
+        assert_eq!(at(0.5e-3, pushed).0, -1.0);
+        // The rate inside the play: all of it in the middle, none against a side.
+        let slack = Term {
+            balance: Balance::Force,
+            form: Form::Slack(Var::Position, 8),
+            coefficient: 1.0,
+            frequency_hz: 0.0,
+            phase_rad: 0.0,
+            slot: 7,
+        };
+        let rate = |y_m: f64| {
+            let mut x = [0.0; N_STATES];
+            x[state::POSITION] = y_m;
+            x[state::VELOCITY] = 0.05;
+            let drive = Drive {
+                memory: pushed,
+                ..Drive::default()
+            };
+            slack.form_value(&x, &drive, &c.scales).0
+        };
+        assert!((rate(2e-3) - 0.5).abs() < 1e-12, "{}", rate(2e-3));
+        assert_eq!(rate(3.5e-3), 0.0);
+        let moved = c.moved_memory(&pushed, 0.01);
+        assert!((moved[7] - pushed[7] - 0.04).abs() < 1e-15);
     }
 
     #[test]

@@ -21,7 +21,6 @@ impl Rig {
     /// floor clamps). The command and the PTO force enter f additively, so df/dx depends on the
     /// drive only through the correction terms.
     pub fn jacobian(&self, x: &State, f: &State, drive: &Drive, jac: &mut Jacobian) {
-        let (command_v, time_s) = (drive.command_v, drive.time_s);
         *jac = Jacobian::zeros();
         let (o, ch, rod) = (&self.orifices, &self.chambers, &self.rod);
         let (a_a, a_b) = (ch.area_a_m2, ch.area_b_m2);
@@ -30,7 +29,7 @@ impl Rig {
         let live = |i: usize| x[i] > P_FLOOR_PA;
         let (pa_live, pb_live) = (live(PRESSURE_A), live(PRESSURE_B));
         let ps_live = pump && live(SUPPLY_PRESSURE);
-        let corr = self.corrections.amounts(x, command_v, time_s);
+        let corr = self.corrections.amounts(x, drive);
         let p_line = self.supply_pressure(x);
         let p_s = p_line + corr.of(Balance::Supply);
         // d p_S / dx as the valve sees it: the pump line's state and the supply corrections.
@@ -174,7 +173,7 @@ mod tests {
     /// A rig with a correction term in every balance (both slots), ideal or pump supply; `late`
     /// puts the drifting and saturation forms in them.
     fn corrected(pump: bool, late: bool) -> Rig {
-        use crate::model::correction::{Balance, Form, Rate, Shape, Var, BALANCES};
+        use crate::model::correction::{Form, Rate, Shape, Var};
         let later = [
             Form::Beyond(Var::SpoolVelocity, 30),
             Form::Drifting(Var::Command, Shape::Linear, None),
@@ -199,7 +198,46 @@ mod tests {
             Form::Unary(Var::SupplyPressure, Shape::Linear),
             Form::Unary(Var::Command, Shape::Linear),
         ];
-        let forms = if late { later } else { earlier };
+        corrected_with(pump, if late { later } else { earlier })
+    }
+
+    /// A play in every balance, most of them inside it at the first test state under
+    /// `PLAY_DRIVE` (the others against a side, where the slope is nil).
+    fn with_plays() -> Rig {
+        use crate::model::correction::{Form, Var};
+        corrected_with(
+            false,
+            [
+                Form::Play(Var::Command, 40),
+                Form::Slack(Var::SpoolPosition, 90),
+                Form::Play(Var::PressureA, 30),
+                Form::Play(Var::SpoolPosition, 50),
+                Form::Play(Var::PressureB, 20),
+                Form::Play(Var::LoadPressure, 70),
+                Form::Play(Var::Position, 8),
+                Form::Slack(Var::Position, 8),
+                Form::Play(Var::Velocity, 40),
+                Form::Slack(Var::Position, 3),
+            ],
+        )
+    }
+
+    /// Where the plays of `with_plays` stand: near the first test state's values.
+    fn play_drive() -> Drive {
+        let mut memory = [0.0; crate::model::correction::ALL_SLOTS];
+        memory[..8].copy_from_slice(&[0.29, 0.15, 0.51, 0.2, 0.469, -0.045, 0.201, 0.199]);
+        memory[8] = 0.2;
+        memory[9] = 0.2008;
+        Drive {
+            command_v: 3.0,
+            pto_force_n: 50.0,
+            time_s: 0.37,
+            memory,
+        }
+    }
+
+    fn corrected_with(pump: bool, forms: [crate::model::correction::Form; 10]) -> Rig {
+        use crate::model::correction::{Balance, BALANCES};
         let size = |b: Balance| match b {
             Balance::Spool => 0.2,
             Balance::FlowA | Balance::FlowB => 2e-6,
@@ -262,6 +300,7 @@ mod tests {
             corrected(true, false),
             corrected(false, true),
             corrected(true, true),
+            with_plays(),
         ];
         let states: [State; 4] = [
             [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5],
@@ -269,12 +308,16 @@ mod tests {
             [0.6e-3, 0.0, 12e5, 88e5, 0.2, 0.15, 97e5],
             [-0.3e-3, 0.2, 65e5, 33e5, 0.2501, 0.01, 101e5],
         ];
-        let drive = Drive {
-            command_v: 3.0,
-            pto_force_n: 50.0,
-            time_s: 0.37,
+        let plain = Drive {
+            memory: [0.0; crate::model::correction::ALL_SLOTS],
+            ..play_drive()
         };
-        for r in &cases {
+        for (n, r) in cases.iter().enumerate() {
+            let drive = if n + 1 == cases.len() {
+                play_drive()
+            } else {
+                plain
+            };
             for x in &states {
                 let f = r.evaluate(x, &drive).derivative;
                 let mut ja = Jacobian::zeros();

@@ -72,6 +72,8 @@ pub struct Drive {
     pub pto_force_n: f64,
     /// The time of the last controller sample, s: what time-dependent correction terms see.
     pub time_s: f64,
+    /// Where each correction term's play stands since the last controller sample.
+    pub memory: correction::Memory,
 }
 
 /// Everything the right-hand side computes, for the outputs and the balances.
@@ -230,7 +232,7 @@ impl Rig {
     /// Evaluates every equation at state `x`.
     pub fn evaluate(&self, x: &State, drive: &Drive) -> Evaluation {
         use state::*;
-        let corr = self.corrections.amounts(x, drive.command_v, drive.time_s);
+        let corr = self.corrections.amounts(x, drive);
         let p_line = self.supply_pressure(x);
         let p_s = p_line + corr.of(Balance::Supply);
         let p_t = self.supply.tank_pressure_pa;

@@ -45,6 +45,7 @@ impl Simulator {
                 .value_at(self.s.time, self.rig.valve.dead_time_s),
             pto_force_n: self.s.inputs[input::PTO_FORCE],
             time_s: self.last_sample_time(),
+            memory: self.s.memory,
         }
     }
 
@@ -88,6 +89,7 @@ impl Simulator {
             .delayed(self.s.time, self.rig.valve.dead_time_s);
         let sample = self.command_at_sample();
         self.apply_command(sample);
+        self.advance_memory();
         true
     }
 

@@ -2,6 +2,7 @@
 //! command history of the dead time, and the integrator restarted at every breakpoint.
 //! Both the FMU and the native CLI step this; it knows nothing of FMI.
 
+use crate::model::correction::{Memory, ALL_SLOTS};
 use crate::model::params::{input, output, N_INPUTS, N_OUTPUTS};
 use crate::model::valve::CommandDelay;
 use crate::model::{
@@ -130,6 +131,8 @@ pub struct SimState {
     /// state: a restored state continues with the same ones, so its numbers are those of the
     /// run it was taken from).
     pub carried: Carried<N_STATES>,
+    /// Where each correction term's play stands (moved at controller samples).
+    pub memory: Memory,
     pub stats: SolverStats,
     pub events: EventCounts,
     pub demand: Demand,
@@ -147,6 +150,7 @@ impl SimState {
             delay,
             inputs,
             carried,
+            memory,
             stats,
             events,
             demand,
@@ -159,6 +163,7 @@ impl SimState {
         dst.delay.clone_from(delay);
         dst.inputs = *inputs;
         dst.carried.clone_from(carried);
+        dst.memory = *memory;
         dst.stats = *stats;
         dst.events = *events;
         dst.demand = *demand;
@@ -217,6 +222,7 @@ impl Simulator {
                 delay: CommandDelay::start(0.0),
                 inputs,
                 carried: Carried::new(1e-5, JACOBIAN_MAX_AGE),
+                memory: [0.0; ALL_SLOTS],
                 stats: SolverStats::default(),
                 events: EventCounts::default(),
                 demand: Demand::default(),
@@ -227,6 +233,7 @@ impl Simulator {
         let sample = sim.command_at_sample();
         sim.apply_command(sample);
         sim.s.delay = CommandDelay::start(sample.command);
+        sim.s.memory = sim.rig.corrections.initial_memory(&sim.s.x, sample.command);
         Ok(sim)
     }
 
@@ -282,6 +289,8 @@ impl Simulator {
     pub fn move_rod_to(&mut self, position_m: f64) {
         let moved = position_m - self.s.x[crate::model::state::POSITION];
         self.s.x[crate::model::state::POSITION] = position_m;
+        // A play on the rod position goes with it, so that its deflection stays what it was.
+        self.s.memory = self.rig.corrections.moved_memory(&self.s.memory, moved);
         if self.rig.mode == ControllerMode::ClosedLoop {
             self.s.pid.integral += self.rig.pid.kp * moved;
             self.s.pid.previous_error -= moved;
@@ -369,6 +378,22 @@ impl Simulator {
         }
     }
 
+    /// Moves the correction terms' plays with the state and command of the sample just taken:
+    /// at controller samples only, so that every interface moves them at the same instants.
+    fn advance_memory(&mut self) {
+        if self.rig.corrections.have_memory() {
+            let drive = Drive {
+                command_v: self
+                    .s
+                    .delay
+                    .value_at(self.s.time, self.rig.valve.dead_time_s),
+                memory: self.s.memory,
+                ..Drive::default()
+            };
+            self.s.memory = self.rig.corrections.advance_memory(&self.s.x, &drive);
+        }
+    }
+
     fn apply_command(&mut self, sample: Sample) {
         let ev = &mut self.s.events;
         if let Some((r, rdot)) = sample.reference {
@@ -429,6 +454,7 @@ impl Simulator {
             if self.sample_due() {
                 let sample = self.command_at_sample();
                 self.apply_command(sample);
+                self.advance_memory();
             }
             let next_sample = self.sample_instant(self.s.pid.samples);
             let dead_time = self.rig.valve.dead_time_s;
@@ -449,6 +475,7 @@ impl Simulator {
                 command_v: self.s.delay.delayed(self.s.time, dead_time),
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
                 time_s: self.last_sample_time(),
+                memory: self.s.memory,
             };
             let was_at_floor = self.at_floor();
             let solver = Rosenbrock23 {
@@ -504,6 +531,7 @@ impl Simulator {
                 command_v: command,
                 pto_force_n: self.s.inputs[input::PTO_FORCE],
                 time_s,
+                memory: self.s.memory,
             },
         );
         let mut o = [0.0; N_OUTPUTS];

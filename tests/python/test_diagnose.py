@@ -2,7 +2,7 @@
 the vocabulary (synthetic, see src/emulator/): report.json in the spec's format (version 3), the
 right effect named or, outside the vocabulary, none named and the discovered terms carried, and
 the corrected HydroWave.fmu reproducing the report's `final` in fmpy (correction terms, and
-a time-dependent one and a saturation beyond a knee included)."""
+a time-dependent one, a saturation beyond a knee and the rate inside a play included)."""
 import json
 import os
 import subprocess
@@ -24,6 +24,7 @@ CASES = {
     "outside_vertical_weight": "other",
     "outside_null_drift": "other",
     "outside_speed_damper": "other",
+    "outside_rod_load_play": "other",
 }
 
 

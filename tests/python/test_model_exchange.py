@@ -74,11 +74,19 @@ def test_explicit_euler_at_a_small_step_meets_the_reference(fmu, name, stop):
     assert w["position"] < 3e-6 and w["pressure_a"] < 1e4 and w["pressure_b"] < 1e4, w
 
 
-def test_model_exchange_follows_co_simulation_on_an_irregular_sea(fmu):
-    sv = {"reference.kind": 3, "wave.height": 1.5, "wave.period": 7.0}
+# Correction terms with memory (a play on the command; the rod's rate inside a 4 mm play, taking
+# 80 % of the PTO's 10 kN s/m damping away there): the plays move at controller samples, which
+# are time events in model exchange.
+MEMORY = {"correction.spool_1_form": 6240, "correction.spool_1_coefficient": -0.2,
+          "correction.force_1_form": 7716, "correction.force_1_coefficient": 800.0}
+
+
+@pytest.mark.parametrize("extra,stop", [({}, 15.0), (MEMORY, 6.0)], ids=["plain", "with_plays"])
+def test_model_exchange_follows_co_simulation_on_an_irregular_sea(fmu, extra, stop):
+    sv = {"reference.kind": 3, "wave.height": 1.5, "wave.period": 7.0, **extra}
     out = ["position", "command", "tracking_error"]
-    cs = simulate_fmu(fmu, stop_time=15.0, output_interval=1e-3, start_values=sv, output=out)
-    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8, stop_time=15.0,
+    cs = simulate_fmu(fmu, stop_time=stop, output_interval=1e-3, start_values=sv, output=out)
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8, stop_time=stop,
                       output_interval=1e-3, start_values=sv, output=out)
     # fmpy records both sides of each sample's event. Before it, `command` and `tracking_error`
     # still say what the valve had over the interval just ended: what co-simulation reads there.

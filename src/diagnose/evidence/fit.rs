@@ -630,6 +630,16 @@ impl Fitted {
             .any(|(p, &v)| p.index == index && to_theta(p, v).abs() > PINNED_THETA)
     }
 
+    /// Whether the 95 % interval of the fitted parameter `index` reaches an end of its range:
+    /// the data cannot tell its value from that end (a value near it, whose interval the
+    /// range cuts off).
+    pub fn interval_reaches_an_end(&self, index: usize) -> bool {
+        self.free.iter().zip(&self.ci95).any(|(p, &(lo, hi))| {
+            let margin = 1e-3 * (p.hi - p.lo);
+            p.index == index && p.ratio_to.is_none() && (lo <= p.lo + margin || hi >= p.hi - margin)
+        })
+    }
+
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),

@@ -99,6 +99,23 @@ pub fn widened(term: &TermForm, stated: &crate::model::Parameters) -> Option<Ter
 /// The knees a saturation is tried at, in hundredths of its variable's scale.
 const KNEES: [u8; 9] = [10, 20, 30, 40, 50, 60, 70, 80, 90];
 
+/// The widths a play is tried at, in thousandths of its variable's scale (on the rod: 0.5 mm
+/// to 16 mm).
+const PLAY_WIDTHS: [u8; 6] = [2, 4, 8, 16, 32, 64];
+
+/// The forms with memory each balance is tried with: in the force's, the rod's rate while
+/// inside a play of its position (a clevis with clearance and the PTO behind it: across the
+/// gap the rod does not feel what the load does). A play's deflection itself is not searched:
+/// on the rod position it is Dahl's friction law and took an independent friction recording
+/// from the vocabulary's Coulomb friction; a solenoid's hysteresis is found by the terms in
+/// the sign of the spool's velocity.
+fn with_memory(balance: Balance) -> Vec<Form> {
+    match balance {
+        Balance::Force => PLAY_WIDTHS.map(|w| Form::Slack(Var::Position, w)).to_vec(),
+        _ => vec![],
+    }
+}
+
 /// The states whose saturation the balance that drives them can hold.
 fn saturable(balance: Balance) -> &'static [Var] {
     match balance {
@@ -138,6 +155,11 @@ pub fn library(supply_varies: bool, frequencies_hz: &[f64]) -> Vec<TermForm> {
                     .map(|&k| TermForm::steady(balance, Form::Beyond(v, k))),
             );
         }
+        out.extend(
+            with_memory(balance)
+                .into_iter()
+                .map(|form| TermForm::steady(balance, form)),
+        );
         for &f in frequencies_hz {
             out.push(TermForm {
                 balance,
@@ -174,6 +196,8 @@ pub fn form_name(t: &TermForm) -> String {
         Form::Signed(v, s, r) => format!("{}_of_{}_times_sign_of_{}", shape(s), var(v), rate(r)),
         Form::Drifting(..) => format!("drifting_{}", form_name(&steady(t))),
         Form::Beyond(v, k) => format!("excess_of_{}_beyond_0.{k:02}", var(v)),
+        Form::Play(v, w) => format!("play_of_{}_0.{w:03}", var(v)),
+        Form::Slack(v, w) => format!("rate_inside_play_of_{}_0.{w:03}", var(v)),
     }
 }
 
@@ -235,7 +259,12 @@ fn form_words(t: &TermForm) -> String {
         ),
     };
     match t.form {
-        Form::Constant | Form::Drift | Form::Periodic | Form::Beyond(..) => String::new(),
+        Form::Constant
+        | Form::Drift
+        | Form::Periodic
+        | Form::Beyond(..)
+        | Form::Play(..)
+        | Form::Slack(..) => String::new(),
         Form::Drifting(..) => form_words(&steady(t)),
         Form::Unary(v, s) => shape(s, v),
         Form::Signed(v, s, r) => format!(
@@ -292,6 +321,24 @@ pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64, scales: &Scal
                 at_scale(v, 1.0, scales)
             )
         }
+        Form::Play(v, w) => format!(
+            "{what} is offset by up to {amount}, through a play of {} in {}: after {} turns \
+             the offset changes sign over that much travel, then holds (a hysteresis loop, or \
+             a load behind a clearance)",
+            at_scale(v, f64::from(w) / 1000.0, scales),
+            var_words(v),
+            var_words(v)
+        ),
+        Form::Slack(v, w) => format!(
+            "while {} is inside a play of {} after turning (what is behind the clearance left \
+             behind), {what} is offset by {amount} per {} of its rate",
+            var_words(v),
+            at_scale(v, f64::from(w) / 1000.0, scales),
+            match v {
+                Var::SpoolPosition => at_scale(Var::SpoolVelocity, 1.0, scales),
+                _ => at_scale(Var::Velocity, 1.0, scales),
+            }
+        ),
         Form::Constant => format!("{what} is offset by {amount}, at all times"),
         Form::Drift => format!("{what} drifts by {amount} every 10 s"),
         Form::Periodic => format!("{what} oscillates by \u{b1}{size} at {frequency_hz:.2} Hz"),
@@ -340,6 +387,30 @@ mod tests {
             // The supply line's own forms in every balance, and its saturation.
             5 * (SHAPES.len() + RATES.len() * MAGNITUDES.len()) + KNEES.len()
         );
+    }
+
+    #[test]
+    fn the_rate_inside_a_play_sits_on_the_rod_and_says_its_width_in_units() {
+        let lib = library(false, &[]);
+        let plays: Vec<&TermForm> = lib
+            .iter()
+            .filter(|t| t.form.play_radius().is_some())
+            .collect();
+        assert_eq!(plays.len(), PLAY_WIDTHS.len());
+        for t in plays {
+            match (t.balance, t.form) {
+                (Balance::Force, Form::Slack(Var::Position, _)) => {}
+                other => panic!("{other:?} is not where a play acts"),
+            }
+        }
+        let scales = Scales::new(&crate::model::Parameters::default());
+        let gap = TermForm::steady(Balance::Force, Form::Slack(Var::Position, 16));
+        let words = describe(&gap, 2705.0, 0.0, &scales);
+        assert!(
+            words.contains("play of 4.00 mm") && words.contains("per 100 mm/s"),
+            "{words}"
+        );
+        assert_eq!(form_name(&gap), "rate_inside_play_of_position_0.016");
     }
 
     #[test]

@@ -239,39 +239,59 @@ fn drifting_twins(
     (pairs.len(), twins)
 }
 
-/// Each saturation among `screened` at the knee, within a tenth of its scale either way in
-/// hundredths, that screens best: the library's knees are a tenth apart, and a knee a hundredth
-/// off already moves a state that lives near it (a pressure held at its standing value).
-fn refine_knees(
+/// The forms beside `form` on a finer grid than the library's: a saturation's knees within a
+/// tenth of its scale either way in hundredths (a knee a hundredth off already moves a state that
+/// lives near it, a pressure held at its standing value), a play's widths between its grid
+/// neighbours in quarter octaves (the library's widths double).
+fn finer(form: Form) -> Vec<Form> {
+    match form {
+        Form::Beyond(v, knee) => (knee.saturating_sub(9).max(1)..=(knee + 9).min(99))
+            .filter(|&k| k != knee)
+            .map(|k| Form::Beyond(v, k))
+            .collect(),
+        Form::Play(v, w) | Form::Slack(v, w) => {
+            let mut widths: Vec<u8> = (-3..=3)
+                .map(|k| (f64::from(w) * 2f64.powf(f64::from(k) / 4.0)).round())
+                .filter(|&x| (1.0..=99.0).contains(&x))
+                .map(|x| x as u8)
+                .filter(|&x| x != w)
+                .collect();
+            widths.dedup();
+            let same = |x: u8| match form {
+                Form::Play(..) => Form::Play(v, x),
+                _ => Form::Slack(v, x),
+            };
+            widths.into_iter().map(same).collect()
+        }
+        _ => vec![],
+    }
+}
+
+/// Each saturation among `screened` at the knee on the finer grid (`finer`) that screens best;
+/// a play both at its library width and at its best finer one. A play's screen is a
+/// linearisation that favours the clearance itself, where the rig's contact adds its own
+/// compliance to it: both are fitted.
+fn refine_steps(
     data: &Dataset,
     base: &Fitted,
     r0: &nalgebra::DVector<f64>,
     screened: Vec<Screened>,
 ) -> Vec<Screened> {
-    let refine = |s: Screened| -> Screened {
-        let Form::Beyond(v, knee) = s.term.form else {
-            return s;
-        };
-        let near = (knee.saturating_sub(9).max(1)..=(knee + 9).min(99)).filter(|&k| k != knee);
-        let tries: Vec<Screened> = near
-            .collect::<Vec<u8>>()
+    let refine = |s: Screened| -> Vec<Screened> {
+        let best = finer(s.term.form)
             .par_iter()
-            .filter_map(|&k| {
-                let term = TermForm {
-                    form: Form::Beyond(v, k),
-                    ..s.term
-                };
-                screen_one(data, base, r0, term)
-            })
-            .collect();
-        tries
-            .into_iter()
-            .chain(std::iter::once(s))
-            .max_by(|a, b| a.gain.total_cmp(&b.gain))
-            .expect("the screened term itself")
+            .filter_map(|&form| screen_one(data, base, r0, TermForm { form, ..s.term }))
+            .max_by(|a, b| a.gain.total_cmp(&b.gain));
+        match best {
+            Some(b) if b.gain > s.gain => match s.term.form {
+                Form::Beyond(..) => vec![b],
+                _ => vec![s, b],
+            },
+            _ => vec![s],
+        }
     };
     let mut out: Vec<Screened> = vec![];
-    for s in screened.into_iter().map(refine) {
+    for s in screened.into_iter().flat_map(refine) {
         if !out.iter().any(|o| o.term == s.term) {
             out.push(s);
         }
@@ -299,7 +319,7 @@ fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) 
         screened.len() + twins_screened
     ));
     screened.truncate(FITTED);
-    let mut screened = refine_knees(data, base, &r0, screened);
+    let mut screened = refine_steps(data, base, &r0, screened);
     screened.extend(twins);
     let mut tries: Vec<(Hypothesis, Vec<f64>)> = screened
         .into_iter()
@@ -427,8 +447,9 @@ pub fn discover(
     })
 }
 
-/// `f` without the terms whose coefficient ended at the limit of its range, refitted: a term at
-/// its limit says the form is not what is missing (or not alone), and is never carried. A term
+/// `f` without the terms whose coefficient ended at the limit of its range (or whose interval
+/// reaches it), refitted: a term at its limit says the form is not what is missing (or not
+/// alone), and is never carried. A term
 /// at the balance's typical size is first fitted again with the rig's reach as its range, and
 /// kept if it then convinces over the model without it. None when no term is left.
 fn without_terms_at_bound(data: &Dataset, mut f: Fitted, nominal: &Fitted) -> Option<Fitted> {
@@ -436,7 +457,7 @@ fn without_terms_at_bound(data: &Dataset, mut f: Fitted, nominal: &Fitted) -> Op
         .hypothesis
         .term_slots()
         .into_iter()
-        .find(|(_, slot)| f.at_either_bound(slot + 1))
+        .find(|(_, slot)| f.at_either_bound(slot + 1) || f.interval_reaches_an_end(slot + 1))
     {
         f = match with_wider_range(data, &f, t, nominal) {
             Some(wide) => wide,
