@@ -143,6 +143,16 @@ pub const VARS: [Var; 9] = [
 ];
 
 impl Var {
+    /// The variable that is this one's rate, where a state is: the rod's and the spool's
+    /// velocities (a `Slack` form needs one).
+    pub fn rate(self) -> Option<Var> {
+        match self {
+            Var::Position => Some(Var::Velocity),
+            Var::SpoolPosition => Some(Var::SpoolVelocity),
+            _ => None,
+        }
+    }
+
     /// The variable over its reference scale, as the docs write it.
     pub fn symbol(self) -> &'static str {
         match self {
@@ -263,7 +273,7 @@ impl Form {
                 let w = u8::try_from(code % 100).ok()?;
                 match c / 1000 * 1000 {
                     PLAY => Some(Form::Play(v, w)),
-                    _ if matches!(v, Var::Position | Var::SpoolPosition) => Some(Form::Slack(v, w)),
+                    _ if v.rate().is_some() => Some(Form::Slack(v, w)),
                     _ => None,
                 }
             }
@@ -298,10 +308,11 @@ impl Form {
         }
     }
 
-    /// Half a play's width over its variable's scale, for the forms with memory.
-    pub fn play_radius(self) -> Option<f64> {
+    /// For a form with memory: the variable its play is on, and half the play's width over
+    /// that variable's scale.
+    pub fn play(self) -> Option<(Var, f64)> {
         match self {
-            Form::Play(_, w) | Form::Slack(_, w) => Some(f64::from(w) / 2000.0),
+            Form::Play(v, w) | Form::Slack(v, w) => Some((v, f64::from(w) / 2000.0)),
             _ => None,
         }
     }
@@ -464,13 +475,14 @@ fn sign_of(rate: Rate, x: &State, sc: &Scales) -> (f64, State) {
     (t, g)
 }
 
-/// The rate state of a variable that has one, and its scale.
+/// The state that is `v`'s rate (`Var::rate`), and that rate's scale.
 fn rate_of(v: Var, sc: &Scales) -> Option<(usize, f64)> {
-    match v {
-        Var::Position => Some((state::VELOCITY, sc.velocity_m_s)),
-        Var::SpoolPosition => Some((state::SPOOL_VELOCITY, sc.spool_velocity_m_s)),
-        _ => None,
-    }
+    let rate = v.rate()?;
+    let i = match rate {
+        Var::SpoolVelocity => state::SPOOL_VELOCITY,
+        _ => state::VELOCITY,
+    };
+    Some((i, sc.of(rate)))
 }
 
 /// A play's deflection at z standing at m (both over their scale), radius r, and its slope dz.
@@ -536,13 +548,15 @@ impl Term {
                 let (below, db) = Shape::NegativePart.at(z + k);
                 (above + below, gz.map(|g| g * (da + db)))
             }
-            Form::Play(v, _) | Form::Slack(v, _) => self.through_play(v, x, drive, sc),
+            Form::Play(..) | Form::Slack(..) => self.through_play(x, drive, sc),
         }
     }
 
     /// A play's deflection (`Form::Play`) or the rate inside it (`Form::Slack`).
-    fn through_play(&self, v: Var, x: &State, drive: &Drive, sc: &Scales) -> (f64, State) {
-        let r = self.form.play_radius().unwrap_or(1.0);
+    fn through_play(&self, x: &State, drive: &Drive, sc: &Scales) -> (f64, State) {
+        let Some((v, r)) = self.form.play() else {
+            return (0.0, [0.0; N_STATES]);
+        };
         let (z, gz) = variable(v, x, drive.command_v, sc);
         let (d, dd) = deflection(z, drive.memory[self.slot], r);
         if let Form::Play(..) = self.form {
@@ -646,7 +660,7 @@ impl Corrections {
     /// Each play centred on its variable's value at `x` with command `command_v` (the start).
     pub fn initial_memory(&self, x: &State, command_v: f64) -> Memory {
         let mut m = [0.0; ALL_SLOTS];
-        for (term, v) in self.plays() {
+        for (term, v, _) in self.plays() {
             m[term.slot] = variable(v, x, command_v, &self.scales).0;
         }
         m
@@ -656,8 +670,7 @@ impl Corrections {
     /// its variable where that stands against either side (a play operator, sampled).
     pub fn advance_memory(&self, x: &State, drive: &Drive) -> Memory {
         let mut m = drive.memory;
-        for (term, v) in self.plays() {
-            let r = term.form.play_radius().unwrap_or(0.0);
+        for (term, v, r) in self.plays() {
             let z = variable(v, x, drive.command_v, &self.scales).0;
             m[term.slot] = m[term.slot].clamp(z - r, z + r);
         }
@@ -667,7 +680,7 @@ impl Corrections {
     /// The memory after the rod is moved by `moved_m` (a replay put back where a log starts).
     pub fn moved_memory(&self, memory: &Memory, moved_m: f64) -> Memory {
         let mut m = *memory;
-        for (term, v) in self.plays() {
+        for (term, v, _) in self.plays() {
             if v == Var::Position {
                 m[term.slot] += moved_m / self.scales.position_m;
             }
@@ -680,11 +693,11 @@ impl Corrections {
         self.plays().next().is_some()
     }
 
-    fn plays(&self) -> impl Iterator<Item = (&Term, Var)> {
-        self.terms.iter().filter_map(|t| match t.form {
-            Form::Play(v, _) | Form::Slack(v, _) => Some((t, v)),
-            _ => None,
-        })
+    /// Each term with memory, the variable of its play and the play's half width.
+    fn plays(&self) -> impl Iterator<Item = (&Term, Var, f64)> {
+        self.terms
+            .iter()
+            .filter_map(|t| t.form.play().map(|(v, r)| (t, v, r)))
     }
 }
 

@@ -334,10 +334,7 @@ pub fn describe(t: &TermForm, coefficient: f64, frequency_hz: f64, scales: &Scal
              behind), {what} is offset by {amount} per {} of its rate",
             var_words(v),
             at_scale(v, f64::from(w) / 1000.0, scales),
-            match v {
-                Var::SpoolPosition => at_scale(Var::SpoolVelocity, 1.0, scales),
-                _ => at_scale(Var::Velocity, 1.0, scales),
-            }
+            at_scale(v.rate().unwrap_or(Var::Velocity), 1.0, scales)
         ),
         Form::Constant => format!("{what} is offset by {amount}, at all times"),
         Form::Drift => format!("{what} drifts by {amount} every 10 s"),
@@ -392,10 +389,7 @@ mod tests {
     #[test]
     fn the_rate_inside_a_play_sits_on_the_rod_and_says_its_width_in_units() {
         let lib = library(false, &[]);
-        let plays: Vec<&TermForm> = lib
-            .iter()
-            .filter(|t| t.form.play_radius().is_some())
-            .collect();
+        let plays: Vec<&TermForm> = lib.iter().filter(|t| t.form.play().is_some()).collect();
         assert_eq!(plays.len(), PLAY_WIDTHS.len());
         for t in plays {
             match (t.balance, t.form) {
