@@ -8,7 +8,9 @@ measured in the same minutes say anything. Per repetition, in alternating order:
   simulation time it reports;
 - this build's Python API (`Rig.simulate`) against an fmpy co-simulation loop on its FMU;
 
-and once per build, the diagnosis of synthetic recordings (wall time and verdict).
+and once per build, the diagnosis of synthetic recordings (wall time and verdict, beside the
+target set for each: a 30 s recording at 1 kHz with an effect of the vocabulary, one whose
+residual needs discovery, a 5 s recording at 100 Hz, a 600 s recording).
 
     python benches/against.py --old DIR --new DIR --harness EXE [--reps 5]
 
@@ -100,11 +102,16 @@ def report_simulations(rows):
 
 
 def diagnoses(old, new, recordings, folder):
-    print("\n| diagnosis | old, s | new, s | new / old | verdict old | verdict new |")
-    print("|---|---|---|---|---|---|")
-    for rec in recordings:
-        (to, vo), (tn, vn) = [b.diagnose(rec, folder / f"{b.name}-{rec.stem}") for b in (old, new)]
-        print(f"| {rec.name} | {to:.1f} | {tn:.1f} | {tn / to:.2f} | {vo} | {vn} |", flush=True)
+    """Each recording given as PATH or PATH=TARGET_S (the issue's wall-time target, printed)."""
+    print("\n| diagnosis | rows | old, s | new, s | new / old | target, s | verdict old | verdict new |")
+    print("|---|---|---|---|---|---|---|---|")
+    for given in recordings:
+        path, _, target = given.partition("=")
+        rec = Path(path)
+        rows = sum(1 for _ in rec.open()) - 1
+        (to, vo), (tn, vn) = [b.diagnose(rec, folder / f"{b.name}-{rec.parent.name}-{rec.stem}") for b in (old, new)]
+        print(f"| {rec.parent.name}/{rec.name} | {rows} | {to:.1f} | {tn:.1f} | {tn / to:.2f} | {target or '-'} "
+              f"| {vo} | {vn} |", flush=True)
 
 
 def main():
@@ -114,12 +121,13 @@ def main():
     ap.add_argument("--harness", required=True)
     ap.add_argument("--fmu", required=True, help="the new build's FMU, for the fmpy loop")
     ap.add_argument("--reps", type=int, default=5)
-    ap.add_argument("--recordings", nargs="*", default=[], help="recordings to diagnose with both builds")
+    ap.add_argument("--recordings", nargs="*", default=[],
+                    help="recordings to diagnose with both builds, each PATH or PATH=TARGET_SECONDS")
     a = ap.parse_args()
     old, new = Build("old", a.old), Build("new", a.new)
     report_simulations(simulations(old, new, a.harness, a.fmu, a.reps))
     with tempfile.TemporaryDirectory() as d:
-        diagnoses(old, new, [Path(r) for r in a.recordings], Path(d))
+        diagnoses(old, new, a.recordings, Path(d))
 
 
 if __name__ == "__main__":

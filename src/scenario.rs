@@ -173,12 +173,14 @@ impl Run {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         writeln!(w, "{}", self.columns.join(",")).map_err(FileError::io(path))?;
         let starts: Vec<usize> = (0..self.len()).step_by(ROWS_PER_BLOCK).collect();
+        // One set of block buffers for the whole file: fresh ones per group had the kernel
+        // clear every page of the 180 MB a 600 s run writes.
+        let mut blocks = vec![String::new(); BLOCKS_AT_ONCE];
         for group in starts.chunks(BLOCKS_AT_ONCE) {
-            let blocks: Vec<String> = group
-                .par_iter()
-                .map(|&first| self.csv_rows(first..(first + ROWS_PER_BLOCK).min(self.len())))
-                .collect();
-            for block in blocks {
+            blocks.par_iter_mut().zip(group).for_each(|(text, &first)| {
+                self.csv_rows(first..(first + ROWS_PER_BLOCK).min(self.len()), text)
+            });
+            for block in &blocks[..group.len()] {
                 w.write_all(block.as_bytes()).map_err(FileError::io(path))?;
             }
         }
@@ -190,9 +192,11 @@ impl Run {
         crate::parquet_columns::write(path, &self.columns, &self.values)
     }
 
-    fn csv_rows(&self, rows: std::ops::Range<usize>) -> String {
-        let mut text = String::with_capacity(rows.len() * self.values.len() * 20);
-        let mut numbers = ryu::Buffer::new();
+    /// The CSV text of `rows`, in place of what `text` held.
+    fn csv_rows(&self, rows: std::ops::Range<usize>, text: &mut String) {
+        text.clear();
+        text.reserve(rows.len() * self.values.len() * 20);
+        let mut numbers = zmij::Buffer::new();
         for k in rows {
             for (c, column) in self.values.iter().enumerate() {
                 if c > 0 {
@@ -202,12 +206,12 @@ impl Run {
             }
             text.push('\n');
         }
-        text
     }
 }
 
-/// `v` as ryu writes it; a non-finite value as Rust prints it (NaN, inf), which CSV readers take.
-fn finite_or_nan(numbers: &mut ryu::Buffer, v: f64) -> &str {
+/// `v` as zmij writes it (the shortest form that reads back the same f64, as ryu's, but
+/// faster); a non-finite value as Rust prints it (NaN, inf), which CSV readers take.
+fn finite_or_nan(numbers: &mut zmij::Buffer, v: f64) -> &str {
     if v.is_finite() {
         numbers.format_finite(v)
     } else if v.is_nan() {

@@ -459,3 +459,28 @@ fn the_holding_pressures_keep_a_standing_rod_at_rest() {
     assert!(y_held.abs() < 0.1 * y_sag.abs(), "{y_held} against {y_sag}");
     assert!(y_sag < -2e-4, "{y_sag}");
 }
+
+/// The outputs read without the right-hand side (a replay's rows, a getter asking for sensors
+/// only) are bit for bit those of the full evaluation, with a pump supply whose pressure moves,
+/// and every output left out is one `needs_evaluation` names.
+#[test]
+fn sensed_outputs_are_the_full_outputs_but_for_the_evaluated_ones() {
+    use hydrowave::model::params::N_OUTPUTS;
+    use hydrowave::simulator::needs_evaluation;
+    let mut p = busy_params();
+    p.set(param::SUPPLY_MODEL, 1.0).unwrap();
+    let mut s = sim(p);
+    for k in 1..=400 {
+        s.step_to(k as f64 * 5e-3).unwrap();
+        let (full, sensed) = (s.outputs(), s.sensed_outputs());
+        for i in 0..N_OUTPUTS {
+            if needs_evaluation(i) {
+                assert_eq!(sensed[i], 0.0, "output {i}");
+            } else {
+                assert_eq!(sensed[i].to_bits(), full[i].to_bits(), "output {i}");
+            }
+        }
+    }
+    let s_out = s.outputs();
+    assert!(s_out[output::FLOW_A] != 0.0 && s_out[output::PISTON_FORCE] != 0.0);
+}

@@ -86,18 +86,40 @@ fn jonswap_density_integrates_to_hs_squared_over_16() {
     }
 }
 
+/// The irregular sea's samples: summed exactly at every eighth instant (the knots, rotated from
+/// exact phases) and interpolated between; against the sum of cosines evaluated at every
+/// instant, over the first 60 s (the ramp's end at 10 s included) of the default sea and of the
+/// JONSWAP sea of Hs 1.5 m.
 #[test]
-fn rotated_samples_agree_with_direct_evaluation() {
-    let mut p = Parameters::default();
-    p.set(param::REFERENCE_KIND, 3.0).unwrap();
-    let r = Reference::new(&p);
-    let (t0, ts) = (123.456, 1e-3);
-    let fast = r.samples(t0, ts, 1024).unwrap();
-    for (j, &(v, dv)) in fast.iter().enumerate() {
-        let (e, de) = r.value_and_rate(t0 + j as f64 * ts).unwrap();
+fn interpolated_samples_agree_with_direct_evaluation() {
+    use hydrowave::model::waves::EXACT_EVERY;
+    for hs in [0.8, 1.5] {
+        let mut p = Parameters::default();
+        p.set(param::REFERENCE_KIND, 3.0).unwrap();
+        p.set(param::WAVE_HEIGHT, hs).unwrap();
+        let r = Reference::new(&p);
+        let ts = 1e-3;
+        let fast = r.samples(0.0, ts, 60_000).unwrap();
+        let (mut worst_r, mut worst_rate) = (0.0f64, 0.0f64);
+        for (j, &(v, dv)) in fast.iter().enumerate() {
+            let (e, de) = r.value_and_rate(j as f64 * ts).unwrap();
+            if j % EXACT_EVERY == 0 {
+                assert!(
+                    (v - e).abs() < 1e-12 && (dv - de).abs() < 1e-11,
+                    "knot {j}: {v} vs {e}, {dv} vs {de}"
+                );
+            }
+            worst_r = worst_r.max((v - e).abs());
+            worst_rate = worst_rate.max((dv - de).abs());
+        }
+        println!("Hs {hs} m: interpolation off by {worst_r:.2e} m, {worst_rate:.2e} m/s");
         assert!(
-            (v - e).abs() < 1e-12 && (dv - de).abs() < 1e-11,
-            "sample {j}: {v} vs {e}, {dv} vs {de}"
+            worst_r < 1e-9 && worst_rate < 5e-7,
+            "{worst_r} m, {worst_rate} m/s"
+        );
+        assert!(
+            worst_r > 1e-13,
+            "between the knots the samples are interpolated"
         );
     }
 }

@@ -138,7 +138,7 @@ fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
 /// Checks the component pointer, runs `f` behind the panic boundary, logs and maps the result.
 pub(super) fn boundary(
     c: *mut std::ffi::c_void,
-    function: &str,
+    function: &'static str,
     f: impl FnOnce(&mut Instance) -> FmiResult<()>,
 ) -> fmi2Status {
     if c.is_null() {
@@ -387,7 +387,7 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 /// `vr` and `value` point to `nvr` elements.
 pub(super) unsafe fn get_numbers<T: Copy>(
     c: fmi2Component,
-    function: &str,
+    function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut T,
@@ -408,7 +408,7 @@ pub(super) unsafe fn get_numbers<T: Copy>(
 /// `vr` and `value` point to `nvr` elements.
 pub(super) unsafe fn set_numbers<T: Copy>(
     c: fmi2Component,
-    function: &str,
+    function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
@@ -478,7 +478,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
 /// The FMU has no Boolean or String variables: only empty calls succeed.
 pub(super) fn no_variables_of_type(
     inst: &mut Instance,
-    function: &str,
+    function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
 ) -> FmiResult<()> {
@@ -731,7 +731,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-pub(super) fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
+pub(super) fn unsupported(c: fmi2Component, function: &'static str, why: &str) -> fmi2Status {
     boundary(c, function, |_| {
         Err(FmiError::error(format!("not supported: {why}")))
     })

@@ -150,7 +150,12 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
 
 /// # Safety
 /// `n` is the importer's (checked non-null).
-unsafe fn count(instance: fmi3Instance, function: &str, n: *mut usize, value: usize) -> fmi3Status {
+unsafe fn count(
+    instance: fmi3Instance,
+    function: &'static str,
+    n: *mut usize,
+    value: usize,
+) -> fmi3Status {
     boundary(instance, function, |_| {
         if n.is_null() {
             return Err(FmiError::error("the count pointer is null"));

@@ -200,6 +200,8 @@ pub struct Instance {
     /// Model exchange: what drove the right-hand side in the last continuous-time phase, to
     /// tell the importer when an event makes it jump (none yet: the first event restarts).
     pub(super) continuous_drive: Option<crate::simulator::DiscreteDrive>,
+    /// The state table's recent answers for this instance (`calls::RecentlyAllowed`).
+    allowed: super::calls::RecentlyAllowed,
 }
 
 pub(super) const COMM_POINT_TOLERANCE: f64 = 1e-9;
@@ -236,6 +238,7 @@ impl Instance {
             rollback: None,
             warned_ignored: [false; N_INPUTS],
             continuous_drive: None,
+            allowed: Default::default(),
         }
     }
 
@@ -261,15 +264,21 @@ impl Instance {
     }
 
     pub fn log(&mut self, cat: Category, msg: impl Into<String>) {
-        if matches!(cat, Category::Error | Category::Fatal) || self.enabled.contains(&cat) {
+        if self.logs(cat) {
             self.pending_log.push((cat, msg.into()));
         }
     }
 
+    /// Whether a message of `cat` would be kept: asked before formatting one in a step's hot
+    /// path (a saturated command formats its event message at every step otherwise).
+    pub fn logs(&self, cat: Category) -> bool {
+        matches!(cat, Category::Error | Category::Fatal) || self.enabled.contains(&cat)
+    }
+
     /// Refuses `function` unless the state table of this instance's interface (`calls.rs`)
     /// allows it in the current state. The C boundary asks before every call.
-    pub fn require(&self, function: &str) -> FmiResult<()> {
-        super::calls::check(self.interface, self.phase, function)
+    pub fn require(&self, function: &'static str) -> FmiResult<()> {
+        self.allowed.check(self.interface, self.phase, function)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> FmiResult<()> {
@@ -435,18 +444,22 @@ impl Instance {
         function: &str,
         mut put: impl FnMut(usize, f64),
     ) -> FmiResult<()> {
-        let (mut any_output, mut any_state) = (false, false);
+        let (mut any_output, mut any_evaluated, mut any_state) = (false, false, false);
         for &vr in vrs.iter().filter(|&&vr| !self.is_time(vr, kind)) {
-            match self.lookup(vr, kind, function)?.causality {
-                Causality::Output => any_output = true,
+            let v = self.lookup(vr, kind, function)?;
+            match v.causality {
+                Causality::Output => {
+                    any_output = true;
+                    any_evaluated |= crate::simulator::needs_evaluation(v.index);
+                }
                 Causality::State | Causality::Derivative => any_state = true,
                 _ => {}
             }
         }
-        let outputs = if any_output {
-            Some(self.outputs()?)
-        } else {
-            None
+        let outputs = match (any_output, any_evaluated) {
+            (false, _) => None,
+            (true, false) => Some(self.on_simulator(Simulator::sensed_outputs)?),
+            (true, true) => Some(self.outputs()?),
         };
         let states = if any_state {
             Some(self.states_and_derivatives()?)
@@ -622,7 +635,8 @@ impl Instance {
     }
 
     pub(super) fn report_events(&mut self, before: EventCounts, after: EventCounts, t: f64) {
-        if after.cavitation_floor > before.cavitation_floor {
+        let events = self.logs(Category::Events);
+        if events && after.cavitation_floor > before.cavitation_floor {
             self.log(
                 Category::Events,
                 format!(
@@ -630,7 +644,7 @@ impl Instance {
                 ),
             );
         }
-        if after.end_stop > before.end_stop {
+        if events && after.end_stop > before.end_stop {
             self.log(
                 Category::Events,
                 format!("t = {t:.3} s: the piston is on an end stop"),
@@ -657,7 +671,7 @@ impl Instance {
                 ));
             }
         }
-        if after.command_saturated > before.command_saturated {
+        if events && after.command_saturated > before.command_saturated {
             self.log(
                 Category::Events,
                 format!("t = {t:.3} s: the controller command is saturated at the valve's limit"),

@@ -589,6 +589,16 @@ pub struct Amounts {
     pub gradient: [State; 5],
 }
 
+/// What the terms add to each balance, indexed by [`Balance::index`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BalanceValues(pub [f64; 5]);
+
+impl BalanceValues {
+    pub fn of(&self, b: Balance) -> f64 {
+        self.0[b.index()]
+    }
+}
+
 impl Amounts {
     pub fn of(&self, b: Balance) -> f64 {
         self.value[b.index()]
@@ -641,7 +651,19 @@ impl Corrections {
         self.terms.iter().any(|t| t.form.depends_on_time())
     }
 
-    /// What the terms add to each balance at `x` under `drive`.
+    /// What the terms add to each balance at `x` under `drive`, without the gradients: the
+    /// right-hand side's part of [`Corrections::amounts`] (zeroing and moving the gradients
+    /// at every evaluation was 5 % of a co-simulation step).
+    pub fn values(&self, x: &State, drive: &Drive) -> BalanceValues {
+        let mut v = BalanceValues::default();
+        for term in &self.terms {
+            let (f, _) = term.form_value(x, drive, &self.scales);
+            v.0[term.balance.index()] += term.coefficient * f;
+        }
+        v
+    }
+
+    /// What the terms add to each balance at `x` under `drive`, with their gradients.
     pub fn amounts(&self, x: &State, drive: &Drive) -> Amounts {
         let mut a = Amounts::default();
         for term in &self.terms {

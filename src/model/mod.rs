@@ -232,7 +232,7 @@ impl Rig {
     /// Evaluates every equation at state `x`.
     pub fn evaluate(&self, x: &State, drive: &Drive) -> Evaluation {
         use state::*;
-        let corr = self.corrections.amounts(x, drive);
+        let corr = self.corrections.values(x, drive);
         let p_line = self.supply_pressure(x);
         let p_s = p_line + corr.of(Balance::Supply);
         let p_t = self.supply.tank_pressure_pa;

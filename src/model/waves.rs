@@ -55,6 +55,23 @@ impl Rotation {
 /// rotation's rounding never grows beyond about 1e-13 relative.
 pub const SAMPLE_CHUNK: usize = 1024;
 
+/// Controller samples per knot of the irregular sea's interpolation ([`Reference::samples`]).
+pub const EXACT_EVERY: usize = 8;
+
+/// Cubic Hermite interpolation of (value, rate) at the fraction `s` of a knot interval of
+/// `h` seconds; at s = 0 it returns the first knot exactly.
+fn hermite((y0, d0): (f64, f64), (y1, d1): (f64, f64), s: f64, h: f64) -> (f64, f64) {
+    let (s2, s3) = (s * s, s * s * s);
+    let value = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+        + (s3 - 2.0 * s2 + s) * h * d0
+        + (3.0 * s2 - 2.0 * s3) * y1
+        + (s3 - s2) * h * d1;
+    let rate = (6.0 * s2 - 6.0 * s) / h * (y0 - y1)
+        + (3.0 * s2 - 4.0 * s + 1.0) * d0
+        + (3.0 * s2 - 2.0 * s) * d1;
+    (value, rate)
+}
+
 /// JONSWAP spectral density S(f) in m^2/Hz for significant height `hs` (m), peak period `tp`
 /// (s) and peak enhancement `gamma` (IEC 62600-2 form; gamma = 1 gives Pierson-Moskowitz).
 /// The normalising factor makes m0 = hs^2 / 16 over f in (0, inf).
@@ -203,19 +220,42 @@ impl Reference {
 
     /// (r, dr/dt) at the `n` instants t0 + j ts, j = 0..n; `None` for the external reference.
     ///
-    /// The irregular sea is evaluated with one exact phase per component at t0 and then rotated
-    /// sample by sample (one complex product instead of a sine and a cosine); over a chunk of
-    /// 1024 samples this agrees with `value_and_rate` to about 1e-13 relative.
+    /// The irregular sea is summed exactly at every `EXACT_EVERY`-th instant and interpolated
+    /// between (cubic Hermite from r and dr/dt at both ends): its 200 cosines were a fifth of
+    /// a 1 ms co-simulation step. The sea's band ends at 3.5 f_p, so between knots 8 ms apart
+    /// the interpolation is off by about 3e-10 m in r and 1e-7 m/s in dr/dt on the 600 s
+    /// JONSWAP sea of Hs 1.5 m (tests/waves.rs), four orders below the sensors' noise.
     pub fn samples(&self, t0: f64, ts: f64, n: usize) -> Option<Vec<(f64, f64)>> {
+        if !matches!(self, Reference::Irregular { .. }) {
+            return (0..n)
+                .map(|j| self.value_and_rate(t0 + j as f64 * ts))
+                .collect();
+        }
+        let knot_step = ts * EXACT_EVERY as f64;
+        let knots = self.summed_samples(t0, knot_step, n.div_ceil(EXACT_EVERY) + 1)?;
+        Some(
+            (0..n)
+                .map(|j| {
+                    let k = j / EXACT_EVERY;
+                    let s = (j % EXACT_EVERY) as f64 / EXACT_EVERY as f64;
+                    hermite(knots[k], knots[k + 1], s, knot_step)
+                })
+                .collect(),
+        )
+    }
+
+    /// [`Reference::samples`] of the irregular sea, every instant summed: one exact phase per
+    /// component at t0, then rotated instant by instant (one complex product instead of a sine
+    /// and a cosine); over a chunk of 1024 instants this agrees with `value_and_rate` to about
+    /// 1e-13 relative.
+    fn summed_samples(&self, t0: f64, ts: f64, n: usize) -> Option<Vec<(f64, f64)>> {
         let Reference::Irregular {
             components,
             scale,
             ramp_s,
         } = self
         else {
-            return (0..n)
-                .map(|j| self.value_and_rate(t0 + j as f64 * ts))
-                .collect();
+            return None;
         };
         let sq = scale.sqrt();
         let (mut e, mut de) = (vec![0.0; n], vec![0.0; n]);

@@ -2,7 +2,6 @@
 
 use crate::files::FileError;
 use crate::model::params::param;
-use crate::model::waves::Rotation;
 use crate::model::Parameters;
 use crate::scenario::Run;
 use plotters::coord::types::RangedCoordf64;
@@ -422,36 +421,41 @@ fn envelope(
     Ok(out)
 }
 
-/// Welch estimate (Hann window, half overlap) of the density of `x` sampled every `dt`, at the
-/// frequencies `f`.
-fn welch(x: &[f64], dt: f64, segment: usize, f: &[f64]) -> Vec<f64> {
+/// Welch estimate (Hann window, half overlap) of the density of `x` sampled every `dt`: the
+/// frequencies in (0, `f_max`] of an FFT of each segment zero-padded to at least `bins` of them
+/// (the padding only samples the same periodogram more finely), and the density there. A sum
+/// of rotations per plotted frequency and sample was a tenth of `hydrowave simulate`'s work.
+fn welch(x: &[f64], dt: f64, segment: usize, f_max: f64, bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let len = ((bins as f64 / (f_max * dt)).ceil() as usize)
+        .max(segment)
+        .next_power_of_two();
+    let df = 1.0 / (len as f64 * dt);
+    let top = ((f_max / df).floor() as usize).min(len / 2);
+    let f: Vec<f64> = (1..=top).map(|k| k as f64 * df).collect();
     let w: Vec<f64> = (0..segment)
         .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / segment as f64).cos())
         .collect();
     let u: f64 = w.iter().map(|v| v * v).sum();
-    let mut acc = vec![0.0; f.len()];
+    let fft = realfft::RealFftPlanner::<f64>::new().plan_fft_forward(len);
+    let (mut input, mut spectrum) = (fft.make_input_vec(), fft.make_output_vec());
+    let mut acc = vec![0.0; top];
     let mut count = 0;
-    let mut start = 0;
-    while start + segment <= x.len() {
-        let seg = &x[start..start + segment];
+    for seg in x.windows(segment).step_by((segment / 2).max(1)) {
         let mean = seg.iter().sum::<f64>() / segment as f64;
-        let windowed: Vec<f64> = seg.iter().zip(&w).map(|(s, wk)| (s - mean) * wk).collect();
-        for (j, &fj) in f.iter().enumerate() {
-            // exp(-i step k) by rotation, restarted every segment (its rounding stays near
-            // 1e-13 over one).
-            let mut z = Rotation::new(0.0, 2.0 * std::f64::consts::PI * fj * dt);
-            let (mut re, mut im) = (0.0, 0.0);
-            for &v in &windowed {
-                re += v * z.cos;
-                im -= v * z.sin;
-                z.advance();
-            }
-            acc[j] += 2.0 * dt * (re * re + im * im) / u;
+        input.fill(0.0);
+        for ((slot, s), wk) in input.iter_mut().zip(seg).zip(&w) {
+            *slot = (s - mean) * wk;
+        }
+        if fft.process(&mut input, &mut spectrum).is_err() {
+            break;
+        }
+        for (a, z) in acc.iter_mut().zip(&spectrum[1..]) {
+            *a += 2.0 * dt * z.norm_sqr() / u;
         }
         count += 1;
-        start += segment / 2;
     }
-    acc.iter().map(|a| a / count.max(1) as f64).collect()
+    let density = acc.iter().map(|a| a / count.max(1) as f64).collect();
+    (f, density)
 }
 
 /// The spectrum of the reference and of the rod after the ramp against the target JONSWAP at
@@ -483,8 +487,9 @@ fn spectrum(
         params.get(param::WAVE_SCALE),
     );
     let fp = scale.sqrt() / tp;
-    let f: Vec<f64> = (1..=160).map(|k| 4.0 * fp * k as f64 / 160.0).collect();
     let segment = ((8.0 / fp / dt).round() as usize).clamp(64, r.len().max(64));
+    let (f, of_reference) = welch(&r, dt, segment, 4.0 * fp, 160);
+    let (_, of_position) = welch(&x, dt, segment, 4.0 * fp, 160);
     let to_cm2 = |v: Vec<f64>| v.into_iter().map(|s| s * 1e4).collect::<Vec<_>>();
     let target: Vec<f64> = f
         .iter()
@@ -496,8 +501,8 @@ fn spectrum(
         y_label: "density [cm2 s]",
         series: vec![
             Line::new("target JONSWAP", to_cm2(target), BLACK),
-            Line::beneath("reference", to_cm2(welch(&r, dt, segment, &f)), RED),
-            Line::new("position", to_cm2(welch(&x, dt, segment, &f)), BLUE),
+            Line::beneath("reference", to_cm2(of_reference), RED),
+            Line::new("position", to_cm2(of_position), BLUE),
         ],
     }];
     let out = sibling(path, "spectrum");

@@ -2,7 +2,7 @@
 //! command history of the dead time, and the integrator restarted at every breakpoint.
 //! Both the FMU and the native CLI step this; it knows nothing of FMI.
 
-use crate::model::correction::{Memory, ALL_SLOTS};
+use crate::model::correction::{Balance, Memory, ALL_SLOTS};
 use crate::model::params::{input, output, N_INPUTS, N_OUTPUTS};
 use crate::model::valve::CommandDelay;
 use crate::model::{
@@ -139,7 +139,8 @@ pub struct SimState {
 }
 
 impl SimState {
-    /// Copies this state into `dst`, reusing `dst`'s allocations.
+    /// Copies this state into `dst`, reusing `dst`'s allocations; the integrator's
+    /// factorisation is left behind (the next step rebuilds it from the kept Jacobian).
     pub fn copy_into(&self, dst: &mut SimState) {
         let SimState {
             time,
@@ -162,7 +163,7 @@ impl SimState {
         dst.command = *command;
         dst.delay.clone_from(delay);
         dst.inputs = *inputs;
-        dst.carried.clone_from(carried);
+        dst.carried.copy_unfactorised(carried);
         dst.memory = *memory;
         dst.stats = *stats;
         dst.events = *events;
@@ -523,17 +524,40 @@ impl Simulator {
     /// set for it, so at t_k they say what the valve was given over the interval that ended
     /// there (at t = 0, sample 0's), and no input set afterwards changes them.
     pub fn outputs(&self) -> [f64; N_OUTPUTS] {
-        let (command, time_s) = (self.s.command, self.last_sample_time());
         let x = &self.s.x;
-        let ev = self.rig.evaluate(
-            x,
-            &Drive {
-                command_v: command,
-                pto_force_n: self.s.inputs[input::PTO_FORCE],
-                time_s,
-                memory: self.s.memory,
-            },
-        );
+        let ev = self.rig.evaluate(x, &self.output_drive());
+        let mut o = self.state_outputs(ev.p_s);
+        o[output::FLOW_A] = ev.flows.q_a();
+        o[output::FLOW_B] = ev.flows.q_b();
+        o[output::PISTON_FORCE] = ev.piston_force;
+        o[output::PTO_POWER] = ev.pto_load * x[state::VELOCITY];
+        o[output::HYDRAULIC_POWER] = ev.p_s * (ev.flows.q_pa + ev.flows.q_pb);
+        o
+    }
+
+    /// The outputs a rig's sensors record, as `outputs` gives them, without the valve flows,
+    /// forces and powers (left 0; [`needs_evaluation`]): no right-hand side is evaluated. A
+    /// replay takes them at every row, where the whole evaluation was a tenth of its time.
+    pub fn sensed_outputs(&self) -> [f64; N_OUTPUTS] {
+        let x = &self.s.x;
+        let corrections = self.rig.corrections.values(x, &self.output_drive());
+        self.state_outputs(self.rig.supply_pressure(x) + corrections.of(Balance::Supply))
+    }
+
+    /// What the outputs' right-hand side is evaluated under: the last sample's command.
+    fn output_drive(&self) -> Drive {
+        Drive {
+            command_v: self.s.command,
+            pto_force_n: self.s.inputs[input::PTO_FORCE],
+            time_s: self.last_sample_time(),
+            memory: self.s.memory,
+        }
+    }
+
+    /// The outputs read off the state and the controller, with the supply pressure `p_s`
+    /// the valve sees.
+    fn state_outputs(&self, p_s: f64) -> [f64; N_OUTPUTS] {
+        let x = &self.s.x;
         let mut o = [0.0; N_OUTPUTS];
         o[output::POSITION] = x[state::POSITION];
         o[output::VELOCITY] = x[state::VELOCITY];
@@ -541,19 +565,27 @@ impl Simulator {
         o[output::SPOOL_FEEDBACK] = self.rig.valve.feedback_v(x[state::SPOOL_POSITION]);
         o[output::PRESSURE_A] = x[state::PRESSURE_A];
         o[output::PRESSURE_B] = x[state::PRESSURE_B];
-        o[output::SUPPLY_PRESSURE] = ev.p_s;
-        o[output::FLOW_A] = ev.flows.q_a();
-        o[output::FLOW_B] = ev.flows.q_b();
-        o[output::PISTON_FORCE] = ev.piston_force;
-        o[output::COMMAND] = command;
+        o[output::SUPPLY_PRESSURE] = p_s;
+        o[output::COMMAND] = self.s.command;
         if self.rig.mode == ControllerMode::ClosedLoop {
             o[output::REFERENCE] = self.s.pid.previous_reference;
             o[output::TRACKING_ERROR] = self.s.pid.previous_error;
         }
-        o[output::PTO_POWER] = ev.pto_load * x[state::VELOCITY];
-        o[output::HYDRAULIC_POWER] = ev.p_s * (ev.flows.q_pa + ev.flows.q_pb);
         o
     }
+}
+
+/// Whether output `index` comes from the right-hand side's evaluation (a valve flow, the piston
+/// force, a power), which [`Simulator::sensed_outputs`] leaves out.
+pub fn needs_evaluation(index: usize) -> bool {
+    [
+        output::FLOW_A,
+        output::FLOW_B,
+        output::PISTON_FORCE,
+        output::PTO_POWER,
+        output::HYDRAULIC_POWER,
+    ]
+    .contains(&index)
 }
 
 /// The canonical name of input `index`.

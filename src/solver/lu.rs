@@ -2,12 +2,20 @@
 //! stack. nalgebra's generic LU and triangular solves took half of the integrator's time on the
 //! 7 x 7 iteration matrix (perf, default regular sea); this straight loop does the same
 //! arithmetic without the generic bookkeeping.
+//!
+//! Where the integrator keeps one factorisation over several steps of three solves each (a
+//! kept Jacobian), the factorisation also forms the inverse (N sweeps, once) and a solve is a
+//! product with it: independent multiply-adds instead of two triangular sweeps whose sums and
+//! divisions wait on each other (16 % of a co-simulation step before). The product's rounding
+//! is that of the inverse, of the order of the condition number times the machine epsilon, as
+//! the sweeps'. A factorisation used for one step only keeps the sweeps.
 
-/// `W = LU` of a square `N x N` matrix, with the row permutation.
+/// `W = LU` of a square `N x N` matrix, with the row permutation, and `W^-1` by columns.
 #[derive(Clone, Debug)]
 pub struct Lu<const N: usize> {
     lu: [[f64; N]; N],
     perm: [usize; N],
+    inverse_columns: Option<[[f64; N]; N]>,
 }
 
 impl<const N: usize> Lu<N> {
@@ -47,11 +55,44 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Lu { lu: a, perm })
+        Some(Lu {
+            lu: a,
+            perm,
+            inverse_columns: None,
+        })
     }
 
-    /// Solves `W x = b`.
+    /// [`Lu::new`] with the inverse formed, for a factorisation solved with many times.
+    pub fn with_inverse(a: [[f64; N]; N]) -> Option<Self> {
+        let mut lu = Self::new(a)?;
+        let mut columns = [[0.0; N]; N];
+        for (j, column) in columns.iter_mut().enumerate() {
+            let mut unit = [0.0; N];
+            unit[j] = 1.0;
+            *column = lu.sweep(&unit);
+        }
+        if columns.iter().flatten().any(|v| !v.is_finite()) {
+            return None;
+        }
+        lu.inverse_columns = Some(columns);
+        Some(lu)
+    }
+
+    /// Solves `W x = b`: with the inverse, x = the sum over j of b_j times its column j.
     pub fn solve(&self, b: &[f64; N]) -> [f64; N] {
+        let Some(columns) = &self.inverse_columns else {
+            return self.sweep(b);
+        };
+        let mut x = [0.0; N];
+        for (column, &bj) in columns.iter().zip(b) {
+            for (xi, &c) in x.iter_mut().zip(column) {
+                *xi += c * bj;
+            }
+        }
+        x
+    }
+    /// Solves `W x = b` by the forward and backward sweeps of the factors.
+    fn sweep(&self, b: &[f64; N]) -> [f64; N] {
         let mut x = [0.0; N];
         for i in 0..N {
             let row = &self.lu[i];
@@ -83,10 +124,13 @@ mod tests {
             .iter()
             .map(|r| r.iter().zip(&x_true).map(|(p, q)| p * q).sum())
             .collect();
-        let x = Lu::new(a).unwrap().solve(&[b[0], b[1], b[2]]);
-        for i in 0..3 {
-            assert!((x[i] - x_true[i]).abs() < 1e-14);
+        for lu in [Lu::new(a).unwrap(), Lu::with_inverse(a).unwrap()] {
+            let x = lu.solve(&[b[0], b[1], b[2]]);
+            for i in 0..3 {
+                assert!((x[i] - x_true[i]).abs() < 1e-14, "{x:?}");
+            }
         }
         assert!(Lu::new([[1.0, 2.0], [2.0, 4.0]]).is_none());
+        assert!(Lu::with_inverse([[1.0, 2.0], [2.0, 4.0]]).is_none());
     }
 }

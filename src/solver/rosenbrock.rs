@@ -79,6 +79,16 @@ impl<const N: usize> Carried<N> {
         self.age = 0;
     }
 
+    /// Copies `o` into `self` but for the factorisation, which the next step rebuilds from the
+    /// same Jacobian: a step's rollback copy need not move it (a third of the copy).
+    pub fn copy_unfactorised(&mut self, o: &Self) {
+        self.h_next = o.h_next;
+        self.jacobian = o.jacobian;
+        self.age = o.age;
+        self.max_age = o.max_age;
+        self.factorised = None;
+    }
+
     /// The kept Jacobian and its age as saved with a state; the factorisation is rebuilt.
     pub fn restore(&mut self, jacobian: Option<SMatrix<f64, N, N>>, age: u32) {
         self.jacobian = jacobian;
@@ -262,7 +272,12 @@ impl<const N: usize> Rosenbrock23<N> {
                 }
                 row[i] += 1.0;
             }
-            let lu = Lu::new(w)?;
+            // A Jacobian kept over steps is solved with many times: form the inverse.
+            let lu = if reuse.max_age > 1 {
+                Lu::with_inverse(w)?
+            } else {
+                Lu::new(w)?
+            };
             st.factorisations += 1;
             reuse.factorised = Some((hs, lu));
         }

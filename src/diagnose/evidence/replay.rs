@@ -201,7 +201,7 @@ fn replay_with_integral(
             sim.set_input(i, v)?;
         }
         sim.latch_valve_command_now();
-        let o = sim.outputs();
+        let o = sim.sensed_outputs();
         tr.position.push(o[output::POSITION]);
         tr.pressure_a.push(o[output::PRESSURE_A]);
         tr.pressure_b.push(o[output::PRESSURE_B]);
