@@ -423,30 +423,28 @@ type Call = (Interface, Phase, &'static str);
 /// `'static` literal of the C boundary, so the same address and length is the same name.
 #[derive(Debug, Default)]
 pub struct RecentlyAllowed {
-    recent: std::cell::Cell<[Option<Call>; 4]>,
-    next: std::cell::Cell<usize>,
+    recent: [Option<Call>; 4],
+    next: usize,
 }
 
 impl RecentlyAllowed {
     /// [`check`], answered from the recent calls when it allowed this one before.
     pub fn check(
-        &self,
+        &mut self,
         interface: Interface,
         phase: Phase,
         function: &'static str,
     ) -> FmiResult<()> {
-        let mut recent = self.recent.get();
         let seen = |e: &Option<Call>| {
             e.is_some_and(|(i, p, f)| i == interface && p == phase && std::ptr::eq(f, function))
         };
-        if recent.iter().any(seen) {
+        if self.recent.iter().any(seen) {
             return Ok(());
         }
         check(interface, phase, function)?;
-        let slot = self.next.get();
-        recent[slot % recent.len()] = Some((interface, phase, function));
-        self.recent.set(recent);
-        self.next.set(slot.wrapping_add(1));
+        let slot = self.next % self.recent.len();
+        self.recent[slot] = Some((interface, phase, function));
+        self.next = slot + 1;
         Ok(())
     }
 }
@@ -460,7 +458,7 @@ mod tests {
     /// refused, with the table's message, however often it was allowed before.
     #[test]
     fn recent_answers_are_per_state() {
-        let recent = RecentlyAllowed::default();
+        let mut recent = RecentlyAllowed::default();
         let cs = Interface::CoSimulation;
         for _ in 0..3 {
             assert!(recent.check(cs, StepComplete, "fmi2DoStep").is_ok());

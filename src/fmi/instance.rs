@@ -277,7 +277,7 @@ impl Instance {
 
     /// Refuses `function` unless the state table of this instance's interface (`calls.rs`)
     /// allows it in the current state. The C boundary asks before every call.
-    pub fn require(&self, function: &'static str) -> FmiResult<()> {
+    pub fn require(&mut self, function: &'static str) -> FmiResult<()> {
         self.allowed.check(self.interface, self.phase, function)
     }
 

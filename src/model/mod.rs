@@ -229,7 +229,9 @@ impl Rig {
         }
     }
 
-    /// Evaluates every equation at state `x`.
+    /// Evaluates every equation at state `x`. Inlined: the right-hand side keeps only the
+    /// derivative, and a call moved the whole evaluation through memory (5 % of a step).
+    #[inline]
     pub fn evaluate(&self, x: &State, drive: &Drive) -> Evaluation {
         use state::*;
         let corr = self.corrections.values(x, drive);

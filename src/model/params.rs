@@ -110,13 +110,20 @@ pub fn variable_by_name(name: &str) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.name == name)
 }
 
-/// Looks a variable up by its value reference (the table is in increasing value-reference
-/// order, checked by a test, so this is a binary search on the importer's hot path).
+/// Looks a variable up by its value reference: an index into `VARIABLES`, derived from it once
+/// (the getters look up every reference of every call after every step; a binary search was
+/// a tenth of a 1 ms co-simulation step).
 pub fn variable_by_vr(vr: u32) -> Option<&'static Variable> {
-    VARIABLES
-        .binary_search_by_key(&vr, |v| v.vr)
-        .ok()
-        .map(|i| &VARIABLES[i])
+    static BY_VR: std::sync::OnceLock<Vec<u16>> = std::sync::OnceLock::new();
+    let by_vr = BY_VR.get_or_init(|| {
+        let top = VARIABLES.iter().map(|v| v.vr as usize).max().unwrap_or(0);
+        let mut t = vec![u16::MAX; top + 1];
+        for (i, v) in VARIABLES.iter().enumerate() {
+            t[v.vr as usize] = i as u16;
+        }
+        t
+    });
+    VARIABLES.get(*by_vr.get(vr as usize)? as usize)
 }
 
 #[cfg(test)]

@@ -65,17 +65,50 @@ impl<const N: usize> Lu<N> {
     /// [`Lu::new`] with the inverse formed, for a factorisation solved with many times.
     pub fn with_inverse(a: [[f64; N]; N]) -> Option<Self> {
         let mut lu = Self::new(a)?;
-        let mut columns = [[0.0; N]; N];
-        for (j, column) in columns.iter_mut().enumerate() {
-            let mut unit = [0.0; N];
-            unit[j] = 1.0;
-            *column = lu.sweep(&unit);
-        }
-        if columns.iter().flatten().any(|v| !v.is_finite()) {
+        let rows = lu.sweep_units();
+        if rows.iter().flatten().any(|v| !v.is_finite()) {
             return None;
+        }
+        let mut columns = [[0.0; N]; N];
+        for (i, row) in rows.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                columns[j][i] = *v;
+            }
         }
         lu.inverse_columns = Some(columns);
         Some(lu)
+    }
+
+    /// `sweep` of every unit vector at once, as the rows of W^-1: row i of the result is x_i
+    /// of each unit vector's solution. Each column's sums are `sweep`'s, term for term in the
+    /// same order, but the N columns' chains of additions run side by side.
+    fn sweep_units(&self) -> [[f64; N]; N] {
+        let mut x = [[0.0; N]; N];
+        for i in 0..N {
+            let mut s = [-0.0; N];
+            for (l, xj) in self.lu[i][..i].iter().zip(&x[..i]) {
+                for (sc, xjc) in s.iter_mut().zip(xj) {
+                    *sc += l * xjc;
+                }
+            }
+            for (c, xi) in x[i].iter_mut().enumerate() {
+                let unit = if self.perm[i] == c { 1.0 } else { 0.0 };
+                *xi = unit - s[c];
+            }
+        }
+        for i in (0..N).rev() {
+            let mut s = [-0.0; N];
+            for (u, xj) in self.lu[i][i + 1..].iter().zip(&x[i + 1..]) {
+                for (sc, xjc) in s.iter_mut().zip(xj) {
+                    *sc += u * xjc;
+                }
+            }
+            let pivot = self.lu[i][i];
+            for (xi, sc) in x[i].iter_mut().zip(&s) {
+                *xi = (*xi - sc) / pivot;
+            }
+        }
+        x
     }
 
     /// Solves `W x = b`: with the inverse, x = the sum over j of b_j times its column j.
@@ -132,5 +165,25 @@ mod tests {
         }
         assert!(Lu::new([[1.0, 2.0], [2.0, 4.0]]).is_none());
         assert!(Lu::with_inverse([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    /// The inverse's columns, formed side by side, are the sweeps of the unit vectors bit for
+    /// bit (a pivoting, sparse matrix like the iteration matrix's).
+    #[test]
+    fn the_inverse_is_the_sweeps_of_the_unit_vectors() {
+        let a = [
+            [0.5, -3.0, 0.0, 0.0, 0.1],
+            [2.0, 1.0, 0.0, 0.0, 0.0],
+            [-7.0, 0.0, 4.0, 1e-3, 0.0],
+            [1.0, 0.0, -2.0, 9.0, 0.0],
+            [0.0, 0.0, 0.0, 3.0, 1.0],
+        ];
+        let (sweeps, inverse) = (Lu::new(a).unwrap(), Lu::with_inverse(a).unwrap());
+        for j in 0..5 {
+            let mut unit = [0.0; 5];
+            unit[j] = 1.0;
+            let (x, y) = (sweeps.solve(&unit), inverse.solve(&unit));
+            assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "column {j}");
+        }
     }
 }

@@ -192,11 +192,14 @@ impl<const N: usize> Rosenbrock23<N> {
             let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
             // 0.8 / cbrt(err) clamped to [0.1, 5]; below (0.8 / 5)^3 the clamp decides and the
-            // cube root (a few per cent of a step) is not taken.
-            let factor = if err <= GROWTH_LIMIT_ERR {
-                5.0
-            } else {
-                (0.8 / err.cbrt()).clamp(0.1, 5.0)
+            // cube root (a few per cent of a step) is not taken. Nor is it for an accepted
+            // last step whose proposal already exceeds 5 hs: the proposal stays (below).
+            let factor = || {
+                if err <= GROWTH_LIMIT_ERR {
+                    5.0
+                } else {
+                    (0.8 / err.cbrt()).clamp(0.1, 5.0)
+                }
             };
             if err <= 1.0 {
                 st.steps += 1;
@@ -209,10 +212,12 @@ impl<const N: usize> Rosenbrock23<N> {
                 }
                 reuse.age += 1;
                 // A step shortened to land on t1 says little about the next one.
-                h_try = if last {
-                    h_try.max(hs * factor)
+                h_try = if !last {
+                    hs * factor()
+                } else if h_try >= hs * 5.0 {
+                    h_try
                 } else {
-                    hs * factor
+                    h_try.max(hs * factor())
                 };
             } else if reuse.age > 0 {
                 // An old Jacobian may be why: retry the same step with a fresh one first.
@@ -220,7 +225,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 reuse.age = reuse.max_age;
             } else {
                 st.rejected += 1;
-                h_try = hs * factor.min(0.5);
+                h_try = hs * factor().min(0.5);
                 if h_try < 1e-14 * t.abs().max(1.0) {
                     return Err(if err.is_finite() {
                         SolverError::StepSizeTooSmall { t, h: h_try }

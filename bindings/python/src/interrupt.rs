@@ -72,12 +72,13 @@ pub fn run<T: Send>(
                         }
                     }
                 }
-                Err(RecvTimeoutError::Timeout) => {
-                    if let Err(e) = py.check_signals() {
-                        return stop(py, &cancel, handle, e);
-                    }
-                }
+                Err(RecvTimeoutError::Timeout) => {}
                 Err(RecvTimeoutError::Disconnected) => break,
+            }
+            // After every tick too, not only when none came for a poll: a fast campaign ticks
+            // more often than that, and its Ctrl-C was then heard only at the end.
+            if let Err(e) = py.check_signals() {
+                return stop(py, &cancel, handle, e);
             }
         }
         py.detach(|| handle.join()).map_err(|_| {
