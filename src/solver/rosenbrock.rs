@@ -134,7 +134,10 @@ pub struct Rosenbrock23<const N: usize> {
     pub max_steps: u64,
 }
 
-/// The error below which the step grows by the largest factor, 5: (0.8 / 5)^3.
+/// The largest factor by which a step grows.
+const MAX_GROWTH: f64 = 5.0;
+
+/// The error below which the step grows by `MAX_GROWTH`: (0.8 / MAX_GROWTH)^3.
 const GROWTH_LIMIT_ERR: f64 = 0.004_096;
 
 /// Relative difference of step sizes under which an iteration matrix is reused.
@@ -191,14 +194,15 @@ impl<const N: usize> Rosenbrock23<N> {
                 .ok_or(SolverError::SingularMatrix { t })?;
             let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
-            // 0.8 / cbrt(err) clamped to [0.1, 5]; below (0.8 / 5)^3 the clamp decides and the
-            // cube root (a few per cent of a step) is not taken. Nor is it for an accepted
-            // last step whose proposal already exceeds 5 hs: the proposal stays (below).
+            // 0.8 / cbrt(err) clamped to [0.1, MAX_GROWTH]; below GROWTH_LIMIT_ERR the clamp
+            // decides and the cube root (a few per cent of a step) is not taken. Nor is it for
+            // an accepted last step whose proposal already exceeds MAX_GROWTH hs: the proposal
+            // stays (below).
             let factor = || {
                 if err <= GROWTH_LIMIT_ERR {
-                    5.0
+                    MAX_GROWTH
                 } else {
-                    (0.8 / err.cbrt()).clamp(0.1, 5.0)
+                    (0.8 / err.cbrt()).clamp(0.1, MAX_GROWTH)
                 }
             };
             if err <= 1.0 {
@@ -214,7 +218,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 // A step shortened to land on t1 says little about the next one.
                 h_try = if !last {
                     hs * factor()
-                } else if h_try >= hs * 5.0 {
+                } else if h_try >= hs * MAX_GROWTH {
                     h_try
                 } else {
                     h_try.max(hs * factor())
