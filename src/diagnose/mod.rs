@@ -442,7 +442,7 @@ fn discover_stage(
     let found: Vec<discover::Discovery> = starts
         .into_iter()
         .filter_map(|start| {
-            discover::discover(data, start, ev.nominal, &|what| {
+            discover::discover(data, start, ev.nominal, ev.singles, &|what| {
                 progress.advance("discover", 0.1, what)
             })
         })

@@ -4,10 +4,11 @@
 //! reached through a tanh map, so the optimiser works unconstrained.
 //!
 //! Memory is bounded by design: a fit only simulates each recording's analysis window (at most
-//! `MAX_ANALYSIS_ROWS` rows), and keeps one residual vector and one Jacobian of that size.
+//! `MAX_ANALYSIS_ROWS` rows), and keeps `CACHED_RESIDUALS` residual vectors and one Jacobian of
+//! that size (26 MB for a fit of a long log at 1 kHz: 40 000 training rows, five channels).
 
 use crate::diagnose::evidence::hypothesis::Hypothesis;
-use crate::diagnose::evidence::replay::{replay, Trace};
+use crate::diagnose::evidence::replay::{replay_by, Jacobians, Trace};
 use crate::effects::{FitParameter, Scale};
 use crate::model::Parameters;
 use crate::recording::Recording;
@@ -50,6 +51,13 @@ const OUTLIER_SPREAD: f64 = 8.0;
 
 /// Block length of the autocorrelation estimate, s.
 const BLOCK_S: f64 = 0.25;
+/// Residual vectors a fit keeps by their coordinates: the descent asks again for points it has
+/// simulated (the start the scan chose, the best point after a rejected step, the optimum for
+/// the interval), and each was a simulation.
+const CACHED_RESIDUALS: usize = 16;
+/// The shortest span a first screen ranks by (`Rows::TrainStart`), s: several periods of the
+/// slowest test signals a lab runs (0.1-0.5 Hz) and many of the loop's time constants.
+pub const SCREEN_START_MIN_S: f64 = 5.0;
 
 #[derive(Clone, Debug)]
 pub struct Channel<'a> {
@@ -65,6 +73,8 @@ pub struct Part<'a> {
     pub rec: &'a Recording,
     pub window: usize,
     pub train: Range<usize>,
+    /// The first training rows, which a first screen ranks by (`Rows::TrainStart`).
+    pub train_start: Range<usize>,
     pub held: Range<usize>,
     pub channels: Vec<Channel<'a>>,
     pub block_rows: usize,
@@ -100,6 +110,9 @@ fn add_to_channel(per: &mut Vec<(&'static str, f64, usize)>, name: &'static str,
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rows {
     Train,
+    /// The first half of the training rows, or all of them where half would last under
+    /// `SCREEN_START_MIN_S`.
+    TrainStart,
     Held,
     Window,
 }
@@ -145,6 +158,7 @@ impl Score {
 fn part_rows(p: &Part, which: Rows) -> Range<usize> {
     match which {
         Rows::Train => p.train.clone(),
+        Rows::TrainStart => p.train_start.clone(),
         Rows::Held => p.held.clone(),
         Rows::Window => 0..p.window,
     }
@@ -169,10 +183,17 @@ impl<'a> Dataset<'a> {
                     .collect();
                 let span = rec.time[window - 1] - rec.time[0];
                 let block_rows = ((BLOCK_S / span * window as f64).round() as usize).max(8);
+                let half = split / 2;
+                let start_end = if rec.time[half] - rec.time[0] >= SCREEN_START_MIN_S {
+                    half
+                } else {
+                    split
+                };
                 Part {
                     rec,
                     window,
                     train: 0..split,
+                    train_start: 0..start_end,
                     held: split..window,
                     channels,
                     block_rows,
@@ -227,6 +248,17 @@ impl<'a> Dataset<'a> {
         values: &[f64],
         which: Rows,
     ) -> Option<Prediction> {
+        self.predict_rows_by(h, free, values, which, Jacobians::EveryStep)
+    }
+
+    fn predict_rows_by(
+        &self,
+        h: &Hypothesis,
+        free: &[FitParameter],
+        values: &[f64],
+        which: Rows,
+        jacobians: Jacobians,
+    ) -> Option<Prediction> {
         if self.cancelled() {
             return None;
         }
@@ -234,9 +266,23 @@ impl<'a> Dataset<'a> {
             .iter()
             .map(|p| {
                 let params = apply(h, free, values, &p.rec.params)?;
-                replay(p.rec, &params, part_rows(p, which).end).ok()
+                replay_by(p.rec, &params, part_rows(p, which).end, jacobians).ok()
             })
             .collect()
+    }
+
+    /// The residuals over `which` rows of `h` at `values` replayed with `jacobians`: a screen
+    /// differences two of these, a probe's and its base's replayed alike.
+    pub fn replayed_residuals(
+        &self,
+        h: &Hypothesis,
+        free: &[FitParameter],
+        values: &[f64],
+        which: Rows,
+        jacobians: Jacobians,
+    ) -> DVector<f64> {
+        let pred = self.predict_rows_by(h, free, values, which, jacobians);
+        self.residuals(pred.as_ref(), which)
     }
 
     /// Noise-normalised residuals over `which` rows; a failed simulation gives large ones.
@@ -472,7 +518,7 @@ struct Problem<'a> {
     hypothesis: &'a Hypothesis,
     free: &'a [FitParameter],
     theta: DVector<f64>,
-    cache: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
+    cache: RefCell<Vec<(DVector<f64>, DVector<f64>)>>,
     simulations: RefCell<usize>,
 }
 
@@ -495,7 +541,7 @@ impl<'a> Problem<'a> {
             hypothesis,
             free,
             theta,
-            cache: RefCell::new(None),
+            cache: RefCell::new(Vec::new()),
             simulations: RefCell::new(0),
         }
     }
@@ -509,10 +555,8 @@ impl<'a> Problem<'a> {
     }
 
     fn residuals_at(&self, theta: &DVector<f64>) -> DVector<f64> {
-        if let Some((t, r)) = self.cache.borrow().as_ref() {
-            if t == theta {
-                return r.clone();
-            }
+        if let Some((_, r)) = self.cache.borrow().iter().find(|(t, _)| t == theta) {
+            return r.clone();
         }
         *self.simulations.borrow_mut() += 1;
         let pred = self.data.predict_rows(
@@ -522,7 +566,11 @@ impl<'a> Problem<'a> {
             Rows::Train,
         );
         let r = self.data.residuals(pred.as_ref(), Rows::Train);
-        *self.cache.borrow_mut() = Some((theta.clone(), r.clone()));
+        let mut cache = self.cache.borrow_mut();
+        if cache.len() == CACHED_RESIDUALS {
+            cache.remove(0);
+        }
+        cache.push((theta.clone(), r.clone()));
         r
     }
 
@@ -819,9 +867,10 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
     if !free.is_empty() {
         prob = minimize(prob);
         // A coordinate that ran into its bound may have been led there by the others' start: one
-        // more descent with it brought back inside, kept if it ends lower.
+        // more descent with it brought back inside, kept if it ends lower. A coordinate alone
+        // has no others; its scan already started it across its range.
         let theta = prob.params();
-        if theta.iter().any(|t| t.abs() > PINNED_THETA) {
+        if theta.len() > 1 && theta.iter().any(|t| t.abs() > PINNED_THETA) {
             let again: Vec<f64> = free
                 .iter()
                 .zip(theta.iter())

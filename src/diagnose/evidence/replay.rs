@@ -33,19 +33,44 @@ impl Trace {
     }
 }
 
-/// The inputs held from row k on: the last non-missing value of each input channel.
-fn inputs_at(rec: &Recording, k: usize, held: &mut [f64; N_INPUTS]) {
-    for (name, idx) in [
-        ("valve_command", input::VALVE_COMMAND),
-        ("position_reference", input::POSITION_REFERENCE),
-        ("pto_force", input::PTO_FORCE),
-    ] {
-        if let Some(v) = rec.channel(name).map(|c| c[k]) {
-            if v.is_finite() {
-                held[idx] = v;
+/// The recording's input channels, each with the model input it drives (looked up once per
+/// replay: by name at every row they were a tenth of a replay).
+struct InputChannels<'a>(Vec<(&'a [f64], usize)>);
+
+impl<'a> InputChannels<'a> {
+    fn of(rec: &'a Recording) -> Self {
+        let names = [
+            ("valve_command", input::VALVE_COMMAND),
+            ("position_reference", input::POSITION_REFERENCE),
+            ("pto_force", input::PTO_FORCE),
+        ];
+        InputChannels(
+            names
+                .iter()
+                .filter_map(|&(name, idx)| Some((rec.channel(name)?, idx)))
+                .collect(),
+        )
+    }
+
+    /// The inputs held from row k on: the last non-missing value of each input channel.
+    fn held_at(&self, k: usize, held: &mut [f64; N_INPUTS]) {
+        for &(column, idx) in &self.0 {
+            if column[k].is_finite() {
+                held[idx] = column[k];
             }
         }
     }
+}
+
+/// How a replay's integrator gets its Jacobian.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Jacobians {
+    /// A fresh one at every step: the integrator the fits and the evidence rules were validated
+    /// on (a kept one moves a replay by about 3e-7 m, which turned two borderline verdicts).
+    EveryStep,
+    /// Kept over steps, as the FMU keeps it: about 0.6 of the work. For a screen, which only
+    /// differences two replays made alike (a probe's and its base's) and ranks what it finds.
+    Kept,
 }
 
 /// How long a replay runs ahead of a log's first row where the rod moves there: long against
@@ -68,11 +93,17 @@ fn start(
     params: &Parameters,
     held: &[f64; N_INPUTS],
     controller_integral_v: f64,
+    jacobians: Jacobians,
 ) -> Result<(Simulator, f64), SimError> {
+    let new_simulator = |p: Parameters| -> Result<Simulator, SimError> {
+        let mut sim = Simulator::new(p, *held, 0.0, DEFAULT_TOLERANCE)?;
+        if jacobians == Jacobians::EveryStep {
+            sim.jacobian_every_step();
+        }
+        Ok(sim)
+    };
     let Some(v0) = rec.start.moving_m_s else {
-        let mut sim = Simulator::new(params.clone(), *held, 0.0, DEFAULT_TOLERANCE)?;
-        sim.jacobian_every_step();
-        return Ok((sim, 0.0));
+        return Ok((new_simulator(params.clone())?, 0.0));
     };
     let y0 = params.get(param::INITIAL_POSITION);
     let half = 0.45 * params.get(param::CYLINDER_STROKE);
@@ -88,8 +119,7 @@ fn start(
         (y0 - v0 * LEAD_IN_S).clamp(-half, half),
     )
     .map_err(SimError::from)?;
-    let mut sim = Simulator::new(p, *held, 0.0, DEFAULT_TOLERANCE)?;
-    sim.jacobian_every_step();
+    let mut sim = new_simulator(p)?;
     let dt = sim.sample_time();
     let samples = (LEAD_IN_S / dt).round() as usize;
     for k in 0..samples {
@@ -133,7 +163,7 @@ pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64
     const SMALL_V: f64 = 1e-4;
     let measured = rec.channel("position")?;
     let with = |volts: f64| {
-        replay_with_integral(rec, params, rec.len(), volts)
+        replay_with_integral(rec, params, rec.len(), volts, Jacobians::EveryStep)
             .ok()
             .map(|t| t.position)
     };
@@ -171,7 +201,23 @@ fn reference_start(time: &[f64], r: &[f64]) -> Option<(f64, f64)> {
 
 /// Simulates `params` over the first `rows` rows of `rec`.
 pub fn replay(rec: &Recording, params: &Parameters, rows: usize) -> Result<Trace, SimError> {
-    replay_with_integral(rec, params, rows, rec.start.controller_integral_v)
+    replay_by(rec, params, rows, Jacobians::EveryStep)
+}
+
+/// `replay` with the integrator's Jacobians as given.
+pub fn replay_by(
+    rec: &Recording,
+    params: &Parameters,
+    rows: usize,
+    jacobians: Jacobians,
+) -> Result<Trace, SimError> {
+    replay_with_integral(
+        rec,
+        params,
+        rows,
+        rec.start.controller_integral_v,
+        jacobians,
+    )
 }
 
 /// `replay` with the rig controller's integral at the first row given (a mid-run closed-loop
@@ -181,11 +227,13 @@ fn replay_with_integral(
     params: &Parameters,
     rows: usize,
     controller_integral_v: f64,
+    jacobians: Jacobians,
 ) -> Result<Trace, SimError> {
     let t0 = rec.time[0];
+    let inputs = InputChannels::of(rec);
     let mut held = [0.0; N_INPUTS];
-    inputs_at(rec, 0, &mut held);
-    let (mut sim, first_row_at) = start(rec, params, &held, controller_integral_v)?;
+    inputs.held_at(0, &mut held);
+    let (mut sim, first_row_at) = start(rec, params, &held, controller_integral_v, jacobians)?;
     let n = rows.min(rec.len());
     let mut tr = Trace {
         position: Vec::with_capacity(n),
@@ -196,7 +244,7 @@ fn replay_with_integral(
         command: Vec::with_capacity(n),
     };
     for k in 0..n {
-        inputs_at(rec, k, &mut held);
+        inputs.held_at(k, &mut held);
         for (i, &v) in held.iter().enumerate() {
             sim.set_input(i, v)?;
         }

@@ -7,8 +7,9 @@
 //! then drop-one over every member.
 //!
 //! spectrum (the frequencies the current model's residual shows) -> screen (one simulation per
-//! library term: the Gauss-Newton drop of the training residual; then the drifting twins of the
-//! best) -> fit (the most promising
+//! library term: the Gauss-Newton drop of the training residual, first with the Jacobian kept
+//! over the first half of a long log's training rows, then the `RESCREENED` best as the fits
+//! replay, over all of them; then the drifting twins of the best) -> fit (the most promising
 //! terms, and every effect not yet in, Levenberg-Marquardt over every channel) -> accept the one
 //! with the lowest BIC that convinces -> again, up to `MAX_TERMS` terms -> drop-one.
 
@@ -17,6 +18,7 @@ mod spectrum;
 use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
+use crate::diagnose::evidence::replay::Jacobians;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, typical_magnitude, TermForm};
 use crate::effects::FitParameter;
 use crate::effects::ALL;
@@ -27,6 +29,8 @@ use rayon::prelude::*;
 pub const MAX_TERMS: usize = 3;
 /// Screened terms that get a full fit.
 const FITTED: usize = 6;
+/// Terms of the first screen (over the first training rows) screened again over all of them.
+const RESCREENED: usize = 40;
 /// Best-screened forms whose drifting twin is screened too.
 const TWINS: usize = 8;
 /// Drifting twins fitted at most, beside the `FITTED` best screened.
@@ -112,14 +116,50 @@ fn last_term_parameters(data: &Dataset, h: &Hypothesis, base: &Fitted) -> Vec<us
         .collect()
 }
 
+/// How the screen measures: over which rows, replayed how, the residual a term is to explain
+/// there (`r0`, the base's fit) and the base replayed as the probes are (`replayed`), which a
+/// probe's residual is differenced with.
+struct ScreenBase {
+    rows: Rows,
+    jacobians: Jacobians,
+    r0: nalgebra::DVector<f64>,
+    replayed: nalgebra::DVector<f64>,
+}
+
+impl ScreenBase {
+    /// Over every training row, replayed as the fits are: the base's own prediction.
+    fn of(data: &Dataset, base: &Fitted) -> Self {
+        let r0 = data.residuals(Some(&base.prediction), Rows::Train);
+        ScreenBase {
+            rows: Rows::Train,
+            jacobians: Jacobians::EveryStep,
+            replayed: r0.clone(),
+            r0,
+        }
+    }
+
+    /// The first screen's: over the first training rows, with the Jacobian kept
+    /// (`Jacobians::Kept`, about 0.6 of the work of a replay).
+    fn first(data: &Dataset, base: &Fitted) -> Self {
+        let (rows, jacobians) = (Rows::TrainStart, Jacobians::Kept);
+        ScreenBase {
+            rows,
+            jacobians,
+            r0: data.residuals(Some(&base.prediction), rows),
+            replayed: data.replayed_residuals(
+                &base.hypothesis,
+                &base.free,
+                &base.values,
+                rows,
+                jacobians,
+            ),
+        }
+    }
+}
+
 /// One Gauss-Newton step from coefficient 0 for `term` on top of `base` (a sinusoid: its sine and
 /// cosine parts, for amplitude and phase): one or two simulations of the training rows.
-fn screen_one(
-    data: &Dataset,
-    base: &Fitted,
-    r0: &nalgebra::DVector<f64>,
-    term: TermForm,
-) -> Option<Screened> {
+fn screen_one(data: &Dataset, base: &Fitted, sb: &ScreenBase, term: TermForm) -> Option<Screened> {
     let h = extended(&base.hypothesis, &[term]);
     let new = last_term_parameters(data, &h, base);
     // A sinusoid's frequency starts at its peak (`enable` set it) and its phase is screened.
@@ -133,15 +173,16 @@ fn screen_one(
             extra.push((i, ph));
         }
         let v = values_for(data, &h, base, &extra);
-        residual_column(data, &h, &data.free(&h), &v, r0, probe)
+        let r = data.replayed_residuals(&h, &data.free(&h), &v, sb.rows, sb.jacobians);
+        Some((r - &sb.replayed) / probe)
     };
     let j = jac(0.0)?;
-    let (a, gain_s) = step(&j, r0);
+    let (a, gain_s) = step(&j, &sb.r0);
     let (c, ph) = match phase {
         None => (a, None),
         Some(_) => {
             let jc = jac(0.5 * std::f64::consts::PI)?;
-            let (b, _) = step(&jc, r0);
+            let (b, _) = step(&jc, &sb.r0);
             ((a * a + b * b).sqrt(), Some(b.atan2(a)))
         }
     };
@@ -192,7 +233,7 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
 fn drifting_twins(
     data: &Dataset,
     base: &Fitted,
-    r0: &nalgebra::DVector<f64>,
+    sb: &ScreenBase,
     screened: &[Screened],
 ) -> (usize, Vec<Screened>) {
     let twin_of = |t: &TermForm| {
@@ -209,29 +250,43 @@ fn drifting_twins(
         .collect();
     // A gain that changes in time (a coil or the oil warming) is each variable itself drifting,
     // in the balances the best forms are in: screened whether or not its steady form ranks.
+    let balances: std::collections::BTreeSet<Balance> =
+        pairs.iter().map(|(t, _)| t.balance).collect();
+    let steady_forms: Vec<TermForm> = balances
+        .iter()
+        .flat_map(|&balance| {
+            crate::model::correction::VARS.map(|v| {
+                TermForm::steady(
+                    balance,
+                    Form::Unary(v, crate::model::correction::Shape::Linear),
+                )
+            })
+        })
+        .collect();
+    // A steady form the library's first screen left out is screened here, over the same rows.
+    let unscreened: Vec<TermForm> = steady_forms
+        .iter()
+        .filter(|t| !screened.iter().any(|s| s.term == **t) && twin_of(t).is_some())
+        .copied()
+        .filter(|t| !base.hypothesis.terms().contains(t))
+        .collect();
+    let more = screen_terms(data, base, sb, &unscreened);
     let steady_gain = |t: &TermForm| {
         screened
             .iter()
+            .chain(&more)
             .find(|s| s.term == *t)
             .map_or(0.0, |s| s.gain)
     };
-    let balances: std::collections::BTreeSet<Balance> =
-        pairs.iter().map(|(t, _)| t.balance).collect();
-    for balance in balances {
-        for v in crate::model::correction::VARS {
-            let steady = TermForm::steady(
-                balance,
-                Form::Unary(v, crate::model::correction::Shape::Linear),
-            );
-            if let Some(twin) = twin_of(&steady).filter(|t| pairs.iter().all(|p| p.0 != *t)) {
-                pairs.push((twin, steady_gain(&steady)));
-            }
+    for steady in steady_forms {
+        if let Some(twin) = twin_of(&steady).filter(|t| pairs.iter().all(|p| p.0 != *t)) {
+            pairs.push((twin, steady_gain(&steady)));
         }
     }
     let mut twins: Vec<Screened> = pairs
         .par_iter()
         .filter_map(|&(t, steady)| {
-            screen_one(data, base, r0, t).filter(|s| s.gain > TWIN_MARGIN * steady)
+            screen_one(data, base, sb, t).filter(|s| s.gain > TWIN_MARGIN * steady)
         })
         .collect();
     twins.sort_by(|a, b| b.gain.total_cmp(&a.gain));
@@ -274,13 +329,13 @@ fn finer(form: Form) -> Vec<Form> {
 fn refine_steps(
     data: &Dataset,
     base: &Fitted,
-    r0: &nalgebra::DVector<f64>,
+    sb: &ScreenBase,
     screened: Vec<Screened>,
 ) -> Vec<Screened> {
     let refine = |s: Screened| -> Vec<Screened> {
         let best = finer(s.term.form)
             .par_iter()
-            .filter_map(|&form| screen_one(data, base, r0, TermForm { form, ..s.term }))
+            .filter_map(|&form| screen_one(data, base, sb, TermForm { form, ..s.term }))
             .max_by(|a, b| a.gain.total_cmp(&b.gain));
         match best {
             Some(b) if b.gain > s.gain => match s.term.form {
@@ -299,47 +354,108 @@ fn refine_steps(
     out
 }
 
+/// Each of `terms` screened over `sb`'s rows, best first.
+fn screen_terms(
+    data: &Dataset,
+    base: &Fitted,
+    sb: &ScreenBase,
+    terms: &[TermForm],
+) -> Vec<Screened> {
+    let mut screened: Vec<Screened> = terms
+        .par_iter()
+        .filter_map(|&t| screen_one(data, base, sb, t))
+        .collect();
+    screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
+    screened
+}
+
+/// The library's open terms, first screened cheaply (`ScreenBase::first`), and the
+/// `RESCREENED` best of those again as the fits see them (`all`), best first; how many were
+/// screened.
+fn screen_library(data: &Dataset, base: &Fitted, all: &ScreenBase) -> (usize, Vec<Screened>) {
+    let terms = open_terms(data, base);
+    let first = ScreenBase::first(data, base);
+    let best: Vec<TermForm> = screen_terms(data, base, &first, &terms)
+        .into_iter()
+        .take(RESCREENED)
+        .map(|s| s.term)
+        .collect();
+    (terms.len(), screen_terms(data, base, all, &best))
+}
+
 /// The best member to add to `base`: the library's terms screened, the most promising fitted,
 /// and every effect of the vocabulary not yet in; the one with the lowest BIC among those that
 /// convince over `base`.
-fn next_member(data: &Dataset, base: &Fitted, progress: &(dyn Fn(&str) + Sync)) -> Option<Fitted> {
-    let r0 = data.residuals(Some(&base.prediction), Rows::Train);
-    let mut screened: Vec<Screened> = if base.hypothesis.terms().len() < MAX_TERMS {
-        open_terms(data, base)
-            .par_iter()
-            .filter_map(|&t| screen_one(data, base, &r0, t))
-            .collect()
+fn next_member(
+    data: &Dataset,
+    base: &Fitted,
+    singles: &[Fitted],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Option<Fitted> {
+    let sb = ScreenBase::of(data, base);
+    let (library_screened, mut screened) = if base.hypothesis.terms().len() < MAX_TERMS {
+        screen_library(data, base, &sb)
     } else {
-        vec![]
+        (0, vec![])
     };
-    screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
-    let (twins_screened, twins) = drifting_twins(data, base, &r0, &screened);
+    let (twins_screened, twins) = drifting_twins(data, base, &sb, &screened);
     progress(&format!(
         "{} library terms screened",
-        screened.len() + twins_screened
+        library_screened + twins_screened
     ));
     screened.truncate(FITTED);
-    let mut screened = refine_steps(data, base, &r0, screened);
+    let mut screened = refine_steps(data, base, &sb, screened);
     screened.extend(twins);
     let mut tries: Vec<(Hypothesis, Vec<f64>)> = screened
         .into_iter()
         .map(|s| (extended(&base.hypothesis, &[s.term]), s.start))
         .collect();
-    let have = base.hypothesis.effects();
-    if have.len() < compare::MAX_EFFECTS {
-        for e in ALL.iter().filter(|e| !have.contains(e)) {
-            let mut effects = have.to_vec();
-            effects.push(*e);
-            let h = Hypothesis::Discovered(effects, base.hypothesis.terms().to_vec());
-            let start = values_for(data, &h, base, &[]);
-            tries.push((h, start));
-        }
-    }
-    tries
+    let (fitted, mut effects) = effect_tries(data, base, singles);
+    tries.append(&mut effects);
+    let mut fits: Vec<Fitted> = tries
         .par_iter()
         .filter_map(|(h, start)| fit(data, h, std::slice::from_ref(start)))
+        .collect();
+    fits.extend(fitted);
+    fits.into_iter()
         .filter(|f| Comparison::of(data, f, base).convincing())
         .min_by(|a, b| a.bic.total_cmp(&b.bic))
+}
+
+/// Each effect of the vocabulary not yet in `base` added to it, to be fitted from `base`'s
+/// values; where `base` is the nominal model, the vocabulary's own fit of the effect alone
+/// (`singles`) instead: the same structure from the same calibration, fitted already.
+fn effect_tries(
+    data: &Dataset,
+    base: &Fitted,
+    singles: &[Fitted],
+) -> (Vec<Fitted>, Vec<(Hypothesis, Vec<f64>)>) {
+    let have = base.hypothesis.effects();
+    let (mut fitted, mut tries) = (vec![], vec![]);
+    if have.len() >= compare::MAX_EFFECTS {
+        return (fitted, tries);
+    }
+    let from_nominal = have.is_empty() && base.hypothesis.terms().is_empty();
+    for e in ALL.iter().filter(|e| !have.contains(e)) {
+        let mut effects = have.to_vec();
+        effects.push(*e);
+        let alone = Hypothesis::Effects(effects.clone());
+        let h = Hypothesis::Discovered(effects, base.hypothesis.terms().to_vec());
+        match singles
+            .iter()
+            .find(|f| from_nominal && f.hypothesis == alone)
+        {
+            Some(f) => fitted.push(Fitted {
+                hypothesis: h,
+                ..f.clone()
+            }),
+            None => {
+                let start = values_for(data, &h, base, &[]);
+                tries.push((h, start));
+            }
+        }
+    }
+    (fitted, tries)
 }
 
 /// `f` without its member `drop` (an effect or a term), refitted from `f`'s values.
@@ -404,17 +520,19 @@ fn drop_one(data: &Dataset, mut f: Fitted) -> Fitted {
 }
 
 /// Discovery from `start` (the nominal model, or the vocabulary's accepted structure), while a
-/// residual remains: None when no term of the library passes the evidence rules.
+/// residual remains: None when no term of the library passes the evidence rules. `singles`:
+/// the vocabulary's fits of each effect alone.
 pub fn discover(
     data: &Dataset,
     start: &Fitted,
     nominal: &Fitted,
+    singles: &[Fitted],
     progress: &(dyn Fn(&str) + Sync),
 ) -> Option<Discovery> {
     let base = nominal;
     let mut current = start.clone();
     while compare::leaves_residual(&current) {
-        match next_member(data, &current, progress) {
+        match next_member(data, &current, singles, progress) {
             Some(f) => {
                 progress(&f.label());
                 current = f;

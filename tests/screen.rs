@@ -1,0 +1,73 @@
+//! The discovery's first screen against what the fits see: it replays with the Jacobian kept
+//! (`Jacobians::Kept`) and differences a probe with its base replayed alike, so its column of
+//! the fit's Jacobian must be the every-step replays' column; it ranks by the first half of the
+//! training rows only where that half lasts `SCREEN_START_MIN_S`.
+use hydrowave::diagnose::evidence::fit::{Dataset, Rows, SCREEN_START_MIN_S};
+use hydrowave::diagnose::evidence::hypothesis::Hypothesis;
+use hydrowave::diagnose::evidence::replay::Jacobians;
+use hydrowave::effects::Effect;
+use hydrowave::emulator::{synthesize, Excitation, Spec};
+use hydrowave::recording::Recording;
+use nalgebra::DVector;
+
+fn recording(name: &str, effect: Effect, duration_s: f64) -> Recording {
+    let dir = std::env::temp_dir().join(format!("hydrowave-screen-{}", std::process::id()));
+    let spec = Spec {
+        name: name.into(),
+        effects: vec![effect],
+        magnitude: 1,
+        excitation: Excitation::ClosedSteps,
+        noise: 1,
+        duration_s,
+        sample_rate_hz: 1000.0,
+        seed: 4242,
+        ..Spec::plain()
+    };
+    let csv = synthesize(&spec, &dir).unwrap();
+    Recording::read(&csv).unwrap()
+}
+
+fn cosine(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
+    a.dot(b) / (a.norm() * b.norm())
+}
+
+/// The column of one effect parameter, by replays with a kept Jacobian and by the fits' own:
+/// the same direction and size to well within what a ranking could notice.
+#[test]
+fn a_screens_column_is_the_fits_column() {
+    let rec = recording("screen_leakage", Effect::InternalLeakage, 8.0);
+    let recs = [rec];
+    let data = Dataset::new(&recs);
+    let h = Hypothesis::Effects(vec![Effect::InternalLeakage]);
+    let free = data.free(&h);
+    let at = |p: f64| -> Vec<f64> {
+        free.iter()
+            .map(|f| f.lo + p * (f.hi - f.lo))
+            .collect::<Vec<f64>>()
+    };
+    let (v0, v1) = (at(0.3), at(0.31));
+    let delta = v1[0] - v0[0];
+    let column = |jacobians: Jacobians| {
+        let at = |v: &[f64]| data.replayed_residuals(&h, &free, v, Rows::Train, jacobians);
+        (at(&v1) - at(&v0)) / delta
+    };
+    let (kept, fits) = (column(Jacobians::Kept), column(Jacobians::EveryStep));
+    let (cos, ratio) = (cosine(&kept, &fits), kept.norm() / fits.norm());
+    assert!(fits.norm() > 0.0, "the parameter moves the prediction");
+    assert!(cos > 0.9999, "cosine {cos}");
+    assert!((ratio - 1.0).abs() < 1e-3, "norm ratio {ratio}");
+}
+
+/// A 30 s log at 1 kHz trains on 20 000 rows: the first screen ranks by 10 000 of them (10 s);
+/// a 12 s log's half would last 4 s, under the minimum, so its first screen takes them all.
+#[test]
+fn a_first_screen_takes_half_the_training_rows_where_that_lasts() {
+    let long = [recording("screen_long", Effect::ValveDeadTime, 30.0)];
+    let part = &Dataset::new(&long).parts[0];
+    assert_eq!((part.train.len(), part.train_start.len()), (20000, 10000));
+    let lasts = long[0].time[part.train_start.end] - long[0].time[0];
+    assert!(lasts >= SCREEN_START_MIN_S, "{lasts}");
+    let short = [recording("screen_short", Effect::ValveDeadTime, 12.0)];
+    let part = &Dataset::new(&short).parts[0];
+    assert_eq!(part.train_start, part.train);
+}
