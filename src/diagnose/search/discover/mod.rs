@@ -117,24 +117,23 @@ fn last_term_parameters(data: &Dataset, h: &Hypothesis, base: &Fitted) -> Vec<us
 }
 
 /// How the screen measures: over which rows, replayed how, the residual a term is to explain
-/// there (`r0`, the base's fit) and the base replayed as the probes are (`replayed`), which a
-/// probe's residual is differenced with.
+/// there (`r0`, the base's fit) and the base replayed as the probes are, which a probe's residual
+/// is differenced with (`replayed`; None: replayed as the fits are, `r0` itself).
 struct ScreenBase {
     rows: Rows,
     jacobians: Jacobians,
     r0: nalgebra::DVector<f64>,
-    replayed: nalgebra::DVector<f64>,
+    replayed: Option<nalgebra::DVector<f64>>,
 }
 
 impl ScreenBase {
     /// Over every training row, replayed as the fits are: the base's own prediction.
     fn of(data: &Dataset, base: &Fitted) -> Self {
-        let r0 = data.residuals(Some(&base.prediction), Rows::Train);
         ScreenBase {
             rows: Rows::Train,
             jacobians: Jacobians::EveryStep,
-            replayed: r0.clone(),
-            r0,
+            r0: data.residuals(Some(&base.prediction), Rows::Train),
+            replayed: None,
         }
     }
 
@@ -146,14 +145,19 @@ impl ScreenBase {
             rows,
             jacobians,
             r0: data.residuals(Some(&base.prediction), rows),
-            replayed: data.replayed_residuals(
+            replayed: Some(data.replayed_residuals(
                 &base.hypothesis,
                 &base.free,
                 &base.values,
                 rows,
                 jacobians,
-            ),
+            )),
         }
+    }
+
+    /// The base's residual a probe's is differenced with.
+    fn base_replayed(&self) -> &nalgebra::DVector<f64> {
+        self.replayed.as_ref().unwrap_or(&self.r0)
     }
 }
 
@@ -174,7 +178,7 @@ fn screen_one(data: &Dataset, base: &Fitted, sb: &ScreenBase, term: TermForm) ->
         }
         let v = values_for(data, &h, base, &extra);
         let r = data.replayed_residuals(&h, &data.free(&h), &v, sb.rows, sb.jacobians);
-        Some((r - &sb.replayed) / probe)
+        Some((r - sb.base_replayed()) / probe)
     };
     let j = jac(0.0)?;
     let (a, gain_s) = step(&j, &sb.r0);
@@ -266,9 +270,12 @@ fn drifting_twins(
     // A steady form the library's first screen left out is screened here, over the same rows.
     let unscreened: Vec<TermForm> = steady_forms
         .iter()
-        .filter(|t| !screened.iter().any(|s| s.term == **t) && twin_of(t).is_some())
+        .filter(|t| {
+            let known =
+                screened.iter().any(|s| s.term == **t) || base.hypothesis.terms().contains(t);
+            !known && twin_of(t).is_some()
+        })
         .copied()
-        .filter(|t| !base.hypothesis.terms().contains(t))
         .collect();
     let more = screen_terms(data, base, sb, &unscreened);
     let steady_gain = |t: &TermForm| {
