@@ -123,6 +123,10 @@ fn emit_as(logger: Logger, name: &str, status: fmi2Status, cat: Category, msg: &
 }
 
 fn flush_log(comp: &mut Component) {
+    // Most calls log nothing: keep the buffer then (taking it would free it).
+    if comp.instance.pending_log.is_empty() {
+        return;
+    }
     for (cat, msg) in std::mem::take(&mut comp.instance.pending_log) {
         emit(comp.logger, &comp.instance.name, cat, &msg);
     }

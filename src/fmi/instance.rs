@@ -650,7 +650,10 @@ impl Instance {
                 format!("t = {t:.3} s: the piston is on an end stop"),
             );
         }
-        let cap = self.sim.as_ref().map(|s| {
+        let warn = crossed_decade(before.too_fast, after.too_fast)
+            || crossed_decade(before.beyond_stroke, after.beyond_stroke);
+        // The capacity takes a square root and a few divisions: only for a warning.
+        let cap = self.sim.as_ref().filter(|_| warn).map(|s| {
             (
                 s.rig.velocity_capacity_m_s(),
                 s.rig.chambers.half_stroke_m,

@@ -3,6 +3,7 @@
 
 use super::chamber::P_FLOOR_PA;
 use super::correction::Balance;
+use super::orifice::ValveFlows;
 use super::supply::SupplyModel;
 use super::{state::*, Drive, Rig, State, N_STATES};
 use nalgebra::SMatrix;
@@ -68,17 +69,20 @@ impl Rig {
         let da_pos = o.area_slope(s_pos) * dx;
         let da_neg = -o.area_slope(s_neg) * dx;
         let (dp_pa, dp_at, dp_pb, dp_bt) = (p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t);
-        let flows = o.valve_flows(x_open, p_s, p_t, p_a, p_b);
-        let (g_pa, g_at, g_pb, g_bt) = (
-            o.flow_ddp(a_neg, dp_pa),
-            o.flow_ddp(a_pos, dp_at),
-            o.flow_ddp(a_pos, dp_pb),
-            o.flow_ddp(a_neg, dp_bt),
-        );
-        let dq_pa_dx = o.flow_da(dp_pa) * da_neg;
-        let dq_at_dx = o.flow_da(dp_at) * da_pos;
-        let dq_pb_dx = o.flow_da(dp_pb) * da_pos;
-        let dq_bt_dx = o.flow_da(dp_bt) * da_neg;
+        let edges = o.edge_slopes([a_neg, a_pos, a_pos, a_neg], [dp_pa, dp_at, dp_pb, dp_bt]);
+        let [q_pa, q_at, q_pb, q_bt] = edges.flow;
+        let flows = ValveFlows {
+            q_pa,
+            q_at,
+            q_pb,
+            q_bt,
+        };
+        let [g_pa, g_at, g_pb, g_bt] = edges.per_drop;
+        let [per_a_pa, per_a_at, per_a_pb, per_a_bt] = edges.per_area;
+        let dq_pa_dx = per_a_pa * da_neg;
+        let dq_at_dx = per_a_at * da_pos;
+        let dq_pb_dx = per_a_pb * da_pos;
+        let dq_bt_dx = per_a_bt * da_neg;
 
         // Chambers.
         let (va, vb) = ch.volumes(y);

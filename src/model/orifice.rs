@@ -10,6 +10,7 @@
 //! ```
 
 use super::params::{param, Parameters};
+use wide::{f64x2, f64x4};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Orifices {
@@ -30,6 +31,14 @@ pub struct ValveFlows {
     pub q_at: f64,
     pub q_pb: f64,
     pub q_bt: f64,
+}
+
+/// Per edge (P->A, A->T, P->B, B->T): the flow, dQ/dA and dQ/d dp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeSlopes {
+    pub flow: [f64; 4],
+    pub per_area: [f64; 4],
+    pub per_drop: [f64; 4],
 }
 
 impl ValveFlows {
@@ -119,14 +128,84 @@ impl Orifices {
         self.flow_constant * a * (1.0 / r - 0.5 * dp * dp / (r * s))
     }
 
-    /// Flows of the four edges with (clamped) opening `x`, pressures already floored.
+    /// Flows of the four edges with (clamped) opening `x`, pressures already floored: `flow`
+    /// of each edge, bit for bit.
     pub fn valve_flows(&self, x: f64, p_s: f64, p_t: f64, p_a: f64, p_b: f64) -> ValveFlows {
         let [a_pa, a_at, a_pb, a_bt] = self.areas(x);
+        let [q_pa, q_at] = self.two_flows([a_pa, a_at], [p_s - p_a, p_a - p_t]);
+        let [q_pb, q_bt] = self.two_flows([a_pb, a_bt], [p_s - p_b, p_b - p_t]);
         ValveFlows {
-            q_pa: self.flow(a_pa, p_s - p_a),
-            q_at: self.flow(a_at, p_a - p_t),
-            q_pb: self.flow(a_pb, p_s - p_b),
-            q_bt: self.flow(a_bt, p_b - p_t),
+            q_pa,
+            q_at,
+            q_pb,
+            q_bt,
+        }
+    }
+
+    /// `flow`, `flow_da` and `flow_ddp` of the four edges (areas `a`, drops `dp`, in the order
+    /// of `areas`), for the Jacobian: each edge's root is taken once for the three (it was 24
+    /// square roots), in SIMD lanes, each lane in the scalar order: the same bits.
+    pub fn edge_slopes(&self, a: [f64; 4], dp: [f64; 4]) -> EdgeSlopes {
+        let (a, dp) = (f64x4::from(a), f64x4::from(dp));
+        let k = f64x4::splat(self.flow_constant);
+        let s = dp * dp + f64x4::splat(self.dp_tr_sq);
+        let r = s.sqrt().sqrt();
+        let ka = k * a;
+        let ddp = ka * (f64x4::ONE / r - f64x4::splat(0.5) * dp * dp / (r * s));
+        EdgeSlopes {
+            flow: (ka * dp / r).to_array(),
+            per_area: (k * dp / r).to_array(),
+            per_drop: ddp.to_array(),
+        }
+    }
+
+    /// `flow` of two edges in one pair of SIMD lanes (SSE2 is part of every x86-64 processor;
+    /// `wide` falls back to scalars elsewhere). The eight square roots of an evaluation were a
+    /// tenth of a 1 ms co-simulation step, and the compiler does not pair them itself. Each
+    /// lane does the scalar operations in the scalar order, each correctly rounded: the same
+    /// bits as `flow`.
+    fn two_flows(&self, a: [f64; 2], dp: [f64; 2]) -> [f64; 2] {
+        let (a, dp) = (f64x2::from(a), f64x2::from(dp));
+        let root4 = (dp * dp + f64x2::splat(self.dp_tr_sq)).sqrt().sqrt();
+        (f64x2::splat(self.flow_constant) * a * dp / root4).to_array()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The SIMD lanes give each edge's `flow` (and for the Jacobian its slopes) bit for bit, over openings across the stroke
+    /// and pressures from the vapour floor to past the relief setting, both signs of drop.
+    #[test]
+    fn valve_flows_are_each_edges_flow_bit_for_bit() {
+        let o = Orifices::new(&Parameters::default());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..200_000 {
+            let x = rng.gen_range(-1.2e-3..1.2e-3);
+            let [p_s, p_t, p_a, p_b] = [(); 4].map(|_| rng.gen_range(-0.99e5..3.2e7));
+            let f = o.valve_flows(x, p_s, p_t, p_a, p_b);
+            let [a_pa, a_at, a_pb, a_bt] = o.areas(x);
+            let want = [
+                o.flow(a_pa, p_s - p_a),
+                o.flow(a_at, p_a - p_t),
+                o.flow(a_pb, p_s - p_b),
+                o.flow(a_bt, p_b - p_t),
+            ];
+            let got = [f.q_pa, f.q_at, f.q_pb, f.q_bt];
+            let bits = |v: [f64; 4]| v.map(f64::to_bits);
+            assert_eq!(bits(got), bits(want), "x {x} p {p_s} {p_t} {p_a} {p_b}");
+            let a = o.areas(x);
+            let dp = [p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t];
+            let e = o.edge_slopes(a, dp);
+            assert_eq!(bits(e.flow), bits(want));
+            assert_eq!(
+                bits(e.per_area),
+                bits([0, 1, 2, 3].map(|i| o.flow_da(dp[i])))
+            );
+            let per_drop = [0, 1, 2, 3].map(|i| o.flow_ddp(a[i], dp[i]));
+            assert_eq!(bits(e.per_drop), bits(per_drop));
         }
     }
 }

@@ -73,7 +73,12 @@ impl Clone for CommandDelay {
 
     /// Reuses the allocation: the FMU saves the history at every step for a possible rollback.
     fn clone_from(&mut self, source: &Self) {
-        self.changes.clone_from(&source.changes);
+        // From the deque's two slices: a copy of each (its own clone_from goes element by
+        // element).
+        self.changes.clear();
+        let (front, back) = source.changes.as_slices();
+        self.changes.extend(front);
+        self.changes.extend(back);
     }
 }
 

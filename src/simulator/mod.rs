@@ -81,6 +81,13 @@ impl IntervalIntegrator for RigOnly {
     }
 }
 
+/// `q.ceil() as u64` for q >= 0 without the library call (x86-64's baseline has no rounding
+/// instruction; the call was 1.5 % of a 1 ms co-simulation step).
+fn ceil_count(q: f64) -> u64 {
+    let whole = q as u64;
+    whole + u64::from(q > whole as f64)
+}
+
 /// Events worth telling the user about, counted since the start.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EventCounts {
@@ -449,7 +456,7 @@ impl Simulator {
                 self.s.time
             )));
         }
-        let samples = ((t_end - self.s.time) / self.sample_time()).ceil() as u64 + 1;
+        let samples = ceil_count((t_end - self.s.time) / self.sample_time()) + 1;
         let mut budget = WORK_BASE.saturating_add(WORK_PER_SAMPLE.saturating_mul(samples));
         while self.s.time < t_end - SAMPLE_SNAP_S {
             if self.sample_due() {
@@ -608,4 +615,29 @@ fn check_inputs(inputs: &[f64; N_INPUTS]) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// `ceil_count` is `ceil` on whole numbers, just above and below them, and across the
+    /// sample counts a 1 ms step meets (q up to ten million samples).
+    #[test]
+    fn ceil_count_is_ceil() {
+        for q in [
+            0.0,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 + f64::EPSILON,
+            2.0 - 1e-15,
+            1e7,
+            1e7 + 0.5,
+        ] {
+            assert_eq!(super::ceil_count(q), q.ceil() as u64, "{q}");
+        }
+        for k in 0..100_000u64 {
+            let q = k as f64 * 0.013_7;
+            assert_eq!(super::ceil_count(q), q.ceil() as u64, "{q}");
+        }
+    }
 }

@@ -20,8 +20,57 @@ pub struct Lu<const N: usize> {
 
 impl<const N: usize> Lu<N> {
     /// Factorises `a`; `None` when a pivot is zero or not finite.
-    pub fn new(mut a: [[f64; N]; N]) -> Option<Self> {
-        let mut perm = [0; N];
+    #[cfg(test)]
+    pub fn new(a: [[f64; N]; N]) -> Option<Self> {
+        let mut lu = Self::unfactorised();
+        lu.factorise_from(|w| *w = a, false).then_some(lu)
+    }
+
+    /// [`Lu::new`] with the inverse formed, for a factorisation solved with many times.
+    #[cfg(test)]
+    pub fn with_inverse(a: [[f64; N]; N]) -> Option<Self> {
+        let mut lu = Self::unfactorised();
+        lu.factorise_from(|w| *w = a, true).then_some(lu)
+    }
+
+    /// Storage for [`Lu::factorise_from`] (not a factorisation of anything yet).
+    pub fn unfactorised() -> Self {
+        Lu {
+            lu: [[0.0; N]; N],
+            perm: [0; N],
+            inverse_columns: None,
+        }
+    }
+
+    /// Factorises, in this storage, the matrix `fill` writes into it, with the inverse if
+    /// `inverse`: the integrator refactorises at every step, and building each factorisation
+    /// in a new value moved a kilobyte three times (6 % of a diagnosis). False when a pivot is
+    /// zero or not finite; the storage then holds no factorisation.
+    pub fn factorise_from(&mut self, fill: impl FnOnce(&mut [[f64; N]; N]), inverse: bool) -> bool {
+        fill(&mut self.lu);
+        if !self.factorise() {
+            return false;
+        }
+        if !inverse {
+            self.inverse_columns = None;
+            return true;
+        }
+        let rows = self.sweep_units();
+        if rows.iter().flatten().any(|v| !v.is_finite()) {
+            return false;
+        }
+        let columns = self.inverse_columns.get_or_insert([[0.0; N]; N]);
+        for (i, row) in rows.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                columns[j][i] = *v;
+            }
+        }
+        true
+    }
+
+    /// The factorisation of `self.lu` in place, with partial pivoting.
+    fn factorise(&mut self) -> bool {
+        let (a, perm) = (&mut self.lu, &mut self.perm);
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
         }
@@ -35,7 +84,7 @@ impl<const N: usize> Lu<N> {
                 }
             }
             if best == 0.0 || !best.is_finite() {
-                return None;
+                return false;
             }
             if p != k {
                 a.swap(p, k);
@@ -55,28 +104,7 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Lu {
-            lu: a,
-            perm,
-            inverse_columns: None,
-        })
-    }
-
-    /// [`Lu::new`] with the inverse formed, for a factorisation solved with many times.
-    pub fn with_inverse(a: [[f64; N]; N]) -> Option<Self> {
-        let mut lu = Self::new(a)?;
-        let rows = lu.sweep_units();
-        if rows.iter().flatten().any(|v| !v.is_finite()) {
-            return None;
-        }
-        let mut columns = [[0.0; N]; N];
-        for (i, row) in rows.iter().enumerate() {
-            for (j, v) in row.iter().enumerate() {
-                columns[j][i] = *v;
-            }
-        }
-        lu.inverse_columns = Some(columns);
-        Some(lu)
+        true
     }
 
     /// `sweep` of every unit vector at once, as the rows of W^-1: row i of the result is x_i

@@ -143,6 +143,15 @@ const GROWTH_LIMIT_ERR: f64 = 0.004_096;
 /// Relative difference of step sizes under which an iteration matrix is reused.
 const LU_STEP_SLACK: f64 = 1e-9;
 
+/// Whether `hs` times the step factor of `err` is certainly below `h`, so that `h.max(hs *
+/// factor)` is `h` without the cube root: err exceeds (0.8 hs / h)^3 by a relative margin
+/// (1e-9) a million times the few roundings on either side. (The clamp's floor, 0.1 hs, is
+/// below h for a last step; its ceiling only lowers the factor.)
+fn falls_short(err: f64, hs: f64, h: f64) -> bool {
+    let q = 0.8 * hs / h;
+    err > q * q * q * (1.0 + 1e-9)
+}
+
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
@@ -196,8 +205,8 @@ impl<const N: usize> Rosenbrock23<N> {
             st.rhs_evaluations += 2;
             // 0.8 / cbrt(err) clamped to [0.1, MAX_GROWTH]; below GROWTH_LIMIT_ERR the clamp
             // decides and the cube root (a few per cent of a step) is not taken. Nor is it for
-            // an accepted last step whose proposal already exceeds MAX_GROWTH hs: the proposal
-            // stays (below).
+            // an accepted last step whose proposal stays (below): it exceeds MAX_GROWTH hs, or
+            // the factor falls short of it (`falls_short`).
             let factor = || {
                 if err <= GROWTH_LIMIT_ERR {
                     MAX_GROWTH
@@ -218,7 +227,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 // A step shortened to land on t1 says little about the next one.
                 h_try = if !last {
                     hs * factor()
-                } else if h_try >= hs * MAX_GROWTH {
+                } else if h_try >= hs * MAX_GROWTH || falls_short(err, hs, h_try) {
                     h_try
                 } else {
                     h_try.max(hs * factor())
@@ -255,18 +264,15 @@ impl<const N: usize> Rosenbrock23<N> {
         reuse: &'r mut Carried<N>,
         st: &mut SolverStats,
     ) -> Option<&'r Lu<N>> {
-        let jac = match reuse.jacobian {
-            Some(j) if reuse.age < reuse.max_age => j,
-            _ => {
-                let mut j = SMatrix::<f64, N, N>::zeros();
-                sys.jacobian(x, f0, &self.atol_scale(), &mut j);
-                st.jacobians += 1;
-                reuse.jacobian = Some(j);
-                reuse.age = 0;
-                reuse.factorised = None;
-                j
-            }
-        };
+        // In place, in `reuse`: a Jacobian and a factorisation are kilobytes to move.
+        if reuse.jacobian.is_none() || reuse.age >= reuse.max_age {
+            let j = reuse.jacobian.insert(SMatrix::<f64, N, N>::zeros());
+            sys.jacobian(x, f0, &self.atol_scale(), j);
+            st.jacobians += 1;
+            reuse.age = 0;
+            reuse.factorised = None;
+        }
+        let jac = reuse.jacobian.as_ref()?;
         // A matrix made for a step within rounding of this one is a W for this one (any
         // matrix is, module doc); the sample intervals differ only in their last bits.
         let stale = reuse
@@ -274,21 +280,24 @@ impl<const N: usize> Rosenbrock23<N> {
             .as_ref()
             .is_none_or(|f| (f.0 - hs).abs() > LU_STEP_SLACK * hs);
         if stale {
-            let mut w = [[0.0; N]; N];
-            for (i, row) in w.iter_mut().enumerate() {
-                for (j, wij) in row.iter_mut().enumerate() {
-                    *wij = -hs * D * jac[(i, j)];
+            let (h, lu) = reuse
+                .factorised
+                .get_or_insert_with(|| (hs, Lu::unfactorised()));
+            *h = hs;
+            let fill = |w: &mut [[f64; N]; N]| {
+                for (i, row) in w.iter_mut().enumerate() {
+                    for (j, wij) in row.iter_mut().enumerate() {
+                        *wij = -hs * D * jac[(i, j)];
+                    }
+                    row[i] += 1.0;
                 }
-                row[i] += 1.0;
-            }
-            // A Jacobian kept over steps is solved with many times: form the inverse.
-            let lu = if reuse.max_age > 1 {
-                Lu::with_inverse(w)?
-            } else {
-                Lu::new(w)?
             };
+            // A Jacobian kept over steps is solved with many times: form the inverse.
+            if !lu.factorise_from(fill, reuse.max_age > 1) {
+                reuse.factorised = None;
+                return None;
+            }
             st.factorisations += 1;
-            reuse.factorised = Some((hs, lu));
         }
         reuse.factorised.as_ref().map(|f| &f.1)
     }
@@ -341,5 +350,48 @@ impl<const N: usize> Rosenbrock23<N> {
 
     fn atol_scale(&self) -> [f64; N] {
         self.atol.map(|a| a / self.rtol.max(1e-300))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn factor(err: f64) -> f64 {
+        if err <= GROWTH_LIMIT_ERR {
+            MAX_GROWTH
+        } else {
+            (0.8 / err.cbrt()).clamp(0.1, MAX_GROWTH)
+        }
+    }
+
+    /// Where `falls_short` skips the cube root, the proposal it keeps is bit for bit the one the
+    /// cube root would have given: over random last steps, and densely where the factor
+    /// crosses the proposal (err within 1e-8 of (0.8 hs / h)^3, where rounding could decide).
+    #[test]
+    fn a_skipped_cube_root_keeps_the_proposal_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let (mut skipped, mut near) = (0, 0);
+        for _ in 0..2_000_000 {
+            let hs = 10f64.powf(rng.gen_range(-6.0..-2.0));
+            let h = hs * rng.gen_range(0.999_999..MAX_GROWTH);
+            let q = 0.8 * hs / h;
+            let err = if rng.gen_bool(0.5) {
+                rng.gen_range(0.0..=1.0)
+            } else {
+                near += 1;
+                (q * q * q * (1.0 + rng.gen_range(-1e-8..1e-8))).min(1.0)
+            };
+            if falls_short(err, hs, h) {
+                skipped += 1;
+                assert_eq!(
+                    h.max(hs * factor(err)).to_bits(),
+                    h.to_bits(),
+                    "{err} {hs} {h}"
+                );
+            }
+        }
+        assert!(skipped > 500_000 && near > 500_000, "{skipped} {near}");
     }
 }
