@@ -399,15 +399,17 @@ impl IntervalIntegrator for HiddenIntervals {
         // The hidden states make their own system: a Jacobian at every step, as recorded.
         carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError> {
-        let h = &mut carried.h_next;
-        if self
+        let mut h = carried.h_next();
+        let stats = if self
             .hidden
             .iter()
             .any(|h| matches!(h, Hidden::RodLoadPlay { .. }))
         {
-            self.integrate_n::<10>(rig, drive, solver, x, span, h)
+            self.integrate_n::<10>(rig, drive, solver, x, span, &mut h)
         } else {
-            self.integrate_n::<8>(rig, drive, solver, x, span, h)
-        }
+            self.integrate_n::<8>(rig, drive, solver, x, span, &mut h)
+        };
+        carried.set_h_next(h);
+        stats
     }
 }

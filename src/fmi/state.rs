@@ -156,7 +156,7 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
                 w.f(v);
             }
             let jac = &sim.carried;
-            w.f(jac.h_next);
+            w.f(jac.h_next());
             w.u(jac.jacobian.is_some() as u64);
             for &v in jac.jacobian.iter().flat_map(|j| j.iter()) {
                 w.f(v);

@@ -14,6 +14,7 @@
 use super::params::{param, Parameters};
 use rand::{Rng, SeedableRng};
 use std::f64::consts::PI;
+use wide::f64x4;
 
 /// Lower and upper edges of the synthesised band, as multiples of the peak frequency.
 pub const BAND_LOW_FP: f64 = 0.5;
@@ -58,18 +59,42 @@ pub const SAMPLE_CHUNK: usize = 1024;
 /// Controller samples per knot of the irregular sea's interpolation ([`Reference::samples`]).
 pub const EXACT_EVERY: usize = 8;
 
-/// Cubic Hermite interpolation of (value, rate) at the fraction `s` of a knot interval of
-/// `h` seconds; at s = 0 it returns the first knot exactly.
-fn hermite((y0, d0): (f64, f64), (y1, d1): (f64, f64), s: f64, h: f64) -> (f64, f64) {
-    let (s2, s3) = (s * s, s * s * s);
-    let value = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-        + (s3 - 2.0 * s2 + s) * h * d0
-        + (3.0 * s2 - 2.0 * s3) * y1
-        + (s3 - s2) * h * d1;
-    let rate = (6.0 * s2 - 6.0 * s) / h * (y0 - y1)
-        + (3.0 * s2 - 4.0 * s + 1.0) * d0
-        + (3.0 * s2 - 2.0 * s) * d1;
-    (value, rate)
+/// Cubic Hermite interpolation of (value, rate) at the fraction `s` of a knot interval `h`
+/// seconds long (at s = 0 the first knot exactly), as its basis weights. Every knot interval
+/// of a sea has the same `EXACT_EVERY` fractions, so the weights are made once per chunk
+/// instead of per sample (the same products, hence the same bits).
+#[derive(Clone, Copy, Debug)]
+struct HermiteWeights {
+    value: [f64; 4],
+    rate: [f64; 3],
+}
+
+impl HermiteWeights {
+    fn at(s: f64, h: f64) -> Self {
+        let (s2, s3) = (s * s, s * s * s);
+        HermiteWeights {
+            value: [
+                2.0 * s3 - 3.0 * s2 + 1.0,
+                (s3 - 2.0 * s2 + s) * h,
+                3.0 * s2 - 2.0 * s3,
+                (s3 - s2) * h,
+            ],
+            rate: [
+                (6.0 * s2 - 6.0 * s) / h,
+                3.0 * s2 - 4.0 * s + 1.0,
+                3.0 * s2 - 2.0 * s,
+            ],
+        }
+    }
+
+    fn apply(&self, (y0, d0): (f64, f64), (y1, d1): (f64, f64)) -> (f64, f64) {
+        let [a, b, c, d] = self.value;
+        let [e, f, g] = self.rate;
+        (
+            a * y0 + b * d0 + c * y1 + d * d1,
+            e * (y0 - y1) + f * d0 + g * d1,
+        )
+    }
 }
 
 /// JONSWAP spectral density S(f) in m^2/Hz for significant height `hs` (m), peak period `tp`
@@ -233,12 +258,13 @@ impl Reference {
         }
         let knot_step = ts * EXACT_EVERY as f64;
         let knots = self.summed_samples(t0, knot_step, n.div_ceil(EXACT_EVERY) + 1)?;
+        let weights: [HermiteWeights; EXACT_EVERY] =
+            std::array::from_fn(|i| HermiteWeights::at(i as f64 / EXACT_EVERY as f64, knot_step));
         Some(
             (0..n)
                 .map(|j| {
                     let k = j / EXACT_EVERY;
-                    let s = (j % EXACT_EVERY) as f64 / EXACT_EVERY as f64;
-                    hermite(knots[k], knots[k + 1], s, knot_step)
+                    weights[j % EXACT_EVERY].apply(knots[k], knots[k + 1])
                 })
                 .collect(),
         )
@@ -259,7 +285,8 @@ impl Reference {
         };
         let sq = scale.sqrt();
         let (mut e, mut de) = (vec![0.0; n], vec![0.0; n]);
-        // Four components at a time: four independent rotations keep the multiplier busy.
+        // Four components at a time, their rotations in SIMD lanes (each lane the scalar
+        // `Rotation::advance`); the four terms are added in lane order, as one at a time.
         const LANES: usize = 4;
         for group in components.chunks(LANES) {
             let mut z = [Rotation::default(); LANES];
@@ -271,15 +298,18 @@ impl Reference {
                 a[l] = c.amplitude_m / scale;
                 aw[l] = a[l] * w;
             }
-            for j in 0..n {
-                let (mut ej, mut dej) = (0.0, 0.0);
-                for l in 0..LANES {
-                    ej += a[l] * z[l].cos;
-                    dej -= aw[l] * z[l].sin;
-                    z[l].advance();
-                }
-                e[j] += ej;
-                de[j] += dej;
+            let (mut sin, mut cos) = (f64x4::from(z.map(|r| r.sin)), f64x4::from(z.map(|r| r.cos)));
+            let step_sin = f64x4::from(z.map(|r| r.step_sin));
+            let step_cos = f64x4::from(z.map(|r| r.step_cos));
+            let (a, aw) = (f64x4::from(a), f64x4::from(aw));
+            for (ej_sum, dej_sum) in e.iter_mut().zip(de.iter_mut()) {
+                let [p0, p1, p2, p3] = (a * cos).to_array();
+                let [q0, q1, q2, q3] = (aw * sin).to_array();
+                *ej_sum += 0.0 + p0 + p1 + p2 + p3;
+                *dej_sum += 0.0 - q0 - q1 - q2 - q3;
+                let next_sin = sin * step_cos + cos * step_sin;
+                cos = cos * step_cos - sin * step_sin;
+                sin = next_sin;
             }
         }
         Some(

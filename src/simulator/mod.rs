@@ -287,7 +287,7 @@ impl Simulator {
     /// trust suite change verdict under the kept Jacobian's 3e-7 m difference, so the diagnosis
     /// keeps the integrator its decisions were validated on until it is robust to that.
     pub fn jacobian_every_step(&mut self) {
-        self.s.carried = Carried::every_step(self.s.carried.h_next);
+        self.s.carried = Carried::every_step(self.s.carried.h_next());
     }
 
     /// Puts the rod at `position_m`, everything else as it is (a replay that ran on ahead of a

@@ -43,8 +43,13 @@ impl SolverStats {
 /// for one step size.
 #[derive(Clone, Debug)]
 pub struct Carried<const N: usize> {
-    /// The next step to try, s.
-    pub h_next: f64,
+    /// The next step to try, s, unless `growth` raises it ([`Carried::h_next`]).
+    h_floor: f64,
+    /// (step, error) of an interval's last step whose growth factor may raise the proposal
+    /// above `h_floor`. Its cube root is taken when the value is asked for: the next interval
+    /// is mostly no longer than the step, and then the proposal's exact size does not matter
+    /// (`first_step`). That root was 3 % of a 1 ms co-simulation step.
+    growth: Option<(f64, f64)>,
     /// The kept Jacobian; `None` evaluates one at the next step.
     pub jacobian: Option<SMatrix<f64, N, N>>,
     /// Accepted steps taken with it.
@@ -59,7 +64,8 @@ pub struct Carried<const N: usize> {
 impl<const N: usize> Carried<N> {
     pub fn new(h_next: f64, max_age: u32) -> Self {
         Carried {
-            h_next,
+            h_floor: h_next,
+            growth: None,
             jacobian: None,
             age: 0,
             max_age: max_age.max(1),
@@ -72,6 +78,35 @@ impl<const N: usize> Carried<N> {
         Self::new(h_next, 1)
     }
 
+    /// The next step to try, s.
+    pub fn h_next(&self) -> f64 {
+        match self.growth {
+            None => self.h_floor,
+            Some((hs, err)) => self.h_floor.max(hs * step_factor(err)),
+        }
+    }
+
+    pub fn set_h_next(&mut self, h: f64) {
+        self.h_floor = h;
+        self.growth = None;
+    }
+
+    /// `h_next().max(1e-12).min(span)`, without the cube root where the proposal's growth
+    /// certainly reaches `span` (by a relative margin of 1e-9, as in `falls_short`).
+    fn first_step(&self, span: f64) -> f64 {
+        let floor = self.h_floor.max(1e-12);
+        match self.growth {
+            Some((hs, err)) if floor < span => {
+                if reaches(err, hs, span) {
+                    span
+                } else {
+                    self.h_next().max(1e-12).min(span)
+                }
+            }
+            _ => floor.min(span),
+        }
+    }
+
     /// Forgets the kept Jacobian (the model changed under it).
     pub fn invalidate(&mut self) {
         self.jacobian = None;
@@ -82,7 +117,8 @@ impl<const N: usize> Carried<N> {
     /// Copies `o` into `self` but for the factorisation, which the next step rebuilds from the
     /// same Jacobian: a step's rollback copy need not move it (a third of the copy).
     pub fn copy_unfactorised(&mut self, o: &Self) {
-        self.h_next = o.h_next;
+        self.h_floor = o.h_floor;
+        self.growth = o.growth;
         self.jacobian = o.jacobian;
         self.age = o.age;
         self.max_age = o.max_age;
@@ -99,7 +135,7 @@ impl<const N: usize> Carried<N> {
 
 impl<const N: usize> PartialEq for Carried<N> {
     fn eq(&self, o: &Self) -> bool {
-        self.h_next == o.h_next
+        self.h_next() == o.h_next()
             && self.jacobian == o.jacobian
             && self.age == o.age
             && self.max_age == o.max_age
@@ -143,6 +179,25 @@ const GROWTH_LIMIT_ERR: f64 = 0.004_096;
 /// Relative difference of step sizes under which an iteration matrix is reused.
 const LU_STEP_SLACK: f64 = 1e-9;
 
+/// 0.8 / cbrt(err) clamped to [0.1, MAX_GROWTH]; below GROWTH_LIMIT_ERR the clamp decides and
+/// the cube root is not taken.
+fn step_factor(err: f64) -> f64 {
+    if err <= GROWTH_LIMIT_ERR {
+        MAX_GROWTH
+    } else {
+        (0.8 / err.cbrt()).clamp(0.1, MAX_GROWTH)
+    }
+}
+
+/// Whether `hs` times the step factor of `err` certainly reaches `span`, so that
+/// `(h.max(hs * factor)).min(span)` is `span` for every h: span lies within MAX_GROWTH hs and
+/// err below (0.8 hs / span)^3 by the margin of `falls_short`. (The clamp's floor only lifts
+/// the factor; a GROWTH_LIMIT_ERR error has the factor MAX_GROWTH.)
+fn reaches(err: f64, hs: f64, span: f64) -> bool {
+    let q = 0.8 * hs / span;
+    span <= hs * MAX_GROWTH * (1.0 - 1e-9) && err < q * q * q * (1.0 - 1e-9)
+}
+
 /// Whether `hs` times the step factor of `err` is certainly below `h`, so that `h.max(hs *
 /// factor)` is `h` without the cube root: err exceeds (0.8 hs / h)^3 by a relative margin
 /// (1e-9) a million times the few roundings on either side. (The clamp's floor, 0.1 hs, is
@@ -168,11 +223,11 @@ impl<const N: usize> Rosenbrock23<N> {
     ) -> Result<SolverStats, SolverError> {
         let mut carried = Carried::every_step(*h);
         let stats = self.integrate_with(sys, x, t0, t1, &mut carried);
-        *h = carried.h_next;
+        *h = carried.h_next();
         stats
     }
 
-    /// `integrate` from `reuse.h_next`, with the Jacobian kept in `reuse` while it holds
+    /// `integrate` from `reuse.h_next()`, with the Jacobian kept in `reuse` while it holds
     /// (module doc).
     pub fn integrate_with<S: OdeSystem<N>>(
         &self,
@@ -187,7 +242,8 @@ impl<const N: usize> Rosenbrock23<N> {
         let mut f0 = [0.0; N];
         sys.rhs(x, &mut f0);
         st.rhs_evaluations += 1;
-        let mut h_try = reuse.h_next.max(1e-12).min(t1 - t0);
+        let mut h_try = reuse.first_step(t1 - t0);
+        let mut growth = None;
         while t < t1 {
             if st.steps + st.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps {
@@ -203,17 +259,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 .ok_or(SolverError::SingularMatrix { t })?;
             let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
-            // 0.8 / cbrt(err) clamped to [0.1, MAX_GROWTH]; below GROWTH_LIMIT_ERR the clamp
-            // decides and the cube root (a few per cent of a step) is not taken. Nor is it for
-            // an accepted last step whose proposal stays (below): it exceeds MAX_GROWTH hs, or
-            // the factor falls short of it (`falls_short`).
-            let factor = || {
-                if err <= GROWTH_LIMIT_ERR {
-                    MAX_GROWTH
-                } else {
-                    (0.8 / err.cbrt()).clamp(0.1, MAX_GROWTH)
-                }
-            };
+            let factor = || step_factor(err);
             if err <= 1.0 {
                 st.steps += 1;
                 t = if last { t1 } else { t + hs };
@@ -224,14 +270,15 @@ impl<const N: usize> Rosenbrock23<N> {
                     st.rhs_evaluations += 1;
                 }
                 reuse.age += 1;
-                // A step shortened to land on t1 says little about the next one.
-                h_try = if !last {
-                    hs * factor()
-                } else if h_try >= hs * MAX_GROWTH || falls_short(err, hs, h_try) {
-                    h_try
-                } else {
-                    h_try.max(hs * factor())
-                };
+                // A step shortened to land on t1 says little about the next one: it may only
+                // raise the proposal, and its factor is left to `Carried::h_next` (the cube
+                // root is not taken where the proposal stays: it exceeds MAX_GROWTH hs, or
+                // the factor falls short of it).
+                if !last {
+                    h_try = hs * factor();
+                } else if h_try < hs * MAX_GROWTH && !falls_short(err, hs, h_try) {
+                    growth = Some((hs, err));
+                }
             } else if reuse.age > 0 {
                 // An old Jacobian may be why: retry the same step with a fresh one first.
                 st.rejected += 1;
@@ -248,7 +295,8 @@ impl<const N: usize> Rosenbrock23<N> {
                 }
             }
         }
-        reuse.h_next = h_try;
+        reuse.h_floor = h_try;
+        reuse.growth = growth;
         Ok(st)
     }
 
@@ -358,14 +406,6 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    fn factor(err: f64) -> f64 {
-        if err <= GROWTH_LIMIT_ERR {
-            MAX_GROWTH
-        } else {
-            (0.8 / err.cbrt()).clamp(0.1, MAX_GROWTH)
-        }
-    }
-
     /// Where `falls_short` skips the cube root, the proposal it keeps is bit for bit the one the
     /// cube root would have given: over random last steps, and densely where the factor
     /// crosses the proposal (err within 1e-8 of (0.8 hs / h)^3, where rounding could decide).
@@ -386,12 +426,41 @@ mod tests {
             if falls_short(err, hs, h) {
                 skipped += 1;
                 assert_eq!(
-                    h.max(hs * factor(err)).to_bits(),
+                    h.max(hs * step_factor(err)).to_bits(),
                     h.to_bits(),
                     "{err} {hs} {h}"
                 );
             }
         }
         assert!(skipped > 500_000 && near > 500_000, "{skipped} {near}");
+    }
+
+    /// Where `first_step` skips the cube root, it is the proposal's `max(1e-12).min(span)`
+    /// bit for bit: over random last steps and spans, densely where the growth crosses the
+    /// span.
+    #[test]
+    fn a_deferred_cube_root_gives_the_first_step_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(32);
+        let mut deferred = 0;
+        for _ in 0..2_000_000 {
+            let hs = 10f64.powf(rng.gen_range(-6.0..-2.0));
+            let span = hs * rng.gen_range(0.05..6.0);
+            let q = 0.8 * hs / span;
+            let err = if rng.gen_bool(0.5) {
+                rng.gen_range(0.0..=1.0)
+            } else {
+                (q * q * q * (1.0 + rng.gen_range(-1e-8..1e-8))).min(1.0)
+            };
+            let mut c = Carried::<1>::every_step(hs * rng.gen_range(0.999_999..1.0));
+            c.growth = Some((hs, err));
+            let exact = c.h_next().max(1e-12).min(span);
+            deferred += usize::from(reaches(err, hs, span));
+            assert_eq!(
+                c.first_step(span).to_bits(),
+                exact.to_bits(),
+                "{err} {hs} {span}"
+            );
+        }
+        assert!(deferred > 300_000, "{deferred}");
     }
 }
