@@ -116,18 +116,6 @@ impl Orifices {
         self.flow_constant * a * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
     }
 
-    /// d Q / d A of `flow`, for the Jacobian.
-    pub fn flow_da(&self, dp: f64) -> f64 {
-        self.flow_constant * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
-    }
-
-    /// d Q / d dp of `flow`, for the Jacobian.
-    pub fn flow_ddp(&self, a: f64, dp: f64) -> f64 {
-        let s = dp * dp + self.dp_tr_sq;
-        let r = s.sqrt().sqrt();
-        self.flow_constant * a * (1.0 / r - 0.5 * dp * dp / (r * s))
-    }
-
     /// Flows of the four edges with (clamped) opening `x`, pressures already floored: `flow`
     /// of each edge, bit for bit.
     pub fn valve_flows(&self, x: f64, p_s: f64, p_t: f64, p_a: f64, p_b: f64) -> ValveFlows {
@@ -142,9 +130,11 @@ impl Orifices {
         }
     }
 
-    /// `flow`, `flow_da` and `flow_ddp` of the four edges (areas `a`, drops `dp`, in the order
-    /// of `areas`), for the Jacobian: each edge's root is taken once for the three (it was 24
-    /// square roots), in SIMD lanes, each lane in the scalar order: the same bits.
+    /// `flow` of the four edges and its slopes dQ/dA = C dp / r and dQ/d dp = C A (1 / r -
+    /// dp^2 / (2 r s)), with s = dp^2 + dp_tr^2 and r = s^(1/4) (areas `a`, drops `dp`, in the
+    /// order of `areas`), for the Jacobian. Each edge's root is taken once for the three (it
+    /// was 24 square roots), in SIMD lanes, each lane in the scalar order (the tests hold it to
+    /// the scalar forms bit for bit).
     pub fn edge_slopes(&self, a: [f64; 4], dp: [f64; 4]) -> EdgeSlopes {
         let (a, dp) = (f64x4::from(a), f64x4::from(dp));
         let k = f64x4::splat(self.flow_constant);
@@ -176,6 +166,18 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
+    /// d Q / d A of `flow` at one edge, in scalars: what `edge_slopes` must give.
+    fn flow_da(o: &Orifices, dp: f64) -> f64 {
+        o.flow_constant * dp / (dp * dp + o.dp_tr_sq).sqrt().sqrt()
+    }
+
+    /// d Q / d dp of `flow` at one edge, in scalars.
+    fn flow_ddp(o: &Orifices, a: f64, dp: f64) -> f64 {
+        let s = dp * dp + o.dp_tr_sq;
+        let r = s.sqrt().sqrt();
+        o.flow_constant * a * (1.0 / r - 0.5 * dp * dp / (r * s))
+    }
+
     /// The SIMD lanes give each edge's `flow` (and for the Jacobian its slopes) bit for bit, over openings across the stroke
     /// and pressures from the vapour floor to past the relief setting, both signs of drop.
     #[test]
@@ -202,9 +204,9 @@ mod tests {
             assert_eq!(bits(e.flow), bits(want));
             assert_eq!(
                 bits(e.per_area),
-                bits([0, 1, 2, 3].map(|i| o.flow_da(dp[i])))
+                bits([0, 1, 2, 3].map(|i| flow_da(&o, dp[i])))
             );
-            let per_drop = [0, 1, 2, 3].map(|i| o.flow_ddp(a[i], dp[i]));
+            let per_drop = [0, 1, 2, 3].map(|i| flow_ddp(&o, a[i], dp[i]));
             assert_eq!(bits(e.per_drop), bits(per_drop));
         }
     }

@@ -92,7 +92,7 @@ impl<const N: usize> Carried<N> {
     }
 
     /// `h_next().max(1e-12).min(span)`, without the cube root where the proposal's growth
-    /// certainly reaches `span` (by a relative margin of 1e-9, as in `falls_short`).
+    /// certainly reaches `span` (`reaches`).
     fn first_step(&self, span: f64) -> f64 {
         let floor = self.h_floor.max(1e-12);
         match self.growth {
@@ -191,20 +191,12 @@ fn step_factor(err: f64) -> f64 {
 
 /// Whether `hs` times the step factor of `err` certainly reaches `span`, so that
 /// `(h.max(hs * factor)).min(span)` is `span` for every h: span lies within MAX_GROWTH hs and
-/// err below (0.8 hs / span)^3 by the margin of `falls_short`. (The clamp's floor only lifts
-/// the factor; a GROWTH_LIMIT_ERR error has the factor MAX_GROWTH.)
+/// err below (0.8 hs / span)^3, both by a relative margin (1e-9) a million times the few
+/// roundings on either side. (The clamp's floor only lifts the factor; a GROWTH_LIMIT_ERR
+/// error has the factor MAX_GROWTH.)
 fn reaches(err: f64, hs: f64, span: f64) -> bool {
     let q = 0.8 * hs / span;
     span <= hs * MAX_GROWTH * (1.0 - 1e-9) && err < q * q * q * (1.0 - 1e-9)
-}
-
-/// Whether `hs` times the step factor of `err` is certainly below `h`, so that `h.max(hs *
-/// factor)` is `h` without the cube root: err exceeds (0.8 hs / h)^3 by a relative margin
-/// (1e-9) a million times the few roundings on either side. (The clamp's floor, 0.1 hs, is
-/// below h for a last step; its ceiling only lowers the factor.)
-fn falls_short(err: f64, hs: f64, h: f64) -> bool {
-    let q = 0.8 * hs / h;
-    err > q * q * q * (1.0 + 1e-9)
 }
 
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
@@ -259,7 +251,6 @@ impl<const N: usize> Rosenbrock23<N> {
                 .ok_or(SolverError::SingularMatrix { t })?;
             let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
-            let factor = || step_factor(err);
             if err <= 1.0 {
                 st.steps += 1;
                 t = if last { t1 } else { t + hs };
@@ -271,12 +262,11 @@ impl<const N: usize> Rosenbrock23<N> {
                 }
                 reuse.age += 1;
                 // A step shortened to land on t1 says little about the next one: it may only
-                // raise the proposal, and its factor is left to `Carried::h_next` (the cube
-                // root is not taken where the proposal stays: it exceeds MAX_GROWTH hs, or
-                // the factor falls short of it).
+                // raise the proposal (not beyond MAX_GROWTH hs), and its factor is left to
+                // `Carried::h_next`.
                 if !last {
-                    h_try = hs * factor();
-                } else if h_try < hs * MAX_GROWTH && !falls_short(err, hs, h_try) {
+                    h_try = hs * step_factor(err);
+                } else if h_try < hs * MAX_GROWTH {
                     growth = Some((hs, err));
                 }
             } else if reuse.age > 0 {
@@ -285,7 +275,7 @@ impl<const N: usize> Rosenbrock23<N> {
                 reuse.age = reuse.max_age;
             } else {
                 st.rejected += 1;
-                h_try = hs * factor().min(0.5);
+                h_try = hs * step_factor(err).min(0.5);
                 if h_try < 1e-14 * t.abs().max(1.0) {
                     return Err(if err.is_finite() {
                         SolverError::StepSizeTooSmall { t, h: h_try }
@@ -405,35 +395,6 @@ impl<const N: usize> Rosenbrock23<N> {
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
-
-    /// Where `falls_short` skips the cube root, the proposal it keeps is bit for bit the one the
-    /// cube root would have given: over random last steps, and densely where the factor
-    /// crosses the proposal (err within 1e-8 of (0.8 hs / h)^3, where rounding could decide).
-    #[test]
-    fn a_skipped_cube_root_keeps_the_proposal_bit_for_bit() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
-        let (mut skipped, mut near) = (0, 0);
-        for _ in 0..2_000_000 {
-            let hs = 10f64.powf(rng.gen_range(-6.0..-2.0));
-            let h = hs * rng.gen_range(0.999_999..MAX_GROWTH);
-            let q = 0.8 * hs / h;
-            let err = if rng.gen_bool(0.5) {
-                rng.gen_range(0.0..=1.0)
-            } else {
-                near += 1;
-                (q * q * q * (1.0 + rng.gen_range(-1e-8..1e-8))).min(1.0)
-            };
-            if falls_short(err, hs, h) {
-                skipped += 1;
-                assert_eq!(
-                    h.max(hs * step_factor(err)).to_bits(),
-                    h.to_bits(),
-                    "{err} {hs} {h}"
-                );
-            }
-        }
-        assert!(skipped > 500_000 && near > 500_000, "{skipped} {near}");
-    }
 
     /// Where `first_step` skips the cube root, it is the proposal's `max(1e-12).min(span)`
     /// bit for bit: over random last steps and spans, densely where the growth crosses the
