@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The maintained source of both FMUs' interfaces. build.rs puts the version of Cargo.toml in place of
      CARGO_PKG_VERSION, so the packages, the CLI and the docs carry one version. -->
-<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d81}"
+<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d82}"
   description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, cylinder (the paper's 50/30 mm double rod, or a differential one, horizontal or inclined), PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
   author="HydroWave" version="CARGO_PKG_VERSION" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="HydroWave" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
@@ -45,6 +45,10 @@
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+      <DisplayUnit name="mm2" factor="1000000"/>
+    </Unit>
     <Unit name="m3">
       <BaseUnit m="3"/>
       <DisplayUnit name="L" factor="1000"/>
@@ -169,7 +173,7 @@
       <Real unit="N.s/m" start="20000" min="0" max="10000000"/>
     </ScalarVariable>
     <!-- 33 --><ScalarVariable name="load.mass" valueReference="33" causality="parameter" variability="fixed" description="Moving mass (rods, piston, coupling, load): also the weight along the rod with load.inclination">
-      <Real unit="kg" start="25" min="0.01" max="10000"/>
+      <Real unit="kg" start="25" min="0.01" max="1000000"/>
     </ScalarVariable>
     <!-- 34 --><ScalarVariable name="load.inclination" valueReference="34" causality="parameter" variability="fixed" description="Angle of +y above the horizontal (0: horizontal rig, pi/2: standing, the weight m g sin(inclination) pulls towards -y)">
       <Real unit="rad" displayUnit="deg" start="0" min="-1.5707963267948966" max="1.5707963267948966"/>
@@ -456,6 +460,48 @@
     <!-- 128 --><ScalarVariable name="der(pump_pressure)" valueReference="407" causality="local" variability="continuous" initial="calculated" description="Rate of the pump line pressure">
       <Real unit="Pa/s" derivative="121"/>
     </ScalarVariable>
+    <!-- 129 --><ScalarVariable name="valve.rated_flow" valueReference="501" causality="parameter" variability="fixed" description="Datasheet nominal flow Q_N of one fully open metering edge at valve.rated_pressure_drop: linear edges A_N s / (max_stroke - overlap) in place of the notched ones (0 = the notched edges of cylinder-rig geometry)">
+      <Real unit="m3/s" displayUnit="L/min" start="0" min="0" max="0.01"/>
+    </ScalarVariable>
+    <!-- 130 --><ScalarVariable name="valve.rated_pressure_drop" valueReference="502" causality="parameter" variability="fixed" description="Pressure drop per metering edge at which the datasheet rates valve.rated_flow (commonly 35 bar, 70 bar across the valve)">
+      <Real unit="Pa" displayUnit="bar" start="3500000" min="100000" max="35000000"/>
+    </ScalarVariable>
+    <!-- 131 --><ScalarVariable name="valve.compensator_margin" valueReference="503" causality="parameter" variability="fixed" description="Pressure compensator (load sensing): the drop it holds across each supply edge (0 = no compensator)">
+      <Real unit="Pa" displayUnit="bar" start="0" min="0" max="10000000"/>
+    </ScalarVariable>
+    <!-- 132 --><ScalarVariable name="valve.float_centre_area" valueReference="504" causality="parameter" variability="fixed" description="Float (AB to T) centre: area of each port's edge to tank at the centre, closed beyond a tenth of the stroke (0 = closed centre)">
+      <Real unit="m2" displayUnit="mm2" start="0" min="0" max="0.001"/>
+    </ScalarVariable>
+    <!-- 133 --><ScalarVariable name="counterbalance.line" valueReference="505" causality="parameter" variability="fixed" description="Counterbalance (load-holding) valve between a valve port and its chamber: 0 = none, 1 = line A, 2 = line B">
+      <Integer start="0" min="0" max="2"/>
+    </ScalarVariable>
+    <!-- 134 --><ScalarVariable name="counterbalance.cracking_pressure" valueReference="506" causality="parameter" variability="fixed" description="Pressure (chamber plus pilot ratio times the other chamber) at which the counterbalance valve begins to open">
+      <Real unit="Pa" displayUnit="bar" start="15000000" min="100000" max="50000000"/>
+    </ScalarVariable>
+    <!-- 135 --><ScalarVariable name="counterbalance.pilot_ratio" valueReference="507" causality="parameter" variability="fixed" description="Pilot ratio of the counterbalance valve: how much the other chamber's pressure helps open it">
+      <Real start="3" min="0" max="20"/>
+    </ScalarVariable>
+    <!-- 136 --><ScalarVariable name="counterbalance.opening_range" valueReference="508" causality="parameter" variability="fixed" description="Pilot pressure span from cracking to fully open">
+      <Real unit="Pa" displayUnit="bar" start="3000000" min="10000" max="50000000"/>
+    </ScalarVariable>
+    <!-- 137 --><ScalarVariable name="counterbalance.area" valueReference="509" causality="parameter" variability="fixed" description="Flow area of the fully open counterbalance valve (and of its check valve)">
+      <Real unit="m2" displayUnit="mm2" start="2.0000000000000002e-05" min="1e-08" max="0.01"/>
+    </ScalarVariable>
+    <!-- 138 --><ScalarVariable name="counterbalance.volume" valueReference="510" causality="parameter" variability="fixed" description="Oil volume of the line between the valve port and the counterbalance valve">
+      <Real unit="m3" displayUnit="L" start="2.0000000000000002e-05" min="1e-07" max="0.01"/>
+    </ScalarVariable>
+    <!-- 139 --><ScalarVariable name="port_pressure_a" valueReference="601" causality="output" variability="continuous" initial="calculated" description="Pressure at the valve's A port: the line pressure where line A has a counterbalance valve, the chamber A pressure otherwise">
+      <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <!-- 140 --><ScalarVariable name="port_pressure_b" valueReference="602" causality="output" variability="continuous" initial="calculated" description="Pressure at the valve's B port: the line pressure where line B has a counterbalance valve, the chamber B pressure otherwise">
+      <Real nominal="1e7" unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <!-- 141 --><ScalarVariable name="line_pressure" valueReference="701" causality="local" variability="continuous" initial="calculated" description="Pressure of the line between the valve port and the counterbalance valve (a continuous state with counterbalance.line = 1 or 2; constant otherwise)">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
+    <!-- 142 --><ScalarVariable name="der(line_pressure)" valueReference="702" causality="local" variability="continuous" initial="calculated" description="Rate of the counterbalance line pressure">
+      <Real unit="Pa/s" derivative="141"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -465,15 +511,17 @@
       <Unknown index="108" dependencies="107"/>
       <Unknown index="109" dependencies="109"/>
       <Unknown index="110" dependencies="110"/>
-      <Unknown index="111" dependencies="105 106 107 109 110 120 121"/>
-      <Unknown index="112" dependencies="105 106 107 109 110 120 121"/>
-      <Unknown index="113" dependencies="105 106 107 109 110 120 121"/>
+      <Unknown index="111" dependencies="105 106 107 109 110 120 121 141"/>
+      <Unknown index="112" dependencies="105 106 107 109 110 120 121 141"/>
+      <Unknown index="113" dependencies="105 106 107 109 110 120 121 141"/>
       <Unknown index="114" dependencies="109 110"/>
       <Unknown index="115" dependencies=""/>
       <Unknown index="116" dependencies=""/>
       <Unknown index="117" dependencies=""/>
-      <Unknown index="118" dependencies="104 105 106 107 109 110 120 121"/>
-      <Unknown index="119" dependencies="105 106 107 109 110 120 121"/>
+      <Unknown index="118" dependencies="104 105 106 107 109 110 120 121 141"/>
+      <Unknown index="119" dependencies="105 106 107 109 110 120 121 141"/>
+      <Unknown index="139" dependencies="109 141"/>
+      <Unknown index="140" dependencies="110 141"/>
     </Outputs>
     <Derivatives>
       <Unknown index="122"/>
@@ -483,6 +531,7 @@
       <Unknown index="126"/>
       <Unknown index="127"/>
       <Unknown index="128"/>
+      <Unknown index="142"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="105"/>
@@ -509,6 +558,10 @@
       <Unknown index="126"/>
       <Unknown index="127"/>
       <Unknown index="128"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

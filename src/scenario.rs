@@ -26,12 +26,25 @@ pub enum InputSpec {
         #[serde(default)]
         offset: f64,
     },
+    /// A zero-order hold of values switched at times (a lift, a hold, a lowering): `values[k]`
+    /// applies from `times[k]` on, `values[0]` before it too.
+    Sequence {
+        times: Vec<f64>,
+        values: Vec<f64>,
+    },
 }
 
 impl InputSpec {
     pub fn at(&self, t: f64) -> f64 {
         match *self {
             InputSpec::Constant { value } => value,
+            InputSpec::Sequence {
+                ref times,
+                ref values,
+            } => {
+                let k = times.partition_point(|&tk| tk <= t + 1e-12);
+                values[k.saturating_sub(1).min(values.len() - 1)]
+            }
             InputSpec::Step {
                 time,
                 before,
@@ -49,6 +62,31 @@ impl InputSpec {
                 offset,
             } => offset + amplitude * (2.0 * std::f64::consts::PI * t / period).sin(),
         }
+    }
+
+    /// What a sequence needs to mean one signal; the other kinds are always well formed.
+    pub fn check(&self) -> Result<(), String> {
+        let InputSpec::Sequence { times, values } = self else {
+            return Ok(());
+        };
+        if times.is_empty() || times.len() != values.len() {
+            return Err(format!(
+                "a sequence needs as many values as times, at least one: {} times, {} values",
+                times.len(),
+                values.len()
+            ));
+        }
+        if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
+            return Err(format!(
+                "the times of a sequence must increase: times[{k}] = {} s follows {} s",
+                times[k],
+                times[k - 1]
+            ));
+        }
+        if let Some(v) = times.iter().chain(values).find(|v| !v.is_finite()) {
+            return Err(format!("a sequence holds {v}, which is not a number"));
+        }
+        Ok(())
     }
 }
 
@@ -453,8 +491,10 @@ impl Scenario {
     pub fn check_inputs(&self, table: Option<&InputTable>) -> Result<(), ScenarioError> {
         let p = self.parameters()?;
         let mut given: Vec<(String, usize)> = vec![];
-        for name in self.inputs.keys() {
+        for (name, spec) in &self.inputs {
             let i = self.input(name)?;
+            spec.check()
+                .map_err(|e| self.at(name, format!("input '{name}': {e}")))?;
             given.push((name.clone(), i));
         }
         if let Some(t) = table {

@@ -209,6 +209,15 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
             d.named
         ));
     }
+    // Another rig's hardware the sidecar omits is named among the suspects.
+    let hardware = hidden.hardware();
+    let suspected = d.suspects.iter().any(|s| {
+        hardware.iter().any(|&(i, _)| i == s.index)
+            && s.explains_percent >= hydrowave::diagnose::decision::rules::SUSPECT_LISTED_PERCENT
+    });
+    if !hardware.is_empty() && !suspected {
+        f.push(format!("{} is not among the suspects", hidden.name()));
+    }
     let Some(balance) = hidden.balance().filter(|_| !hidden.foreign_hardware()) else {
         return f;
     };

@@ -2,12 +2,20 @@
 //! ranges (modelDescription.xml): pressures never below the vapour floor, the rod inside the
 //! stroke plus what the end stops let it penetrate, and each chamber's oil mass balanced.
 use hydrowave::model::chamber::P_FLOOR_PA;
+use hydrowave::model::consistency::{end_stop_swept_volume_m3, largest_load_mass_kg};
 use hydrowave::model::params::{input, param, parameter_info, N_INPUTS, N_PARAMS};
-use hydrowave::model::{state, Drive, Parameters, Rig};
+use hydrowave::model::{state, Drive, Parameters, Rig, N_STATES};
+
 use hydrowave::simulator::{Simulator, DEFAULT_TOLERANCE};
 use hydrowave::solver::{OdeSystem, Rosenbrock23};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
+
+/// The rig's states plus two mass quadratures.
+const WITH_MASS: usize = N_STATES + 2;
+/// Where the quadratures of chamber A and B sit.
+const MASS_A: usize = N_STATES;
+const MASS_B: usize = N_STATES + 1;
 
 /// Selectors and options a random draw should not flip.
 const KEEP: [usize; 7] = [
@@ -28,12 +36,6 @@ fn draw(index: usize, u: f64) -> f64 {
     } else {
         v.min + u * (v.max - v.min)
     }
-}
-
-/// The larger piston area (a differential cylinder's full bore).
-fn rig_area(p: &Parameters) -> f64 {
-    let (a_a, a_b) = hydrowave::model::chamber::piston_areas(p);
-    a_a.max(a_b)
 }
 
 fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Parameters> {
@@ -70,16 +72,17 @@ fn random_parameters(us: &[f64], mode: f64, supply: f64, air: f64) -> Option<Par
     p.set(param::REFERENCE_STEP_SIZE, (us[1] - 0.5) * 2.0 * half)
         .ok()?;
     p.set(param::REFERENCE_STEP_TIME, 0.01).ok()?;
-    // The dead volume must hold the oil the piston sweeps into an end stop (a rule of
-    // check_consistency): lift a drawn volume that is too small, inside its range.
-    let area = rig_area(&p);
-    let p_max = (1.1 * p.get(param::SUPPLY_PRESSURE))
-        .max(p.get(param::INITIAL_PRESSURE_A))
-        .max(p.get(param::INITIAL_PRESSURE_B));
-    let swept =
-        area * 2.0 * area * (p_max - P_FLOOR_PA) / p.get(param::CYLINDER_END_STOP_STIFFNESS);
-    if p.get(param::CYLINDER_DEAD_VOLUME) <= swept {
-        p.set(param::CYLINDER_DEAD_VOLUME, swept * (2.0 + us[2]))
+    // The dead volume must hold the oil the piston sweeps into an end stop, and the supply the
+    // load's weight (rules of check_consistency): lift a drawn volume that is too small, and
+    // draw the mass below what the supply holds, inside their ranges.
+    let swept = end_stop_swept_volume_m3(&p);
+    if p.get(param::CYLINDER_DEAD_VOLUME) <= 2.0 * swept {
+        p.set(param::CYLINDER_DEAD_VOLUME, swept * (4.0 + 2.0 * us[2]))
+            .ok()?;
+    }
+    let heaviest = largest_load_mass_kg(&p).min(parameter_info(param::LOAD_MASS).max);
+    if p.get(param::LOAD_MASS) > heaviest {
+        p.set(param::LOAD_MASS, heaviest * us[param::LOAD_MASS].max(1e-6))
             .ok()?;
     }
     p.check_consistency().ok()?;
@@ -154,14 +157,14 @@ proptest! {
         let beta = rig.fluid.bulk_modulus_pa;
         // The rig's states plus the two mass inflows, integrated by the same error-controlled
         // solver: the balance then tests the equations, free of any quadrature of samples.
-        let mut x = [0.0; 9];
-        x[..7].copy_from_slice(&rig.initial_state());
-        let mass = |x: &[f64; 9]| {
+        let mut x = [0.0; WITH_MASS];
+        x[..N_STATES].copy_from_slice(&rig.initial_state());
+        let mass = |x: &[f64; WITH_MASS]| {
             let (va, vb) = rig.chambers.volumes(x[state::POSITION]);
             (va * (x[state::PRESSURE_A] / beta).exp(), vb * (x[state::PRESSURE_B] / beta).exp())
         };
         let m0 = mass(&x);
-        let solver = Rosenbrock23::<9> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-15, 1e-15], max_steps: 2_000_000 };
+        let solver = Rosenbrock23::<WITH_MASS> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-2, 1e-15, 1e-15], max_steps: 2_000_000 };
         let mut h = 1e-6;
         let floored = std::cell::Cell::new(false);
         for (k, &u) in commands.iter().enumerate() {
@@ -173,10 +176,10 @@ proptest! {
         // Vaporisation below the floor is outside the liquid mass balance.
         prop_assume!(!floored.get());
         let m1 = mass(&x);
-        let (ea, eb) = ((m1.0 - m0.0) - x[7], (m1.1 - m0.1) - x[8]);
+        let (ea, eb) = ((m1.0 - m0.0) - x[MASS_A], (m1.1 - m0.1) - x[MASS_B]);
         // What the pressure tolerance (1e-2 Pa) leaves unresolved in the mass, with margin.
         let resolution = 1e3 * (m0.0 + m0.1) * 1e-2 / beta;
-        let allowed = 1e-5 * ((m1.0 - m0.0).abs() + (m1.1 - m0.1).abs() + x[7].abs() + x[8].abs()) + resolution;
+        let allowed = 1e-5 * ((m1.0 - m0.0).abs() + (m1.1 - m0.1).abs() + x[MASS_A].abs() + x[MASS_B].abs()) + resolution;
         prop_assert!(ea.abs() < allowed && eb.abs() < allowed, "mass error A {} B {}, allowed {}; final state {:?}; {:?}", ea, eb, allowed, x, [param::FLUID_BULK_MODULUS, param::CYLINDER_DEAD_VOLUME, param::CYLINDER_BORE, param::CYLINDER_STROKE, param::LOAD_MASS, param::CYLINDER_END_STOP_STIFFNESS, param::SUPPLY_PRESSURE, param::INITIAL_PRESSURE_A, param::INITIAL_PRESSURE_B].map(|i| (parameter_info(i).name, rig.params.get(i))));
     }
 }
@@ -190,18 +193,18 @@ struct WithMass<'a> {
     floored: &'a std::cell::Cell<bool>,
 }
 
-impl OdeSystem<9> for WithMass<'_> {
-    fn rhs(&self, x: &[f64; 9], dx: &mut [f64; 9]) {
-        let mut s = [0.0; 7];
-        s.copy_from_slice(&x[..7]);
+impl OdeSystem<WITH_MASS> for WithMass<'_> {
+    fn rhs(&self, x: &[f64; WITH_MASS], dx: &mut [f64; WITH_MASS]) {
+        let mut s = [0.0; N_STATES];
+        s.copy_from_slice(&x[..N_STATES]);
         let e = self.rig.evaluate(&s, &self.drive);
         if s[state::PRESSURE_A] <= P_FLOOR_PA || s[state::PRESSURE_B] <= P_FLOOR_PA {
             self.floored.set(true);
         }
-        dx[..7].copy_from_slice(&e.derivative);
-        dx[7] = (x[state::PRESSURE_A] / self.beta).exp()
+        dx[..N_STATES].copy_from_slice(&e.derivative);
+        dx[MASS_A] = (x[state::PRESSURE_A] / self.beta).exp()
             * (e.flows.q_a() + e.internal_leak - e.external_leak_a);
-        dx[8] = (x[state::PRESSURE_B] / self.beta).exp()
+        dx[MASS_B] = (x[state::PRESSURE_B] / self.beta).exp()
             * (e.flows.q_b() - e.internal_leak - e.external_leak_b);
     }
 }

@@ -5,6 +5,7 @@ use hydrowave::fmi::ffi::*;
 use hydrowave::fmi::ffi_me::*;
 use hydrowave::fmi::types::*;
 use hydrowave::model::params::variable_by_name;
+use hydrowave::model::N_STATES;
 use std::ptr::null_mut;
 
 struct Fmu(fmi2Component);
@@ -117,33 +118,47 @@ impl Me {
         self.next_event = info.nextEventTime;
     }
 
-    fn derivatives(&self, t: f64, x: &[f64; 7]) -> [f64; 7] {
-        let mut d = [0.0; 7];
+    fn derivatives(&self, t: f64, x: &[f64; N_STATES]) -> [f64; N_STATES] {
+        let mut d = [0.0; N_STATES];
         unsafe {
             assert_eq!(fmi2SetTime(self.c, t), FMI2_OK);
-            assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), 7), FMI2_OK);
-            assert_eq!(fmi2GetDerivatives(self.c, d.as_mut_ptr(), 7), FMI2_OK);
+            assert_eq!(
+                fmi2SetContinuousStates(self.c, x.as_ptr(), N_STATES),
+                FMI2_OK
+            );
+            assert_eq!(
+                fmi2GetDerivatives(self.c, d.as_mut_ptr(), N_STATES),
+                FMI2_OK
+            );
         }
         d
     }
 
     /// Runs to `t_end` at steps of at most `h`; returns the position at each event.
     fn run(&mut self, t_end: f64, h: f64) -> Vec<f64> {
-        let mut x = [0.0; 7];
+        let mut x = [0.0; N_STATES];
         let mut positions = vec![];
-        unsafe { assert_eq!(fmi2GetContinuousStates(self.c, x.as_mut_ptr(), 7), FMI2_OK) };
+        unsafe {
+            assert_eq!(
+                fmi2GetContinuousStates(self.c, x.as_mut_ptr(), N_STATES),
+                FMI2_OK
+            )
+        };
         while self.t < t_end - 1e-12 {
             let t1 = (self.t + h).min(self.next_event).min(t_end);
             let dt = t1 - self.t;
             let k1 = self.derivatives(self.t, &x);
-            let mid: [f64; 7] = std::array::from_fn(|i| x[i] + 0.5 * dt * k1[i]);
+            let mid: [f64; N_STATES] = std::array::from_fn(|i| x[i] + 0.5 * dt * k1[i]);
             let k2 = self.derivatives(self.t + 0.5 * dt, &mid);
             x = std::array::from_fn(|i| x[i] + dt * k2[i]);
             self.t = t1;
             let (mut enter, mut stop) = (0, 0);
             unsafe {
                 assert_eq!(fmi2SetTime(self.c, t1), FMI2_OK);
-                assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), 7), FMI2_OK);
+                assert_eq!(
+                    fmi2SetContinuousStates(self.c, x.as_ptr(), N_STATES),
+                    FMI2_OK
+                );
                 assert_eq!(
                     fmi2CompletedIntegratorStep(self.c, 1, &mut enter, &mut stop),
                     FMI2_OK

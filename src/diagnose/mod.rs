@@ -415,6 +415,26 @@ fn fit_corrected(data: &Dataset, ev: &Evidence) -> Vec<Fitted> {
     }
 }
 
+/// Stage: the hardware of other rigs the sidecar lacks (a compensator, a counterbalance valve),
+/// fitted as suspects only when `other` leads (nothing of the vocabulary and no stated value
+/// explains the recording), so that a recording something else explains is not touched.
+fn hardware_stage(
+    data: &Dataset,
+    nominal: &Fitted,
+    first: &verdict::Selection,
+    visible: bool,
+) -> Vec<select::Suspect> {
+    let other_leads = first
+        .probabilities
+        .first()
+        .is_some_and(|w| w.kind == rules::Kind::Other);
+    if visible && other_leads {
+        select::fit_hardware_suspects(data, nominal)
+    } else {
+        vec![]
+    }
+}
+
 /// Stage: beyond the vocabulary, when `other` leads or the leading effects leave a residual
 /// (not while a stated value leads: that is checked on the rig first). Discovery runs from the
 /// nominal model (terms and effects compete from the start) and from the vocabulary's accepted
@@ -583,6 +603,7 @@ fn diagnose_stages(
     let structures = select::search_structure(&data, &nominal, &singles, &|name| {
         progress.advance("structures", 0.1, name)
     });
+    let (all_suspects, decisive): (Vec<select::Suspect>, Vec<select::Suspect>);
     let mut evidence = Evidence {
         data: &data,
         nominal: &nominal,
@@ -595,7 +616,21 @@ fn diagnose_stages(
     let corrected = fit_corrected(&data, &evidence);
     progress.advance("corrected", 1.0, "stated values corrected");
     evidence.corrected = &corrected;
-    let first_selection = verdict::decide(&evidence);
+    let mut first_selection = verdict::decide(&evidence);
+    // Hardware that explains the recording to within the noise enters the verdict; one that
+    // explains part of it is listed among the suspects and leaves the rest to discovery.
+    let hardware = hardware_stage(&data, &nominal, &first_selection, visible);
+    let whole = |s: &&select::Suspect| !compare::leaves_residual(&s.fit);
+    decisive = suspects
+        .iter()
+        .chain(hardware.iter().filter(whole))
+        .cloned()
+        .collect();
+    if decisive.len() > suspects.len() {
+        evidence.suspects = &decisive;
+        first_selection = verdict::decide(&evidence);
+    }
+    all_suspects = suspects.iter().cloned().chain(hardware).collect();
     let discoveries = discover_stage(&data, &evidence, &first_selection, &progress);
     evidence.discovered = discoveries.iter().map(|d| &d.fit).collect();
     let selection = verdict::decide(&evidence);
@@ -626,7 +661,7 @@ fn diagnose_stages(
     let mut fitted: Vec<&Fitted> = vec![&nominal];
     fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
     fitted.extend(discoveries.iter().map(|d| &d.fit));
-    fitted.extend(suspects.iter().map(|s| &s.fit));
+    fitted.extend(all_suspects.iter().map(|s| &s.fit));
     Ok(Diagnosis {
         recording: file_name(&recs[0]),
         train: data.parts[0].train.clone(),
@@ -643,7 +678,7 @@ fn diagnose_stages(
         nominal_fit: nominal,
         singles,
         structures,
-        suspects,
+        suspects: all_suspects,
         corrected_fits: corrected,
         discovery,
         selection,

@@ -8,6 +8,15 @@ use crate::simulator::IntervalIntegrator;
 use crate::solver::{Carried, OdeSystem, Rosenbrock23, SolverError, SolverStats};
 use std::f64::consts::PI;
 
+/// The hidden states after the rig's own: the LuGre bristle deflection, then the load's
+/// position and velocity behind a play.
+const BRISTLE: usize = N_STATES;
+const LOAD_POSITION: usize = N_STATES + 1;
+const LOAD_VELOCITY: usize = N_STATES + 2;
+/// How many states a system with the bristle has, and one with the load as well.
+const WITH_BRISTLE: usize = N_STATES + 1;
+const WITH_LOAD: usize = N_STATES + 3;
+
 /// LuGre friction: bristle stiffness, micro-damping, and the Stribeck curve g(v) it settles to.
 #[derive(Clone, Copy, Debug)]
 pub struct LuGre {
@@ -66,12 +75,13 @@ pub enum Hidden {
     /// of the mass alone across the gap at each reversal.
     RodLoadPlay { gap_m: f64, load_kg: f64 },
     /// Another rig's valve: a pressure compensator ahead of each inlet edge (P->A, P->B) holds
-    /// the pressure drop across it at no more than `margin_pa`, so that the flow follows the
-    /// spool whatever the load (a load-sensing valve's behaviour).
+    /// the pressure drop across it at `margin_pa`, so that the flow follows the spool whatever
+    /// the load (a load-sensing valve). The model's own component (model.md 12.2), which the
+    /// sidecar does not state.
     PressureCompensated { margin_pa: f64 },
-    /// Another rig's line: a counterbalance valve in line B lets oil out of chamber B only
-    /// against a back pressure `crack_pa` less `pilot_ratio` times p_A (its pilot), oil in
-    /// freely through its check valve.
+    /// Another rig's line: a counterbalance valve in line B lets oil out of chamber B only once
+    /// p_B plus `pilot_ratio` times p_A passes `crack_pa`, oil in freely through its check valve.
+    /// The model's own component (model.md 12.3), which the sidecar does not state.
     CounterbalanceB { crack_pa: f64, pilot_ratio: f64 },
 }
 
@@ -125,6 +135,26 @@ impl Hidden {
             self,
             Hidden::PressureCompensated { .. } | Hidden::CounterbalanceB { .. }
         )
+    }
+
+    /// The true values of the model's parameters that make another rig's hardware (empty for
+    /// physics the model does not have): the truth sets them, the sidecar leaves them out.
+    pub fn hardware(self) -> Vec<(usize, f64)> {
+        use crate::model::params::param;
+        match self {
+            Hidden::PressureCompensated { margin_pa } => {
+                vec![(param::VALVE_COMPENSATOR_MARGIN, margin_pa)]
+            }
+            Hidden::CounterbalanceB {
+                crack_pa,
+                pilot_ratio,
+            } => vec![
+                (param::COUNTERBALANCE_LINE, 2.0),
+                (param::COUNTERBALANCE_CRACKING_PRESSURE, crack_pa),
+                (param::COUNTERBALANCE_PILOT_RATIO, pilot_ratio),
+            ],
+            _ => vec![],
+        }
     }
 
     /// The factor by which the chamber-A transducer reads the true pressure.
@@ -213,25 +243,6 @@ impl WithHidden<'_> {
                 Hidden::WornEdgePb { loss } => {
                     d[state::PRESSURE_B] -= ev.beta_b / ev.volume_b * loss * ev.flows.q_pb;
                 }
-                Hidden::PressureCompensated { margin_pa } => {
-                    // An orifice's flow goes as the square root of its pressure drop.
-                    let share = |drop: f64| (margin_pa / drop.max(margin_pa)).sqrt() - 1.0;
-                    let (q_pa, q_pb) = (ev.flows.q_pa, ev.flows.q_pb);
-                    d[state::PRESSURE_A] += ev.beta_a / ev.volume_a * q_pa * share(ev.p_s - ev.p_a);
-                    d[state::PRESSURE_B] += ev.beta_b / ev.volume_b * q_pb * share(ev.p_s - ev.p_b);
-                }
-                Hidden::CounterbalanceB {
-                    crack_pa,
-                    pilot_ratio,
-                } => {
-                    let q_out = ev.flows.q_bt.max(0.0);
-                    let drop = (ev.p_b - ev.p_t).max(1.0);
-                    let back = (crack_pa - pilot_ratio * ev.p_a).max(0.0);
-                    // What is left of the drop past the back pressure, smoothed over 1 bar.
-                    let left = smooth_positive_part(drop - back, 1e10);
-                    let passed = (left / drop).min(1.0).sqrt();
-                    d[state::PRESSURE_B] += ev.beta_b / ev.volume_b * q_out * (1.0 - passed);
-                }
                 _ => {}
             }
         }
@@ -247,12 +258,17 @@ impl WithHidden<'_> {
             _ => None,
         })?;
         let rig = self.inner.rig;
-        let (y, v, y_l, v_l) = (x[state::POSITION], x[state::VELOCITY], x[8], x[9]);
+        let (y, v, y_l, v_l) = (
+            x[state::POSITION],
+            x[state::VELOCITY],
+            x[LOAD_POSITION],
+            x[LOAD_VELOCITY],
+        );
         let pto = |y: f64, v: f64| rig.pto.load(y, v, self.inner.drive.pto_force_n);
         let f_c = contact_force(y - y_l, v - v_l, 0.5 * gap_m);
         let m = rig.rod.mass_kg;
-        dx[8] = v_l;
-        dx[9] = (f_c - pto(y_l, v_l)) / load_kg;
+        dx[LOAD_POSITION] = v_l;
+        dx[LOAD_VELOCITY] = (f_c - pto(y_l, v_l)) / load_kg;
         Some((m * rod_rate + pto(y, v) - f_c) / (m - load_kg))
     }
 }
@@ -263,18 +279,18 @@ impl<const N: usize> OdeSystem<N> for WithHidden<'_> {
         s.copy_from_slice(&x[..N_STATES]);
         let mut d = [0.0; N_STATES];
         self.inner.rhs(&s, &mut d);
-        dx[7] = 0.0;
+        dx[BRISTLE] = 0.0;
         if let Some(l) = &self.lugre {
             let v = x[state::VELOCITY];
-            let dz = v - l.sigma0 * v.abs() * x[7] / l.g(v);
-            let f = l.sigma0 * x[7] + l.sigma1 * dz;
+            let dz = v - l.sigma0 * v.abs() * x[BRISTLE] / l.g(v);
+            let f = l.sigma0 * x[BRISTLE] + l.sigma1 * dz;
             d[state::VELOCITY] -= f / self.inner.rig.rod.mass_kg;
-            dx[7] = dz;
+            dx[BRISTLE] = dz;
         }
         if !self.hidden.is_empty() {
             self.add_hidden(&s, &mut d);
         }
-        if N > 8 {
+        if N > WITH_BRISTLE {
             if let Some(rate) = self.play(x, d[state::VELOCITY], dx) {
                 d[state::VELOCITY] = rate;
             }
@@ -338,8 +354,8 @@ impl HiddenIntervals {
 }
 
 impl HiddenIntervals {
-    /// One interval of the rig with its hidden states, N of them in all (8: the bristle; 10:
-    /// the load behind a play as well).
+    /// One interval of the rig with its hidden states, N of them in all (`WITH_BRISTLE`: the
+    /// bristle; `WITH_LOAD`: the load behind a play as well).
     fn integrate_n<const N: usize>(
         &mut self,
         rig: &Rig,
@@ -353,15 +369,15 @@ impl HiddenIntervals {
         atol[..N_STATES].copy_from_slice(&solver.atol);
         let mut xn = [0.0; N];
         xn[..N_STATES].copy_from_slice(x);
-        xn[7] = self.bristle;
-        if N > 8 {
-            atol[8] = solver.atol[state::POSITION];
-            atol[9] = solver.atol[state::VELOCITY];
+        xn[BRISTLE] = self.bristle;
+        if N > WITH_BRISTLE {
+            atol[LOAD_POSITION] = solver.atol[state::POSITION];
+            atol[LOAD_VELOCITY] = solver.atol[state::VELOCITY];
             let (y, v) = *self
                 .load
                 .get_or_insert((x[state::POSITION], x[state::VELOCITY]));
-            xn[8] = y;
-            xn[9] = v;
+            xn[LOAD_POSITION] = y;
+            xn[LOAD_VELOCITY] = v;
         }
         let solver_n = Rosenbrock23::<N> {
             rtol: solver.rtol,
@@ -380,9 +396,9 @@ impl HiddenIntervals {
         };
         let stats = solver_n.integrate(&sys, &mut xn, span.0, span.1, h_next)?;
         x.copy_from_slice(&xn[..N_STATES]);
-        self.bristle = xn[7];
-        if N > 8 {
-            self.load = Some((xn[8], xn[9]));
+        self.bristle = xn[BRISTLE];
+        if N > WITH_BRISTLE {
+            self.load = Some((xn[LOAD_POSITION], xn[LOAD_VELOCITY]));
         }
         Ok(stats)
     }
@@ -405,9 +421,9 @@ impl IntervalIntegrator for HiddenIntervals {
             .iter()
             .any(|h| matches!(h, Hidden::RodLoadPlay { .. }))
         {
-            self.integrate_n::<10>(rig, drive, solver, x, span, &mut h)
+            self.integrate_n::<WITH_LOAD>(rig, drive, solver, x, span, &mut h)
         } else {
-            self.integrate_n::<8>(rig, drive, solver, x, span, &mut h)
+            self.integrate_n::<WITH_BRISTLE>(rig, drive, solver, x, span, &mut h)
         };
         carried.set_h_next(h);
         stats

@@ -6,8 +6,8 @@ use super::physics::{Hidden, HiddenIntervals, LuGre};
 use super::spec::Spec;
 use super::truth::truth;
 use crate::files::FileError;
-use crate::model::params::{input, param, Causality, N_INPUTS, VARIABLES};
-use crate::model::{state, Parameters};
+use crate::model::params::{input, param, Causality, Variable, N_INPUTS, VARIABLES};
+use crate::model::{state, Parameters, HARDWARE_OF_OTHER_RIGS};
 use crate::recording::format::{self, Mode, Sensor, SidecarFile};
 use crate::simulator::Simulator;
 use rand::{Rng, SeedableRng};
@@ -146,7 +146,14 @@ pub fn synthesize(spec: &Spec, dir: &Path) -> Result<PathBuf, FileError> {
         None => (drive_signal(spec.excitation, t, &levels, &phases), 0.0),
     };
     let times = sample_times(spec, &mut rng);
-    let clean = simulate(&p, closed, &times, &drive, lugre, &spec.hidden)?;
+    // Another rig's hardware is in the truth's parameters, not in physics beside the model.
+    let beside: Vec<Hidden> = spec
+        .hidden
+        .iter()
+        .copied()
+        .filter(|h| h.hardware().is_empty())
+        .collect();
+    let clean = simulate(&p, closed, &times, &drive, lugre, &beside)?;
     // The rows the logger saw: from the end of the lead-in on.
     let skip = (spec.lead_in_s * spec.sample_rate_hz).round() as usize;
     let (times, clean) = (&times[skip..], &clean[skip..]);
@@ -262,10 +269,14 @@ fn write_sidecar(
         spec.sample_rate_hz
     );
     let mut side = SidecarFile::new(mode, description);
+    // A rig's file states the hardware of other rigs only where the rig has it.
+    let hardware = |v: &Variable| {
+        HARDWARE_OF_OTHER_RIGS.contains(&v.index) && !spec.rig.iter().any(|&(i, _)| i == v.index)
+    };
     for v in VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Parameter && !hidden.contains(&v.index))
-        .filter(|v| !v.name.starts_with("initial."))
+        .filter(|v| !v.name.starts_with("initial.") && !hardware(v))
     {
         side.parameters
             .insert(v.name.to_string(), nominal.get(v.index));
@@ -295,6 +306,7 @@ fn write_sidecar(
     let sensor = |noise_std, resolution| Sensor {
         noise_std: Some(noise_std),
         resolution: Some(resolution),
+        at: None,
     };
     side.sensors
         .insert(format::POSITION.into(), sensor(pos_noise, pos_q));

@@ -324,7 +324,7 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
 /// Recordings of a rig that is not the sidecar's, logged the way labs log: at 100 Hz from a
 /// logger started mid-run (the rod in motion at the first row, no initial values stated), and
 /// valves and lines the sidecar does not describe (a pressure-compensated valve, a
-/// counterbalance valve in line B), and a differential cylinder declared double-rod logged that
+/// counterbalance valve in line B; and the same recordings with them described), and a differential cylinder declared double-rod logged that
 /// way (the stated-geometry cases logged at 1 kHz from rest, that differential and an inclined
 /// load declared horizontal, are in `trust_suite`). Each must end
 /// honestly: never worse than the nominal model, nothing carried at a bound, no name from the
@@ -366,13 +366,28 @@ pub fn foreign_suite(duration_s: f64) -> Vec<Spec> {
             wrong_stated: Some((param::CYLINDER_ROD_A, 0.03)),
             ..logged("log_100hz_moving_differential", 1705, OpenSteps, 1.41)
         },
-        hardware(1703, Hidden::PressureCompensated { margin_pa: 20e5 }),
-        hardware(
-            1704,
-            Hidden::CounterbalanceB {
-                crack_pa: 80e5,
-                pilot_ratio: 1.0,
-            },
-        ),
+        hardware(1703, COMPENSATED),
+        hardware(1704, COUNTERBALANCED),
+        // The same hardware stated in the sidecar: nothing is missing.
+        stated(1703, COMPENSATED, duration_s),
+        stated(1704, COUNTERBALANCED, duration_s),
     ]
+}
+
+const COMPENSATED: Hidden = Hidden::PressureCompensated { margin_pa: 20e5 };
+const COUNTERBALANCED: Hidden = Hidden::CounterbalanceB {
+    crack_pa: 80e5,
+    pilot_ratio: 1.0,
+};
+
+/// The recording of `hardware(seed, hidden)` with its sidecar stating that hardware.
+fn stated(seed: u64, hidden: Hidden, duration_s: f64) -> Spec {
+    Spec {
+        name: format!("stated_{}", hidden.name()),
+        excitation: Excitation::OpenSteps,
+        duration_s,
+        seed,
+        rig: hidden.hardware(),
+        ..Spec::plain()
+    }
 }

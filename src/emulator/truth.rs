@@ -52,6 +52,9 @@ pub(super) fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileErro
     for &(index, value) in &spec.rig {
         p.set(index, value).map_err(e)?;
     }
+    for (index, value) in spec.hidden.iter().flat_map(|h| h.hardware()) {
+        p.set(index, value).map_err(e)?;
+    }
     if spec.uncertain_viscous {
         p.set(param::LOAD_VISCOUS_FRICTION, 1800.0).map_err(e)?;
     }

@@ -10,8 +10,9 @@ use crate::model::N_STATES;
 use crate::simulator::{Demand, EventCounts, SimState};
 use crate::solver::{Carried, SolverStats};
 
-/// Version 2 carries the integrator's kept Jacobian, version 3 the correction terms' plays.
-const MAGIC: &[u8; 8] = b"HYDROWV3";
+/// Version 2 carries the integrator's kept Jacobian, version 3 the correction terms' plays,
+/// version 4 the counterbalance line's pressure (an eighth state) and section 12's parameters.
+const MAGIC: &[u8; 8] = b"HYDROWV4";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {

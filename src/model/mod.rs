@@ -2,8 +2,10 @@
 //! state layout, the right-hand side and the outputs. It knows nothing of FMI or of the solver.
 
 pub mod chamber;
+pub mod consistency;
 pub mod controller;
 pub mod correction;
+pub mod counterbalance;
 pub mod initial;
 pub mod jacobian;
 pub mod orifice;
@@ -16,6 +18,7 @@ pub mod waves;
 use chamber::{floor_rate, floored, Chambers, Fluid, P_FLOOR_PA};
 use controller::Pid;
 use correction::{Balance, Corrections};
+use counterbalance::{Counterbalance, Line};
 use orifice::{Orifices, ValveFlows};
 pub use params::{param, ModelError, Parameters};
 use rod::{Pto, Rod};
@@ -33,8 +36,26 @@ pub mod state {
     pub const VELOCITY: usize = 5;
     /// A state only with `supply.model = 1`; constant otherwise.
     pub const SUPPLY_PRESSURE: usize = 6;
+    /// The counterbalance line's pressure p_L: a state only with `counterbalance.line` 1 or
+    /// 2; constant otherwise.
+    pub const LINE_PRESSURE: usize = 7;
 }
-pub const N_STATES: usize = 7;
+/// The parameters of the hardware other rigs have (model.md section 12: a datasheet valve, a
+/// compensator, a float centre, a counterbalance valve), each off at its default.
+pub const HARDWARE_OF_OTHER_RIGS: [usize; 10] = [
+    param::VALVE_RATED_FLOW,
+    param::VALVE_RATED_PRESSURE_DROP,
+    param::VALVE_COMPENSATOR_MARGIN,
+    param::VALVE_FLOAT_CENTRE_AREA,
+    param::COUNTERBALANCE_LINE,
+    param::COUNTERBALANCE_CRACKING_PRESSURE,
+    param::COUNTERBALANCE_PILOT_RATIO,
+    param::COUNTERBALANCE_OPENING_RANGE,
+    param::COUNTERBALANCE_AREA,
+    param::COUNTERBALANCE_VOLUME,
+];
+
+pub const N_STATES: usize = 8;
 pub type State = [f64; N_STATES];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,7 +104,12 @@ pub struct Evaluation {
     pub p_t: f64,
     pub p_a: f64,
     pub p_b: f64,
+    /// The pressures at the valve's ports (floored): a chamber's, or its counterbalance line's.
+    pub port_a: f64,
+    pub port_b: f64,
     pub flows: ValveFlows,
+    /// What the counterbalance valve passes towards its chamber (0 without one).
+    pub counterbalance_flow: f64,
     pub internal_leak: f64,
     pub external_leak_a: f64,
     pub external_leak_b: f64,
@@ -96,6 +122,14 @@ pub struct Evaluation {
     pub friction: f64,
     pub end_stop: f64,
     pub derivative: State,
+}
+
+/// The flows into the chambers and the counterbalance line's pressure rate.
+struct Inflows {
+    a: f64,
+    b: f64,
+    counterbalance: f64,
+    line_rate: f64,
 }
 
 /// The configured rig: every component with its constants precomputed.
@@ -113,6 +147,7 @@ pub struct Rig {
     pub reference: Reference,
     pub mode: ControllerMode,
     pub corrections: Corrections,
+    pub counterbalance: Option<Counterbalance>,
     /// `velocity_capacities_m_s`, derived once per parameter set (every controller sample
     /// asks it).
     capacities_m_s: (f64, f64),
@@ -132,6 +167,7 @@ impl Rig {
             pid: Pid::new(&params),
             reference: Reference::new(&params),
             corrections: Corrections::new(&params)?,
+            counterbalance: Counterbalance::new(&params),
             mode: if params.get(param::CONTROLLER_MODE) == 1.0 {
                 ControllerMode::ClosedLoop
             } else {
@@ -182,7 +218,29 @@ impl Rig {
         x[state::PRESSURE_A] = p.get(param::INITIAL_PRESSURE_A);
         x[state::PRESSURE_B] = p.get(param::INITIAL_PRESSURE_B);
         x[state::SUPPLY_PRESSURE] = self.supply.pressure_pa;
+        // The line starts at its chamber's pressure (model.md 12.3).
+        x[state::LINE_PRESSURE] = match self.counterbalance_line() {
+            Some(Line::A) => x[state::PRESSURE_A],
+            Some(Line::B) => x[state::PRESSURE_B],
+            None => 0.0,
+        };
         x
+    }
+
+    /// The line that has a counterbalance valve, if any.
+    pub fn counterbalance_line(&self) -> Option<Line> {
+        self.counterbalance.as_ref().map(|c| c.line)
+    }
+
+    /// The state pressures at the valve's A and B ports (not floored): the counterbalance
+    /// line's on its line, the chamber's on a line without one (`port_pressure_a`, `_b`).
+    pub fn port_pressures(&self, x: &State) -> (f64, f64) {
+        let line = x[state::LINE_PRESSURE];
+        match self.counterbalance_line() {
+            Some(Line::A) => (line, x[state::PRESSURE_B]),
+            Some(Line::B) => (x[state::PRESSURE_A], line),
+            None => (x[state::PRESSURE_A], x[state::PRESSURE_B]),
+        }
     }
 
     /// The fastest the rod can move towards +y and towards -y: the fully open valve, its two
@@ -242,7 +300,10 @@ impl Rig {
         let p_b = floored(x[PRESSURE_B]);
         let (y, v) = (x[POSITION], x[VELOCITY]);
         let opening = self.valve.opening(x[SPOOL_POSITION]);
-        let flows = self.orifices.valve_flows(opening, p_s, p_t, p_a, p_b);
+        let (port_a, port_b) = self.port_pressures(x);
+        let (port_a, port_b) = (floored(port_a), floored(port_b));
+        let flows = self.orifices.valve_flows(opening, p_s, p_t, port_a, port_b);
+        let inflow = self.chamber_inflows(x, &flows, (p_a, p_b), (port_a, port_b));
         let ch = &self.chambers;
         let (volume_a, volume_b) = ch.volumes(y);
         let internal_leak = ch.internal_leak(p_a, p_b);
@@ -257,16 +318,17 @@ impl Rig {
         let end_stop = self.rod.end_stop(y, v);
 
         let mut dx = [0.0; N_STATES];
+        dx[LINE_PRESSURE] = inflow.line_rate;
         dx[SPOOL_POSITION] = x[SPOOL_VELOCITY];
         dx[SPOOL_VELOCITY] = self.valve.spool_acceleration(
             drive.command_v + corr.of(Balance::Spool),
             x[SPOOL_POSITION],
             x[SPOOL_VELOCITY],
         );
-        let net_a = flows.q_a() + ch.area_a_m2 * v + internal_leak - external_leak_a
-            + corr.of(Balance::FlowA);
-        let net_b = flows.q_b() - ch.area_b_m2 * v - internal_leak - external_leak_b
-            + corr.of(Balance::FlowB);
+        let net_a =
+            inflow.a + ch.area_a_m2 * v + internal_leak - external_leak_a + corr.of(Balance::FlowA);
+        let net_b =
+            inflow.b - ch.area_b_m2 * v - internal_leak - external_leak_b + corr.of(Balance::FlowB);
         let dpa = beta_a / volume_a * net_a;
         let dpb = beta_b / volume_b * net_b;
         dx[PRESSURE_A] = floor_rate(x[PRESSURE_A], dpa);
@@ -290,7 +352,10 @@ impl Rig {
             p_t,
             p_a,
             p_b,
+            port_a,
+            port_b,
             flows,
+            counterbalance_flow: inflow.counterbalance,
             internal_leak,
             external_leak_a,
             external_leak_b,
@@ -306,12 +371,65 @@ impl Rig {
         }
     }
 
+    /// What flows into each chamber: the valve's port flow, or on a counterbalance valve's line
+    /// what that valve passes, with the line pressure's rate (model.md 12.3). `chambers` and
+    /// `ports` are floored pressures.
+    #[inline]
+    fn chamber_inflows(
+        &self,
+        x: &State,
+        flows: &ValveFlows,
+        chambers: (f64, f64),
+        ports: (f64, f64),
+    ) -> Inflows {
+        let (q_a, q_b) = (flows.q_a(), flows.q_b());
+        let Some(cb) = &self.counterbalance else {
+            return Inflows {
+                a: q_a,
+                b: q_b,
+                counterbalance: 0.0,
+                line_rate: 0.0,
+            };
+        };
+        let (port_flow, chamber, pilot) = match cb.line {
+            Line::A => (q_a, chambers.0, ports.1),
+            Line::B => (q_b, chambers.1, ports.0),
+        };
+        let p_line = floored(x[state::LINE_PRESSURE]);
+        let q_cb = cb.flow(&self.orifices, p_line, chamber, pilot).flow;
+        let line_rate = floor_rate(
+            x[state::LINE_PRESSURE],
+            cb.stiffness_pa_per_m3() * (port_flow - q_cb),
+        );
+        let (a, b) = match cb.line {
+            Line::A => (q_cb, q_b),
+            Line::B => (q_a, q_cb),
+        };
+        Inflows {
+            a,
+            b,
+            counterbalance: q_cb,
+            line_rate,
+        }
+    }
+
     /// Pressure states below the vapour floor are lifted back onto it; returns whether any was.
     pub fn project_to_floor(&self, x: &mut State) -> bool {
         let mut changed = false;
         let pump = self.supply.model == SupplyModel::Pump;
-        for i in [state::PRESSURE_A, state::PRESSURE_B, state::SUPPLY_PRESSURE] {
-            if (i != state::SUPPLY_PRESSURE || pump) && x[i] < P_FLOOR_PA {
+        let line = self.counterbalance.is_some();
+        for i in [
+            state::PRESSURE_A,
+            state::PRESSURE_B,
+            state::SUPPLY_PRESSURE,
+            state::LINE_PRESSURE,
+        ] {
+            let is_state = match i {
+                state::SUPPLY_PRESSURE => pump,
+                state::LINE_PRESSURE => line,
+                _ => true,
+            };
+            if is_state && x[i] < P_FLOOR_PA {
                 x[i] = P_FLOOR_PA;
                 changed = true;
             }

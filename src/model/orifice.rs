@@ -1,16 +1,26 @@
 //! Orifice areas (model.md section 2, paper eq. 9-11, Fig. 6) and regularised orifice flow
-//! (model.md section 3, paper eq. 2-8, 12).
+//! (model.md section 3, paper eq. 2-8, 12); the valves of other rigs (section 12.1-12.2): edges
+//! from a datasheet, a pressure compensator on the supply edges, a float centre.
 //!
 //! ```text
 //! A_g(s) = 0                                  s <= 0
 //!        = w s                                0 < s <= s1
 //!        = w s + (s - s1)^2 tan(phi)          s > s1
+//!        = A_N s / (x_max - overlap)          s > 0, datasheet valve (rated_flow Q_N > 0),
+//!                                             A_N = Q_N / (C_d sqrt(2 dp_N / rho))
 //! A(s)   = A_g(s) + A_leak,   A_leak = pi d_s c_r
 //! Q(A, dp) = C_d A sqrt(2 / rho) dp / (dp^2 + dp_tr^2)^(1/4)
+//! compensated supply edges: Q_PA = Q(A_PA, smin(p_S - p_A, dp_c)), likewise Q_PB
+//! float centre: A_FT(x) = A_f max(0, 1 - |x| / (0.1 x_max)),  Q_FA = Q(A_FT, p_A - p_T)
 //! ```
 
 use super::params::{param, Parameters};
 use wide::{f64x2, f64x4};
+
+/// Width of the compensator's smooth minimum (model.md 12.2), Pa.
+pub const COMPENSATOR_SMOOTHING_PA: f64 = 1.0e4;
+/// The float centre's edges close at this share of the stroke (model.md 12.2).
+pub const FLOAT_CENTRE_SHARE: f64 = 0.1;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Orifices {
@@ -19,18 +29,35 @@ pub struct Orifices {
     pub notch_length_m: f64,
     tan_phi: f64,
     pub leak_area_m2: f64,
+    /// A datasheet valve's area slope A_N / (x_max - overlap), m2/m: its edges are linear
+    /// (model.md 12.1); `None`: the notched edges of section 2.
+    pub linear_slope_m2_per_m: Option<f64>,
+    /// The pressure compensator's margin dp_c on the supply edges, Pa (model.md 12.2).
+    pub compensator_margin_pa: Option<f64>,
+    /// The float centre: each port's edge to tank, (A_f, the opening where it closes).
+    pub float_centre: Option<(f64, f64)>,
     /// C_d sqrt(2 / rho), the constant of every edge.
     flow_constant: f64,
     dp_tr_sq: f64,
 }
 
-/// The four metering-edge flows, each positive in its nominal direction.
+/// The metering-edge flows, each positive in its nominal direction; `q_fa` and `q_fb` are the
+/// float centre's port-to-tank edges (0 with a closed centre).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ValveFlows {
     pub q_pa: f64,
     pub q_at: f64,
     pub q_pb: f64,
     pub q_bt: f64,
+    pub q_fa: f64,
+    pub q_fb: f64,
+}
+
+/// smin(a, b) = (a + b - sqrt((a - b)^2 + w^2)) / 2 of model.md 12.2 and d smin / da.
+pub fn smooth_min(a: f64, b: f64) -> (f64, f64) {
+    let d = a - b;
+    let r = (d * d + COMPENSATOR_SMOOTHING_PA * COMPENSATOR_SMOOTHING_PA).sqrt();
+    ((a + b - r) / 2.0, (1.0 - d / r) / 2.0)
 }
 
 /// Per edge (P->A, A->T, P->B, B->T): the flow, dQ/dA and dQ/d dp.
@@ -42,13 +69,13 @@ pub struct EdgeSlopes {
 }
 
 impl ValveFlows {
-    /// Net flow into chamber A.
+    /// Net flow out of the valve's A port (into chamber A, or into its counterbalance line).
     pub fn q_a(&self) -> f64 {
-        self.q_pa - self.q_at
+        self.q_pa - self.q_at - self.q_fa
     }
-    /// Net flow into chamber B.
+    /// Net flow out of the valve's B port.
     pub fn q_b(&self) -> f64 {
-        self.q_pb - self.q_bt
+        self.q_pb - self.q_bt - self.q_fb
     }
 }
 
@@ -57,6 +84,14 @@ impl Orifices {
         let cd = p.get(param::VALVE_DISCHARGE_COEFFICIENT);
         let rho = p.get(param::FLUID_DENSITY);
         let dp_tr = p.get(param::VALVE_TRANSITION_PRESSURE);
+        let flow_constant = cd * (2.0 / rho).sqrt();
+        let (q_n, x_max) = (
+            p.get(param::VALVE_RATED_FLOW),
+            p.get(param::VALVE_MAX_STROKE),
+        );
+        let rated_area = q_n / (cd * (2.0 * p.get(param::VALVE_RATED_PRESSURE_DROP) / rho).sqrt());
+        let positive = |v: f64| (v > 0.0).then_some(v);
+        let float_area = p.get(param::VALVE_FLOAT_CENTRE_AREA);
         Orifices {
             overlap_m: p.get(param::VALVE_OVERLAP),
             notch_width_m: p.get(param::VALVE_NOTCH_WIDTH),
@@ -65,7 +100,11 @@ impl Orifices {
             leak_area_m2: std::f64::consts::PI
                 * p.get(param::VALVE_SPOOL_DIAMETER)
                 * p.get(param::VALVE_RADIAL_CLEARANCE),
-            flow_constant: cd * (2.0 / rho).sqrt(),
+            linear_slope_m2_per_m: positive(q_n)
+                .map(|_| rated_area / (x_max - p.get(param::VALVE_OVERLAP))),
+            compensator_margin_pa: positive(p.get(param::VALVE_COMPENSATOR_MARGIN)),
+            float_centre: positive(float_area).map(|a| (a, FLOAT_CENTRE_SHARE * x_max)),
+            flow_constant,
             dp_tr_sq: dp_tr * dp_tr,
         }
     }
@@ -74,6 +113,8 @@ impl Orifices {
     pub fn geometric_area(&self, s: f64) -> f64 {
         if s <= 0.0 {
             0.0
+        } else if let Some(k) = self.linear_slope_m2_per_m {
+            k * s
         } else if s <= self.notch_length_m {
             self.notch_width_m * s
         } else {
@@ -86,6 +127,8 @@ impl Orifices {
     pub fn area_slope(&self, s: f64) -> f64 {
         if s <= 0.0 {
             0.0
+        } else if let Some(k) = self.linear_slope_m2_per_m {
+            k
         } else if s <= self.notch_length_m {
             self.notch_width_m
         } else {
@@ -116,18 +159,66 @@ impl Orifices {
         self.flow_constant * a * dp / (dp * dp + self.dp_tr_sq).sqrt().sqrt()
     }
 
-    /// Flows of the four edges with (clamped) opening `x`, pressures already floored: `flow`
-    /// of each edge, bit for bit.
+    /// The drops the two supply edges meter, (P->A, P->B), with their slopes d drop / d (p_S -
+    /// p_port): the pressure differences themselves, or the compensator's smooth minimum of
+    /// each with its margin.
+    pub fn supply_drops(&self, p_s: f64, p_a: f64, p_b: f64) -> ([f64; 2], [f64; 2]) {
+        match self.compensator_margin_pa {
+            None => ([p_s - p_a, p_s - p_b], [1.0, 1.0]),
+            Some(dp_c) => {
+                let (da, sa) = smooth_min(p_s - p_a, dp_c);
+                let (db, sb) = smooth_min(p_s - p_b, dp_c);
+                ([da, db], [sa, sb])
+            }
+        }
+    }
+
+    /// The float centre's area A_FT at the clamped opening `x` and dA_FT/dx (0 and 0 with a
+    /// closed centre).
+    pub fn float_area(&self, x: f64) -> (f64, f64) {
+        match self.float_centre {
+            Some((area, closes_at)) if x.abs() < closes_at => (
+                area * (1.0 - x.abs() / closes_at),
+                -area * x.signum() / closes_at,
+            ),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// Flows of the edges with (clamped) opening `x`, the valve's port pressures `p_a`, `p_b`
+    /// already floored: `flow` of each edge, bit for bit.
     pub fn valve_flows(&self, x: f64, p_s: f64, p_t: f64, p_a: f64, p_b: f64) -> ValveFlows {
         let [a_pa, a_at, a_pb, a_bt] = self.areas(x);
-        let [q_pa, q_at] = self.two_flows([a_pa, a_at], [p_s - p_a, p_a - p_t]);
-        let [q_pb, q_bt] = self.two_flows([a_pb, a_bt], [p_s - p_b, p_b - p_t]);
+        let ([dp_pa, dp_pb], _) = self.supply_drops(p_s, p_a, p_b);
+        let [q_pa, q_at] = self.two_flows([a_pa, a_at], [dp_pa, p_a - p_t]);
+        let [q_pb, q_bt] = self.two_flows([a_pb, a_bt], [dp_pb, p_b - p_t]);
+        let (q_fa, q_fb) = match self.float_area(x) {
+            (a_f, _) if a_f > 0.0 => {
+                let [qa, qb] = self.two_flows([a_f; 2], [p_a - p_t, p_b - p_t]);
+                (qa, qb)
+            }
+            _ => (0.0, 0.0),
+        };
         ValveFlows {
             q_pa,
             q_at,
             q_pb,
             q_bt,
+            q_fa,
+            q_fb,
         }
+    }
+
+    /// `flow` of one edge with its slopes (flow, dQ/dA, dQ/d dp), in the forms of `edge_slopes`.
+    pub fn flow_slopes(&self, a: f64, dp: f64) -> (f64, f64, f64) {
+        let k = self.flow_constant;
+        let s = dp * dp + self.dp_tr_sq;
+        let r = s.sqrt().sqrt();
+        (
+            k * a * dp / r,
+            k * dp / r,
+            k * a * (1.0 / r - 0.5 * dp * dp / (r * s)),
+        )
     }
 
     /// `flow` of the four edges and its slopes dQ/dA = C dp / r and dQ/d dp = C A (1 / r -
@@ -168,14 +259,12 @@ mod tests {
 
     /// d Q / d A of `flow` at one edge, in scalars: what `edge_slopes` must give.
     fn flow_da(o: &Orifices, dp: f64) -> f64 {
-        o.flow_constant * dp / (dp * dp + o.dp_tr_sq).sqrt().sqrt()
+        o.flow_slopes(1.0, dp).1
     }
 
     /// d Q / d dp of `flow` at one edge, in scalars.
     fn flow_ddp(o: &Orifices, a: f64, dp: f64) -> f64 {
-        let s = dp * dp + o.dp_tr_sq;
-        let r = s.sqrt().sqrt();
-        o.flow_constant * a * (1.0 / r - 0.5 * dp * dp / (r * s))
+        o.flow_slopes(a, dp).2
     }
 
     /// The SIMD lanes give each edge's `flow` (and for the Jacobian its slopes) bit for bit, over openings across the stroke

@@ -189,66 +189,6 @@ impl Parameters {
             _ => Err(ModelError::UnknownParameter(name.to_string())),
         }
     }
-
-    /// Relations between parameters that no single range expresses.
-    pub fn check_consistency(&self) -> Result<(), ModelError> {
-        use param::*;
-        let g = |i| self.values[i];
-        for (rod, name, side) in [
-            (CYLINDER_ROD, "cylinder.rod", "B"),
-            (CYLINDER_ROD_A, "cylinder.rod_a", "A"),
-        ] {
-            if g(rod) >= g(CYLINDER_BORE) {
-                return Err(ModelError::Inconsistent(format!(
-                    "{name} = {} m must be smaller than cylinder.bore = {} m (the rod through chamber {side} would leave it no piston area)",
-                    g(rod),
-                    g(CYLINDER_BORE)
-                )));
-            }
-        }
-        if g(VALVE_OVERLAP) >= g(VALVE_MAX_STROKE) {
-            return Err(ModelError::Inconsistent(format!(
-                "valve.overlap = {} m must be smaller than valve.max_stroke = {} m (the valve would never open)",
-                g(VALVE_OVERLAP),
-                g(VALVE_MAX_STROKE)
-            )));
-        }
-        let half = g(CYLINDER_STROKE) / 2.0;
-        if g(INITIAL_POSITION).abs() > half {
-            return Err(ModelError::Inconsistent(format!(
-                "initial.position = {} m is outside the stroke [-{half}, {half}] m (cylinder.stroke = {} m)",
-                g(INITIAL_POSITION),
-                g(CYLINDER_STROKE)
-            )));
-        }
-        // The end stops are springs: the piston may enter them. The chamber it closes must keep
-        // oil while it does, or its volume (and the pressure equation) turns negative.
-        let (area_a, area_b) = crate::model::chamber::piston_areas(self);
-        let area = area_a.max(area_b);
-        let p_max = (1.1 * g(SUPPLY_PRESSURE))
-            .max(g(INITIAL_PRESSURE_A))
-            .max(g(INITIAL_PRESSURE_B));
-        let penetration = 2.0 * area * (p_max - crate::model::chamber::P_FLOOR_PA)
-            / g(CYLINDER_END_STOP_STIFFNESS);
-        if g(CYLINDER_DEAD_VOLUME) <= area * penetration {
-            return Err(ModelError::Inconsistent(format!(
-                "cylinder.dead_volume = {} m3 is smaller than the {:.3e} m3 the piston sweeps when the pressure pushes it {:.3e} m into an end stop (cylinder.end_stop_stiffness = {} N/m): raise the dead volume or the stop stiffness",
-                g(CYLINDER_DEAD_VOLUME),
-                area * penetration,
-                penetration,
-                g(CYLINDER_END_STOP_STIFFNESS)
-            )));
-        }
-        crate::model::correction::Corrections::new(self)?;
-        if g(SUPPLY_TANK_PRESSURE) >= g(SUPPLY_PRESSURE) {
-            return Err(ModelError::Inconsistent(format!(
-                "supply.tank_pressure = {} Pa must be below supply.pressure = {} Pa",
-                g(SUPPLY_TANK_PRESSURE),
-                g(SUPPLY_PRESSURE)
-            )));
-        }
-        Ok(())
-    }
 }
 
 /// Range and type check of one value for one variable.

@@ -292,13 +292,31 @@ pub fn plot_run(
         series: vec![Line::new("command", pick(&run.series("command")), BLACK)],
     });
     let bar = |v: Vec<f64>| v.into_iter().map(|x| x * 1e-5).collect::<Vec<_>>();
+    let mut pressures = vec![];
+    // Where a counterbalance valve parts a port from its chamber, the port's own pressure (what a
+    // sensor at the valve reads) is drawn first, light: thin, since a wide stroke's joins overshoot
+    // the axes at the valve's sharp switching spikes.
+    match params.get(param::COUNTERBALANCE_LINE) as i32 {
+        1 => pressures.push(Line::new(
+            "port A",
+            pick(&bar(run.series("port_pressure_a"))),
+            RGBColor(150, 170, 255),
+        )),
+        2 => pressures.push(Line::new(
+            "port B",
+            pick(&bar(run.series("port_pressure_b"))),
+            RGBColor(255, 160, 160),
+        )),
+        _ => {}
+    }
+    pressures.extend([
+        Line::new("p_A", pick(&bar(run.series("pressure_a"))), BLUE),
+        Line::new("p_B", pick(&bar(run.series("pressure_b"))), RED),
+        Line::new("p_S", pick(&bar(run.series("supply_pressure"))), GREEN),
+    ]);
     panels.push(Panel {
         y_label: "pressure [bar]",
-        series: vec![
-            Line::new("p_A", pick(&bar(run.series("pressure_a"))), BLUE),
-            Line::new("p_B", pick(&bar(run.series("pressure_b"))), RED),
-            Line::new("p_S", pick(&bar(run.series("supply_pressure"))), GREEN),
-        ],
+        series: pressures,
     });
     let zoom_title = if end > LONG_RUN_S {
         format!(

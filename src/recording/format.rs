@@ -71,6 +71,19 @@ pub struct Sensor {
     pub noise_std: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub resolution: Option<f64>,
+    /// Where a pressure transducer sits (pressure_a, pressure_b only): at the chamber (the
+    /// default) or at the valve's port, which a counterbalance valve in that line parts from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at: Option<SensorAt>,
+}
+
+/// The place of a pressure sensor in its line.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorAt {
+    #[default]
+    Chamber,
+    Port,
 }
 
 /// The sidecar `NAME.json` as written: what the rig's file knows about the rig.

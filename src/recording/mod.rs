@@ -45,6 +45,11 @@ fn err<T>(msg: String) -> Result<T, RecordingError> {
 }
 
 impl Recording {
+    /// Whether the sidecar puts this pressure sensor at the valve's port, not at the chamber.
+    pub fn sensed_at_port(&self, name: &str) -> bool {
+        self.sensors.get(name).and_then(|s| s.at) == Some(format::SensorAt::Port)
+    }
+
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
         self.channels.get(name).map(|v| v.as_slice())
     }
@@ -331,9 +336,16 @@ impl Sidecar {
         };
         let params = sidecar_parameters(&side, mode, origin, &line_of)?;
         let uncertain = uncertain_ranges(&side, origin, &line_of)?;
-        for k in side.sensors.keys() {
+        for (k, sensor) in &side.sensors {
             if !CHANNELS.contains(&k.as_str()) {
                 return err(format!("{origin}: unknown sensor '{k}'"));
+            }
+            let pressure = [format::PRESSURE_A, format::PRESSURE_B].contains(&k.as_str());
+            if sensor.at.is_some() && !pressure {
+                return err(format!(
+                    "{origin}: {}sensor '{k}' has \"at\", which only pressure_a and pressure_b take (\"chamber\" or \"port\")",
+                    line_of(k)
+                ));
             }
         }
         let said = |k: &str| {

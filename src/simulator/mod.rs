@@ -522,7 +522,10 @@ impl Simulator {
 
     fn at_floor(&self) -> bool {
         use crate::model::chamber::P_FLOOR_PA;
-        self.s.x[state::PRESSURE_A] <= P_FLOOR_PA || self.s.x[state::PRESSURE_B] <= P_FLOOR_PA
+        let x = &self.s.x;
+        x[state::PRESSURE_A] <= P_FLOOR_PA
+            || x[state::PRESSURE_B] <= P_FLOOR_PA
+            || (self.rig.counterbalance.is_some() && x[state::LINE_PRESSURE] <= P_FLOOR_PA)
     }
 
     /// The outputs of model.md section 9 at the current time. `command`, `reference` and
@@ -572,6 +575,7 @@ impl Simulator {
         o[output::SPOOL_FEEDBACK] = self.rig.valve.feedback_v(x[state::SPOOL_POSITION]);
         o[output::PRESSURE_A] = x[state::PRESSURE_A];
         o[output::PRESSURE_B] = x[state::PRESSURE_B];
+        (o[output::PORT_PRESSURE_A], o[output::PORT_PRESSURE_B]) = self.rig.port_pressures(x);
         o[output::SUPPLY_PRESSURE] = p_s;
         o[output::COMMAND] = self.s.command;
         if self.rig.mode == ControllerMode::ClosedLoop {

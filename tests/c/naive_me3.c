@@ -20,7 +20,10 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include "HydroWave_fmi3.h"
 
-#define NX 7
+/* The number of continuous states, from the model description (the test passes -DNX). */
+#ifndef NX
+#error "compile with -DNX=<number of continuous states>"
+#endif
 #define STOP 2.0
 #define SAMPLES 2000 /* outputs at every 1 ms sample, 0 .. STOP */
 #define VR_TIME 0

@@ -8,6 +8,11 @@
 #include <stdarg.h>
 #include "HydroWave_fmi2.h"
 
+/* The number of continuous states, from the model description (the test passes -DNX). */
+#ifndef NX
+#error "compile with -DNX=<number of continuous states>"
+#endif
+
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...) {
     (void)env; (void)name; (void)status; (void)category; (void)message;
@@ -57,23 +62,23 @@ static int event(fmi2Component c, double *next) {
 static int model_exchange(const char *guid, const fmi2CallbackFunctions *cb, long steps) {
     fmi2Component c = make_as(guid, cb, fmi2ModelExchange);
     if (!c) return 5;
-    double t = 0, h = 1e-5, next = 0, x[7], k1[7], mid[7];
+    double t = 0, h = 1e-5, next = 0, x[NX], k1[NX], mid[NX];
     fmi2Boolean enter, stop;
     if (event(c, &next)) return 6;
-    CHECK(fmi2GetContinuousStates(c, x, 7), fmi2OK);
+    CHECK(fmi2GetContinuousStates(c, x, NX), fmi2OK);
     for (long k = 0; k < steps; k++) {
         double t1 = t + h < next ? t + h : next, dt = t1 - t;
         CHECK(fmi2SetTime(c, t), fmi2OK);
-        CHECK(fmi2SetContinuousStates(c, x, 7), fmi2OK);
-        CHECK(fmi2GetDerivatives(c, k1, 7), fmi2OK);
-        for (int i = 0; i < 7; i++) mid[i] = x[i] + 0.5 * dt * k1[i];
+        CHECK(fmi2SetContinuousStates(c, x, NX), fmi2OK);
+        CHECK(fmi2GetDerivatives(c, k1, NX), fmi2OK);
+        for (int i = 0; i < NX; i++) mid[i] = x[i] + 0.5 * dt * k1[i];
         CHECK(fmi2SetTime(c, t + 0.5 * dt), fmi2OK);
-        CHECK(fmi2SetContinuousStates(c, mid, 7), fmi2OK);
-        CHECK(fmi2GetDerivatives(c, k1, 7), fmi2OK);
-        for (int i = 0; i < 7; i++) x[i] += dt * k1[i];
+        CHECK(fmi2SetContinuousStates(c, mid, NX), fmi2OK);
+        CHECK(fmi2GetDerivatives(c, k1, NX), fmi2OK);
+        for (int i = 0; i < NX; i++) x[i] += dt * k1[i];
         t = t1;
         CHECK(fmi2SetTime(c, t), fmi2OK);
-        CHECK(fmi2SetContinuousStates(c, x, 7), fmi2OK);
+        CHECK(fmi2SetContinuousStates(c, x, NX), fmi2OK);
         CHECK(fmi2CompletedIntegratorStep(c, fmi2True, &enter, &stop), fmi2OK);
         CHECK(fmi2GetDerivatives(c, k1, 6), fmi2Error);
         if (t >= next - 1e-12) {

@@ -7,6 +7,11 @@
 #include <stdlib.h>
 #include "HydroWave_fmi3.h"
 
+/* The number of continuous states, from the model description (the test passes -DNX). */
+#ifndef NX
+#error "compile with -DNX=<number of continuous states>"
+#endif
+
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
     (void)env; (void)status; (void)category; (void)message;
 }
@@ -75,23 +80,23 @@ static int event(fmi3Instance c, double *next) {
 static int model_exchange(const char *token, long steps) {
     fmi3Instance c = make(token, 1);
     if (!c) return 6;
-    double t = 0, h = 1e-5, next = 0, x[7], k1[7], mid[7];
+    double t = 0, h = 1e-5, next = 0, x[NX], k1[NX], mid[NX];
     fmi3Boolean enter, stop;
     if (event(c, &next)) return 7;
-    CHECK(fmi3GetContinuousStates(c, x, 7), fmi3OK);
+    CHECK(fmi3GetContinuousStates(c, x, NX), fmi3OK);
     for (long k = 0; k < steps; k++) {
         double t1 = t + h < next ? t + h : next, dt = t1 - t;
         CHECK(fmi3SetTime(c, t), fmi3OK);
-        CHECK(fmi3SetContinuousStates(c, x, 7), fmi3OK);
-        CHECK(fmi3GetContinuousStateDerivatives(c, k1, 7), fmi3OK);
-        for (int i = 0; i < 7; i++) mid[i] = x[i] + 0.5 * dt * k1[i];
+        CHECK(fmi3SetContinuousStates(c, x, NX), fmi3OK);
+        CHECK(fmi3GetContinuousStateDerivatives(c, k1, NX), fmi3OK);
+        for (int i = 0; i < NX; i++) mid[i] = x[i] + 0.5 * dt * k1[i];
         CHECK(fmi3SetTime(c, t + 0.5 * dt), fmi3OK);
-        CHECK(fmi3SetContinuousStates(c, mid, 7), fmi3OK);
-        CHECK(fmi3GetContinuousStateDerivatives(c, k1, 7), fmi3OK);
-        for (int i = 0; i < 7; i++) x[i] += dt * k1[i];
+        CHECK(fmi3SetContinuousStates(c, mid, NX), fmi3OK);
+        CHECK(fmi3GetContinuousStateDerivatives(c, k1, NX), fmi3OK);
+        for (int i = 0; i < NX; i++) x[i] += dt * k1[i];
         t = t1;
         CHECK(fmi3SetTime(c, t), fmi3OK);
-        CHECK(fmi3SetContinuousStates(c, x, 7), fmi3OK);
+        CHECK(fmi3SetContinuousStates(c, x, NX), fmi3OK);
         CHECK(fmi3CompletedIntegratorStep(c, fmi3True, &enter, &stop), fmi3OK);
         CHECK(fmi3GetContinuousStateDerivatives(c, k1, 6), fmi3Error);
         if (t >= next - 1e-12) {

@@ -4,7 +4,7 @@
 
 pub mod capi;
 
-use hydrowave::model::params::{input, Causality, N_INPUTS, N_OUTPUTS};
+use hydrowave::model::params::{Causality, N_INPUTS, N_OUTPUTS};
 use hydrowave::model::Parameters;
 use hydrowave::simulator::Simulator;
 use std::collections::HashMap;
@@ -61,18 +61,27 @@ impl Reference {
     }
 }
 
+/// The reference's input columns (`valve_command`, `pto_force`, ...): (input index, column).
+pub fn input_columns(r: &Reference) -> Vec<(usize, usize)> {
+    hydrowave::model::params::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .filter_map(|v| r.col(v.name).map(|c| (v.index, c)))
+        .collect()
+}
+
 /// Runs the native simulator over the reference's rows; returns one output row per sample.
 pub fn run_native(r: &Reference, tolerance: f64) -> Vec<[f64; N_OUTPUTS]> {
-    let vc = r.col("valve_command");
+    let columns = input_columns(r);
     let mut inputs = [0.0; N_INPUTS];
-    if let Some(c) = vc {
-        inputs[input::VALVE_COMMAND] = r.rows[0][c];
+    for &(i, c) in &columns {
+        inputs[i] = r.rows[0][c];
     }
     let mut sim = Simulator::new(r.params.clone(), inputs, 0.0, tolerance).unwrap();
     let mut out = Vec::with_capacity(r.rows.len());
     for (k, row) in r.rows.iter().enumerate() {
-        if let Some(c) = vc {
-            sim.set_input(input::VALVE_COMMAND, row[c]).unwrap();
+        for &(i, c) in &columns {
+            sim.set_input(i, row[c]).unwrap();
         }
         out.push(sim.outputs());
         if k + 1 < r.rows.len() {

@@ -21,6 +21,11 @@ def fmu_path():
     return p
 
 
+def n_states():
+    """The number of continuous states, as the model description lists their derivatives."""
+    return len(read_model_description(str(fmu_path())).derivatives)
+
+
 @pytest.fixture(scope="session")
 def fmu():
     return str(fmu_path())

@@ -13,6 +13,7 @@ import re
 
 import pytest
 
+from conftest import n_states
 from refusals import assert_accepted_where_allowed, assert_refused_where_not_allowed
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
@@ -219,7 +220,8 @@ def exchange_calls(inst):
     der = (C.c_uint * 1)(inst.vr["der(position)"])
     inp = (C.c_uint * 1)(inst.vr["pto_force"])
     val = (C.c_double * 1)(12.0)
-    x = (C.c_double * 7)()
+    nx = n_states()
+    x = (C.c_double * nx)()
     ival = (C.c_int * 1)(0)
     out = C.c_int()
     text = C.c_char_p()
@@ -248,11 +250,11 @@ def exchange_calls(inst):
         ("fmi2CompletedIntegratorStep", lambda: d.fmi2CompletedIntegratorStep(c, 1, C.byref(out), C.byref(out)),
          {"ContinuousTimeMode"}),
         ("fmi2SetTime", lambda: d.fmi2SetTime(c, C.c_double(0.0)), running),
-        ("fmi2SetContinuousStates", lambda: d.fmi2SetContinuousStates(c, x, 7), {"ContinuousTimeMode"}),
-        ("fmi2GetDerivatives", lambda: d.fmi2GetDerivatives(c, x, 7), get),
+        ("fmi2SetContinuousStates", lambda: d.fmi2SetContinuousStates(c, x, nx), {"ContinuousTimeMode"}),
+        ("fmi2GetDerivatives", lambda: d.fmi2GetDerivatives(c, x, nx), get),
         ("fmi2GetEventIndicators", lambda: d.fmi2GetEventIndicators(c, None, 0), get),
-        ("fmi2GetContinuousStates", lambda: d.fmi2GetContinuousStates(c, x, 7), get),
-        ("fmi2GetNominalsOfContinuousStates", lambda: d.fmi2GetNominalsOfContinuousStates(c, x, 7),
+        ("fmi2GetContinuousStates", lambda: d.fmi2GetContinuousStates(c, x, nx), get),
+        ("fmi2GetNominalsOfContinuousStates", lambda: d.fmi2GetNominalsOfContinuousStates(c, x, nx),
          get | {"Instantiated"}),
     ]
     return rows + [(n, f, set()) for n, f, _ in calls(inst) if n in cs_only]

@@ -13,7 +13,7 @@ import pathlib
 import pytest
 from fmpy import extract, read_model_description
 
-from conftest import ROOT
+from conftest import ROOT, n_states
 from refusals import assert_accepted_where_allowed, assert_refused_where_not_allowed
 
 OK, DISCARD, ERROR = 0, 2, 3
@@ -146,8 +146,10 @@ def calls(inst):
     d, c = inst.d, C.c_void_p(inst.c)
     pos = (C.c_uint32 * 1)(inst.vr["position"])
     der = (C.c_uint32 * 1)(inst.vr["der(position)"])
-    val, x = (C.c_double * 1)(12.0), (C.c_double * 7)(0.0, 0.0, 0.0, 0.0, 5e6, 5e6, 1e7)
-    one, seven, zero = C.c_size_t(1), C.c_size_t(7), C.c_size_t(0)
+    nx = n_states()
+    # Valid values for every state (the eighth, a counterbalance line's pressure, at 50 bar).
+    val, x = (C.c_double * 1)(12.0), (C.c_double * nx)(0.0, 0.0, 0.0, 0.0, 5e6, 5e6, 1e7, 5e6)
+    one, n_x, zero = C.c_size_t(1), C.c_size_t(nx), C.c_size_t(0)
     b = [C.c_bool() for _ in range(5)]
     t, n = C.c_double(), C.c_size_t()
     me = inst.kind == "me"
@@ -178,11 +180,11 @@ def calls(inst):
         ("fmi3CompletedIntegratorStep", lambda: d.fmi3CompletedIntegratorStep(c, True, C.byref(b[0]), C.byref(b[1])),
          {"ContinuousTimeMode"}),
         ("fmi3SetTime", lambda: d.fmi3SetTime(c, 0.0), {"ContinuousTimeMode"}),
-        ("fmi3SetContinuousStates", lambda: d.fmi3SetContinuousStates(c, x, seven), {"ContinuousTimeMode"}),
-        ("fmi3GetContinuousStateDerivatives", lambda: d.fmi3GetContinuousStateDerivatives(c, x, seven), EVALUATED),
-        ("fmi3GetContinuousStates", lambda: d.fmi3GetContinuousStates(c, x, seven), EVALUATED),
+        ("fmi3SetContinuousStates", lambda: d.fmi3SetContinuousStates(c, x, n_x), {"ContinuousTimeMode"}),
+        ("fmi3GetContinuousStateDerivatives", lambda: d.fmi3GetContinuousStateDerivatives(c, x, n_x), EVALUATED),
+        ("fmi3GetContinuousStates", lambda: d.fmi3GetContinuousStates(c, x, n_x), EVALUATED),
         ("fmi3GetEventIndicators", lambda: d.fmi3GetEventIndicators(c, None, zero), EVALUATED),
-        ("fmi3GetNominalsOfContinuousStates", lambda: d.fmi3GetNominalsOfContinuousStates(c, x, seven), EVALUATED),
+        ("fmi3GetNominalsOfContinuousStates", lambda: d.fmi3GetNominalsOfContinuousStates(c, x, n_x), EVALUATED),
         ("fmi3GetNumberOfContinuousStates", lambda: d.fmi3GetNumberOfContinuousStates(c, C.byref(n)),
          {"Instantiated", "EventMode"}),
         ("fmi3GetNumberOfEventIndicators", lambda: d.fmi3GetNumberOfEventIndicators(c, C.byref(n)),

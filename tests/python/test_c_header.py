@@ -91,7 +91,7 @@ def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, he
         pytest.fail(f"target/include/{header} is missing: scripts/test writes it (hydrowave header)")
     exe = tmp_path / "stress"
     libdir = ROOT / "target" / "release"
-    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O1", "-g", "-Wall", "-Werror", "-I", str(header_dir),
+    subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O1", "-g", "-Wall", "-Werror", states_flag(md), "-I", str(header_dir),
                     "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / program), "-L", str(libdir),
                     "-lhydrowave", "-o", str(exe)], check=True)
     env = dict(os.environ, LD_LIBRARY_PATH=str(libdir))
@@ -105,6 +105,11 @@ def test_the_stress_programs_run_every_interface_clean(tmp_path, md, program, he
     assert "model exchange: 2000 steps" in out.stdout
     # One core behind both versions: the same co-simulation numbers.
     assert "position -0.042900908 m, p_A 5535947.0 Pa" in out.stdout
+
+
+def states_flag(md):
+    """The -D flag giving a C program the number of continuous states."""
+    return f"-DNX={len(md.derivatives)}"
 
 
 def value_reference_flags(md, **names):
@@ -123,7 +128,7 @@ def build_naive_importer(tmp_path, md):
     exe = tmp_path / "naive_me3"
     libdir = ROOT / "target" / "release"
     flags = value_reference_flags(md, VR_MODE="controller.mode", VR_COMMAND_IN="valve_command",
-                                  VR_POSITION="position", VR_PRESSURE_A="pressure_a")
+                                  VR_POSITION="position", VR_PRESSURE_A="pressure_a") + [states_flag(md)]
     subprocess.run([os.environ.get("CC", "cc"), "-std=c99", "-O2", "-Wall", "-Werror", *flags, "-I", str(header_dir),
                     "-I", str(FMI_HEADERS), str(ROOT / "tests" / "c" / "naive_me3.c"), "-L", str(libdir),
                     "-lhydrowave", "-lsundials_cvode", "-lsundials_nvecserial", "-lsundials_sunlinsoldense",

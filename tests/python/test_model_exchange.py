@@ -16,7 +16,9 @@ from fmpy.fmi2 import FMU2Model
 
 from conftest import load_reference
 
-STATES = ["spool_position", "spool_velocity", "pressure_a", "pressure_b", "position", "velocity", "pump_pressure"]
+STATES = ["spool_position", "spool_velocity", "pressure_a", "pressure_b", "position", "velocity", "pump_pressure",
+          "line_pressure"]
+N = len(STATES)
 
 
 def at_samples(result, data, stop):
@@ -124,17 +126,17 @@ class Model:
         return info[5] if info[4] else None
 
     def x(self):
-        x = (C.c_double * 7)()
-        self.m.getContinuousStates(x, 7)
+        x = (C.c_double * N)()
+        self.m.getContinuousStates(x, N)
         return np.array(x)
 
     def dx(self):
-        d = (C.c_double * 7)()
-        self.m.getDerivatives(d, 7)
+        d = (C.c_double * N)()
+        self.m.getDerivatives(d, N)
         return np.array(d)
 
     def set_x(self, x):
-        self.m.setContinuousStates((C.c_double * 7)(*x), 7)
+        self.m.setContinuousStates((C.c_double * N)(*x), N)
 
     def euler_to(self, t_end, h=1e-6):
         t = self.time
@@ -191,11 +193,11 @@ def test_directional_derivatives_are_the_jacobian_of_the_derivatives(md, unzipdi
     m.run_to(20.5e-3)
     x0, f0 = m.x(), m.dx()
     assert x0[0] > 1e-4
-    nominal = np.array([1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7])
+    nominal = np.array([1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7, 1e7])
     ders = [m.vr[f"der({s})"] for s in STATES]
     states = [m.vr[s] for s in STATES]
     for j in range(6):
-        seed = np.zeros(7)
+        seed = np.zeros(N)
         seed[j] = 1.0
         jv = np.array(m.m.getDirectionalDerivative(ders, states, list(seed)))
         h = 1e-7 * nominal[j]

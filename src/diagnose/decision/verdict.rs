@@ -270,6 +270,12 @@ fn reason(ev: &Evidence, verdict: Verdict, space: &[Weight], winner: Option<&Fit
                 .next()
                 .unwrap_or("");
             let rest = lead.label.split_once('+').map(|(_, e)| e);
+            if let Some(part) = hardware_part(name) {
+                return format!(
+                    "the sidecar states no {part}, yet one explains the recording better than any effect (p = {:.2}): if the rig has one, state it ({name}) and its other values",
+                    lead.probability
+                );
+            }
             format!(
                 "the stated value of {name} explains the recording better than any effect ({}): check it before adding an effect{}",
                 p(lead),
@@ -279,6 +285,20 @@ fn reason(ev: &Evidence, verdict: Verdict, space: &[Weight], winner: Option<&Fit
         }
         Verdict::Unexplained => unexplained_reason(ev, space),
         Verdict::None => "the nominal model agrees with the recording to within the noise".into(),
+    }
+}
+
+/// The hardware a hardware suspect's parameter stands for (None for a stated value).
+fn hardware_part(name: &str) -> Option<&'static str> {
+    let index = crate::model::params::variable_by_name(name)?.index;
+    match index {
+        crate::model::params::param::VALVE_COMPENSATOR_MARGIN => {
+            Some("pressure compensator on the valve")
+        }
+        crate::model::params::param::COUNTERBALANCE_CRACKING_PRESSURE => {
+            Some("counterbalance valve")
+        }
+        _ => None,
     }
 }
 

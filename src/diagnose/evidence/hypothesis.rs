@@ -53,6 +53,48 @@ pub const SUSPECTS: [usize; 24] = [
     param::CONTROLLER_DERIVATIVE_FILTER,
 ];
 
+/// Hardware of other rigs a sidecar may be silent about (model.md section 12), suspected where
+/// nothing else explains a recording: a pressure compensator on the valve (its margin fitted),
+/// a counterbalance valve in the line that holds the load (its cracking pressure fitted; the
+/// line is `counterbalance_line_for`). Each is a suspect only where the sidecar has no such part.
+pub const HARDWARE_SUSPECTS: [usize; 2] = [
+    param::VALVE_COMPENSATOR_MARGIN,
+    param::COUNTERBALANCE_CRACKING_PRESSURE,
+];
+
+/// The line a counterbalance valve the sidecar does not state would sit in: the one whose
+/// chamber holds the load's weight (chamber B pushes towards +y), line B on a horizontal rig.
+pub fn counterbalance_line_for(stated: &Parameters) -> f64 {
+    if stated.get(param::LOAD_INCLINATION) < 0.0 {
+        1.0
+    } else {
+        2.0
+    }
+}
+
+/// The hardware suspects of `stated`: the parts it lacks, not declared uncertain.
+pub fn hardware_suspects(stated: &Parameters, uncertain: &[usize]) -> Vec<Hypothesis> {
+    let absent = |i: usize| match i {
+        param::VALVE_COMPENSATOR_MARGIN => stated.get(i) == 0.0,
+        _ => stated.get(param::COUNTERBALANCE_LINE) == 0.0,
+    };
+    HARDWARE_SUSPECTS
+        .iter()
+        .copied()
+        .filter(|&i| absent(i) && !uncertain.contains(&i))
+        .map(Hypothesis::Suspect)
+        .collect()
+}
+
+/// Where a hardware suspect's fit starts: a compensator of 10 bar, a valve cracking at half
+/// the supply pressure.
+pub fn hardware_start(index: usize, stated: &Parameters) -> f64 {
+    match index {
+        param::VALVE_COMPENSATOR_MARGIN => 10e5,
+        _ => 0.5 * stated.get(param::SUPPLY_PRESSURE),
+    }
+}
+
 /// How far from its stated value a suspect is searched: a factor each way.
 pub const SUSPECT_FACTOR: f64 = 4.0;
 
@@ -165,6 +207,12 @@ impl Hypothesis {
     /// Switches the structure on (the pump model for droop, the correction terms' forms) before
     /// values are set.
     pub fn enable(&self, p: &mut Parameters) -> Option<()> {
+        if let Hypothesis::Suspect(param::COUNTERBALANCE_CRACKING_PRESSURE) = self {
+            if p.get(param::COUNTERBALANCE_LINE) == 0.0 {
+                p.set(param::COUNTERBALANCE_LINE, counterbalance_line_for(p))
+                    .ok()?;
+            }
+        }
         for e in self.effects() {
             e.enable(p).ok()?;
         }
@@ -241,6 +289,15 @@ pub fn suspect_range(index: usize, stated: &Parameters) -> (f64, f64, Scale) {
             (0.0, 0.95 * stated.get(param::CYLINDER_BORE), Scale::Linear)
         }
         param::LOAD_INCLINATION => (v.min, v.max, Scale::Linear),
+        // Hardware the sidecar lacks: the margins of load-sensing valves; the cracking
+        // pressures the supply can open (chamber plus pilot ratio times the other, both at most
+        // the supply pressure).
+        param::VALVE_COMPENSATOR_MARGIN => (2e5, 40e5, Scale::Linear),
+        param::COUNTERBALANCE_CRACKING_PRESSURE => {
+            let p_s = stated.get(param::SUPPLY_PRESSURE);
+            let ratio = stated.get(param::COUNTERBALANCE_PILOT_RATIO);
+            (0.05 * p_s, 0.9 * (1.0 + ratio) * p_s, Scale::Linear)
+        }
         _ => (
             (s / SUSPECT_FACTOR).max(v.min),
             (s * SUSPECT_FACTOR).min(v.max),

@@ -243,6 +243,17 @@ fn replay_with_integral(
         spool_feedback: Vec::with_capacity(n),
         command: Vec::with_capacity(n),
     };
+    // A transducer at the valve's port reads the line, not the chamber (model.md 12.3).
+    let sensed_a = if rec.sensed_at_port("pressure_a") {
+        output::PORT_PRESSURE_A
+    } else {
+        output::PRESSURE_A
+    };
+    let sensed_b = if rec.sensed_at_port("pressure_b") {
+        output::PORT_PRESSURE_B
+    } else {
+        output::PRESSURE_B
+    };
     for k in 0..n {
         inputs.held_at(k, &mut held);
         for (i, &v) in held.iter().enumerate() {
@@ -251,8 +262,8 @@ fn replay_with_integral(
         sim.latch_valve_command_now();
         let o = sim.sensed_outputs();
         tr.position.push(o[output::POSITION]);
-        tr.pressure_a.push(o[output::PRESSURE_A]);
-        tr.pressure_b.push(o[output::PRESSURE_B]);
+        tr.pressure_a.push(o[sensed_a]);
+        tr.pressure_b.push(o[sensed_b]);
         tr.supply_pressure.push(o[output::SUPPLY_PRESSURE]);
         tr.spool_feedback.push(o[output::SPOOL_FEEDBACK]);
         tr.command.push(o[output::COMMAND]);

@@ -249,12 +249,14 @@ fn suspect_rows(report: &Value) -> Vec<Vec<String>> {
             a.iter()
                 .map(|s| {
                     let unit = s["unit"].as_str().unwrap_or("");
-                    vec![
+                    let mut row = vec![
                         s["name"].as_str().unwrap_or("").to_string(),
                         eng(&s["stated"], unit),
                         eng(&s["would_be"], unit),
                         format!("{:.0}", s["explains_percent"].as_f64().unwrap_or(0.0)),
-                    ]
+                    ];
+                    row.extend(s["hardware"].as_str().map(str::to_string));
+                    row
                 })
                 .collect()
         })
@@ -360,7 +362,17 @@ fn model_sections(report: &Value) -> String {
             b["held_at"].as_f64().map(|v| format!("{v:.4}")).unwrap_or_default()
         ));
     }
-    let suspects = suspect_rows(report);
+    // Hardware the sidecar lacks has no stated value: its cell says which part is missing.
+    let suspects: Vec<Vec<String>> = suspect_rows(report)
+        .into_iter()
+        .map(|mut r| {
+            if let Some(part) = r.get(4).cloned() {
+                r[1] = format!("none stated: {part}");
+                r.truncate(4);
+            }
+            r
+        })
+        .collect();
     if !suspects.is_empty() {
         s.push_str("<h2>Stated values to check</h2>");
         s.push_str(&table(
@@ -518,13 +530,17 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
         );
     }
     for r in suspect_rows(report) {
-        line(
-            &mut s,
-            &format!(
+        let said = match r.get(4) {
+            Some(part) => format!(
+                "\n- the sidecar states no such part, yet {part} explains {} % (`{}` = {})",
+                r[3], r[0], r[2]
+            ),
+            None => format!(
                 "\n- check stated `{}` = {} (would be {}, explains {} %)",
                 r[0], r[1], r[2], r[3]
             ),
-        );
+        };
+        line(&mut s, &said);
     }
     line(
         &mut s,

@@ -255,8 +255,14 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         .suspects
         .iter()
         .filter(|s| s.explains_percent >= rules::SUSPECT_LISTED_PERCENT)
-        .map(|s| json!({ "name": parameter_info(s.index).name, "stated": s.stated, "would_be": s.would_be,
-                         "explains_percent": s.explains_percent, "unit": parameter_info(s.index).unit }))
+        .map(|s| {
+            let mut v = json!({ "name": parameter_info(s.index).name, "stated": s.stated, "would_be": s.would_be,
+                                "explains_percent": s.explains_percent, "unit": parameter_info(s.index).unit });
+            if let Some(part) = hardware_part(s) {
+                v["hardware"] = json!(part);
+            }
+            v
+        })
         .collect();
     let windows: Vec<Value> = d
         .windows
@@ -496,4 +502,21 @@ fn write_all(
         .map(|v| (v.name.to_string(), d.final_fit.params.get(v.index)))
         .collect();
     crate::package::write_fmu(&dir.join("HydroWave.fmu"), library, &starts)
+}
+
+/// What a hardware suspect stands for: the part the sidecar lacks, where it would sit.
+fn hardware_part(s: &crate::diagnose::search::select::Suspect) -> Option<String> {
+    use crate::model::params::param;
+    match s.index {
+        param::VALVE_COMPENSATOR_MARGIN => Some("a pressure compensator on the valve".into()),
+        param::COUNTERBALANCE_CRACKING_PRESSURE => {
+            let line = if s.fit.params.get(param::COUNTERBALANCE_LINE) == 1.0 {
+                "A"
+            } else {
+                "B"
+            };
+            Some(format!("a counterbalance valve in line {line}"))
+        }
+        _ => None,
+    }
 }

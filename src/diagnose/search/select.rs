@@ -4,7 +4,9 @@
 
 use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
-use crate::diagnose::evidence::hypothesis::{suspect_range, suspects, Hypothesis};
+use crate::diagnose::evidence::hypothesis::{
+    hardware_start, hardware_suspects, suspect_range, suspects, Hypothesis, HARDWARE_SUSPECTS,
+};
 use crate::effects::Scale;
 use crate::effects::{Effect, ALL};
 use crate::model::Parameters;
@@ -30,6 +32,11 @@ impl Suspect {
     /// Whether its value moved far enough from the stated one to be a mistake in the test log:
     /// by `WRONG_VALUE_CHANGE` of itself, or of its range where that is linear (a stated zero).
     pub fn moved(&self) -> bool {
+        // Hardware the sidecar lacks is suspected only where it is absent: its presence is
+        // the change, whatever value it is fitted at.
+        if HARDWARE_SUSPECTS.contains(&self.index) {
+            return true;
+        }
         let (lo, hi, scale) = suspect_range(self.index, &self.fit.params);
         match scale {
             Scale::Log => {
@@ -115,6 +122,36 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
                 index,
                 fit: f,
             })
+        })
+        .collect();
+    out.sort_by(|a, b| a.fit.train.rss.total_cmp(&b.fit.train.rss));
+    out
+}
+
+/// Fits the hardware the sidecar lacks (a compensator, a counterbalance valve), each from a
+/// typical value, and keeps those that convince over the nominal model: asked only where
+/// nothing of the vocabulary and no stated value explains the recording.
+pub fn fit_hardware_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
+    let rec = data.parts[0].rec;
+    let candidates = hardware_suspects(&rec.params, &data.uncertain_indices());
+    let mut out: Vec<Suspect> = candidates
+        .par_iter()
+        .filter_map(|h| {
+            let Hypothesis::Suspect(index) = *h else {
+                return None;
+            };
+            let mut start = vec![hardware_start(index, &rec.params)];
+            start.extend(&nominal.values);
+            let f = fit(data, h, &[start])?;
+            Comparison::of(data, &f, nominal)
+                .convincing()
+                .then(|| Suspect {
+                    stated: rec.params.get(index),
+                    would_be: f.params.get(index),
+                    explains_percent: compare::explains_percent(nominal, &f),
+                    index,
+                    fit: f,
+                })
         })
         .collect();
     out.sort_by(|a, b| a.fit.train.rss.total_cmp(&b.fit.train.rss));
