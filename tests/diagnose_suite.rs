@@ -211,10 +211,10 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
     }
     // Another rig's hardware the sidecar omits is named among the suspects.
     let hardware = hidden.hardware();
-    let suspected = d.suspects.iter().any(|s| {
-        hardware.iter().any(|&(i, _)| i == s.index)
-            && s.explains_percent >= hydrowave::diagnose::decision::rules::SUSPECT_LISTED_PERCENT
-    });
+    let suspected = d
+        .suspects
+        .iter()
+        .any(|s| hardware.iter().any(|&(i, _)| i == s.index) && s.listed());
     if !hardware.is_empty() && !suspected {
         f.push(format!("{} is not among the suspects", hidden.name()));
     }
@@ -262,7 +262,8 @@ fn print_discovered(c: &Case, report: &Value) {
 
 /// What every report must hold, whatever the case: the final model never worse than the nominal
 /// one in any channel's held-out residual, nothing carried at a bound, no two carried terms
-/// acting alike, and a named verdict that leaves a residual says what is still missing.
+/// acting alike, no declared value reported as calibrated at the middle of its range (where the
+/// calibration starts), and a named verdict that leaves a residual says what is still missing.
 fn report_failures(d: &Diagnosis) -> Vec<String> {
     use hydrowave::diagnose::{evidence::compare, search::discover};
     let mut f = vec![];
@@ -287,6 +288,17 @@ fn report_failures(d: &Diagnosis) -> Vec<String> {
         .filter(|a| *a > discover::ALIKE)
     {
         f.push(format!("two carried terms act alike (|cos| = {a:.3})"));
+    }
+    for p in &d.final_fit.free {
+        let v = d.final_fit.params.get(p.index);
+        let calibrated =
+            d.uncertain_indices().contains(&p.index) && !d.final_fit.undetermined(p.index);
+        if calibrated && (v - 0.5 * (p.lo + p.hi)).abs() < 1e-6 * (p.hi - p.lo) {
+            f.push(format!(
+                "calibrated at the middle of its range: parameter {} = {v}",
+                p.index
+            ));
+        }
     }
     if d.verdict() == Verdict::Named
         && compare::leaves_residual(&d.final_fit)

@@ -70,7 +70,8 @@ class Report:
     beyond the vocabulary, with their description in words), ``suspect_parameters`` (stated
     values that may be wrong, a DataFrame), ``next_test`` (the valve command of the test that
     would decide, a DataFrame indexed by time, or None), ``fitted_parameters`` (the named
-    effects' and the correction terms' values), ``calibrated_parameters`` (uncertain nominal ones),
+    effects' and the correction terms' values), ``calibrated_parameters`` (uncertain nominal ones), ``undetermined_parameters`` (declared
+    values the data cannot decide),
     ``still_missing``; ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
     fitted model. In Jupyter the report shows inline.
     """
@@ -89,6 +90,7 @@ class Report:
         self.suspect_parameters: pd.DataFrame = pd.DataFrame(d.get("suspect_parameters") or [], columns=["name", "stated", "would_be", "unit", "explains_percent"])
         self.fitted_parameters: dict = dict(d.get("fitted_parameters") or {})
         self.calibrated_parameters: dict = dict(d.get("calibrated_parameters") or {})
+        self.undetermined_parameters: list = list(d.get("undetermined_parameters") or [])
         self.still_missing: dict = dict(d.get("still_missing") or {})
         self.unexplained: bool = bool(d.get("unexplained"))
         self.calibrated_fmu: Path = self.folder / d.get("calibrated_fmu", "HydroWave.fmu")
@@ -112,6 +114,18 @@ class Report:
             key = "reference" if column == "position_reference" else column
             kw[key] = Series(t[column])
         return kw
+
+    def validate(self, recordings: Union[RecordingLike, Sequence[RecordingLike]], sidecar=None) -> pd.DataFrame:
+        """Replays recordings this diagnosis did not see with what it learned (calibrated.json in
+        its folder) and with the stated values, as ``hydrowave validate`` does: one row per
+        recording and measured channel, with ``noise``, ``stated_rms``, ``learned_rms`` and what
+        of each lies beyond the noise (``stated_beyond_noise``, ``learned_beyond_noise``), in the
+        channel's SI unit."""
+        items = recordings if isinstance(recordings, (list, tuple)) else [recordings]
+        core = [_as_core(r, sidecar, k) for k, r in enumerate(items)]
+        rows = _core.validate(self.folder, core)
+        return pd.DataFrame(rows, columns=["recording", "channel", "noise", "stated_rms", "learned_rms",
+                                           "stated_beyond_noise", "learned_beyond_noise"])
 
     def to_json(self) -> str:
         """report.json's text."""

@@ -97,6 +97,16 @@ enum Command {
         #[arg(long)]
         lib: Option<PathBuf>,
     },
+    /// Replay recordings a diagnosis did not see with what it learned (OUT/calibrated.json) and
+    /// compare every measured channel with the model before calibration.
+    Validate {
+        /// The diagnosis's output folder (`hydrowave diagnose --out`).
+        #[arg(long)]
+        diagnosis: PathBuf,
+        /// Recordings of the same rig that the diagnosis did not see.
+        #[arg(required = true)]
+        recordings: Vec<PathBuf>,
+    },
     /// Write synthetic recordings with hidden effects (the test suite's data).
     Synth {
         #[arg(long, default_value = "out/synth")]
@@ -268,6 +278,10 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             lib,
         } => run_diagnose(&recordings, &out, lib)?,
+        Command::Validate {
+            diagnosis,
+            recordings,
+        } => run_validate(&diagnosis, &recordings)?,
         Command::Synth {
             out,
             duration,
@@ -514,10 +528,21 @@ fn run_diagnose(
     hydrowave::diagnose::output::report::write(&recs[0], &d, out, &lib, secs)?;
     println!(
         "{}: {}",
-        d.recording,
+        d.title(),
         hydrowave::diagnose::output::html::headline(&d)
     );
     let mm = |m: f64| hydrowave::units::engineering(m, "m");
+    if d.recordings.len() > 1 {
+        for r in &d.recordings {
+            println!(
+                "  {}: {} rows, position RMS {} -> {}",
+                r.name,
+                r.rows,
+                mm(r.baseline.position_rms),
+                mm(r.final_metrics.position_rms)
+            );
+        }
+    }
     println!(
         "position RMS {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
         mm(d.baseline.position_rms),
@@ -546,13 +571,63 @@ fn run_diagnose(
 
 /// The final model's values in engineering units with their intervals, the discovered terms in
 /// words, and the hypotheses that carry weight.
+fn run_validate(diagnosis: &Path, recordings: &[PathBuf]) -> Result<(), CliError> {
+    use hydrowave::diagnose::output::validate;
+    let learned = validate::read_learned(diagnosis)?;
+    println!(
+        "learned in {}: {}",
+        diagnosis.display(),
+        if learned.is_empty() {
+            "nothing (the diagnosis kept the stated values)".to_string()
+        } else {
+            learned
+                .iter()
+                .map(|(n, v)| {
+                    let unit = hydrowave::model::params::variable_by_name(n).map_or("", |x| x.unit);
+                    format!("{n} = {}", hydrowave::units::engineering(*v, unit))
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    );
+    for path in recordings {
+        let rec = hydrowave::recording::Recording::read(path)?;
+        let v = validate::validate(&rec, &learned)?;
+        println!(
+            "{} ({} rows), RMS of measured minus model, and what of it lies beyond the noise:",
+            v.recording, v.rows
+        );
+        println!(
+            "  {:<16} {:>11} {:>14} {:>11} {:>22} {:>11}",
+            "channel", "noise", "stated values", "learned", "beyond noise: stated", "learned"
+        );
+        for c in &v.channels {
+            let unit = hydrowave::recording::format::channel_unit(c.channel);
+            let eng = |x: f64| hydrowave::units::engineering(x, unit);
+            println!(
+                "  {:<16} {:>11} {:>14} {:>11} {:>22} {:>11}",
+                c.channel,
+                eng(c.noise),
+                eng(c.before_rms),
+                eng(c.after_rms),
+                eng(c.before_beyond_noise()),
+                eng(c.after_beyond_noise())
+            );
+        }
+    }
+    Ok(())
+}
+
 fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
     use hydrowave::units::engineering;
     let at_bound: Vec<usize> = d.bounds_reached().iter().map(|b| b.index).collect();
     for (i, v, (lo, hi)) in d.final_fit.parameter_values() {
         let info = hydrowave::model::params::parameter_info(i);
+        let declared = d.uncertain_indices().contains(&i);
         let ci = if at_bound.contains(&i) {
             "at the bound of its range".to_string()
+        } else if declared && d.final_fit.undetermined(i) {
+            "undetermined: the data does not decide it within its declared range".to_string()
         } else {
             format!(
                 "95 %: {} to {}",

@@ -150,6 +150,15 @@ impl Diagnosis {
             .filter(|x| x.fit.hypothesis == self.final_fit.hypothesis)
     }
 
+    /// Every recording diagnosed together, by name: what a report is titled with.
+    pub fn title(&self) -> String {
+        self.recordings
+            .iter()
+            .map(|r| r.name.as_str())
+            .collect::<Vec<_>>()
+            .join(" + ")
+    }
+
     /// The named effects, most important first, or "none".
     pub fn named_label(&self) -> String {
         if self.named.is_empty() {

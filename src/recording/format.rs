@@ -20,6 +20,17 @@ pub const PRESSURE_B: &str = "pressure_b";
 pub const SUPPLY_PRESSURE: &str = "supply_pressure";
 pub const PTO_FORCE: &str = "pto_force";
 
+/// The SI unit of a channel the workflow reads (the recording's columns are in SI units).
+pub fn channel_unit(name: &str) -> &'static str {
+    match name {
+        TIME => "s",
+        POSITION | POSITION_REFERENCE => "m",
+        VALVE_COMMAND | SPOOL_FEEDBACK => "V",
+        PTO_FORCE => "N",
+        _ => "Pa",
+    }
+}
+
 /// Channels the workflow reads; other columns are ignored.
 pub const CHANNELS: [&str; 9] = [
     TIME,

@@ -12,6 +12,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(diagnose, m)?)?;
     m.add_function(wrap_pyfunction!(check_recording, m)?)?;
     m.add_function(wrap_pyfunction!(recording_channels, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
     Ok(())
 }
 
@@ -89,4 +90,34 @@ fn write(
 ) -> PyResult<()> {
     hydrowave::diagnose::output::report::write(rec, d, out, library, secs)
         .map_err(|e| DiagnosisError::new_err(e.to_string()))
+}
+
+/// One row per (recording, measured channel): the noise, the RMS of measured minus model with the
+/// stated values and with what the diagnosis in `diagnosis` learned, and what of each lies
+/// beyond the noise (`hydrowave validate`).
+type ValidationRow = (String, String, f64, f64, f64, f64, f64);
+
+#[pyfunction]
+fn validate(diagnosis: PathBuf, recordings: Vec<Bound<'_, PyAny>>) -> PyResult<Vec<ValidationRow>> {
+    use hydrowave::diagnose::output::validate as v;
+    let learned =
+        v::read_learned(&diagnosis).map_err(|e| DiagnosisError::new_err(e.to_string()))?;
+    let mut rows = vec![];
+    for item in &recordings {
+        let rec = read(item)?;
+        let checked =
+            v::validate(&rec, &learned).map_err(|e| DiagnosisError::new_err(e.to_string()))?;
+        for c in &checked.channels {
+            rows.push((
+                checked.recording.clone(),
+                c.channel.to_string(),
+                c.noise,
+                c.before_rms,
+                c.after_rms,
+                c.before_beyond_noise(),
+                c.after_beyond_noise(),
+            ));
+        }
+    }
+    Ok(rows)
 }

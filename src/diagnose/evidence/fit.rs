@@ -688,6 +688,19 @@ impl Fitted {
         })
     }
 
+    /// Whether the data leaves the free parameter `index` undetermined: its 95 % interval
+    /// covers `UNDETERMINED_SHARE` of its range or more (in the range's own scale), so any
+    /// value in the range fits about as well and none is a calibration.
+    pub fn undetermined(&self, index: usize) -> bool {
+        self.free.iter().zip(&self.ci95).any(|(p, &(lo, hi))| {
+            let share = |v: f64| match p.scale {
+                Scale::Linear => (v - p.lo) / (p.hi - p.lo),
+                Scale::Log => (v.ln() - p.lo.ln()) / (p.hi.ln() - p.lo.ln()),
+            };
+            p.index == index && share(hi) - share(lo) >= UNDETERMINED_SHARE
+        })
+    }
+
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),
@@ -772,6 +785,9 @@ fn start_points(
     starts.extend(extra.iter().cloned());
     starts
 }
+
+/// The share of its range a 95 % interval covers when the data cannot determine a value.
+pub const UNDETERMINED_SHARE: f64 = 0.9;
 
 /// How the intervals are made (said in the report; `intervals` below).
 pub const INTERVAL_METHOD: &str = "curvature of the fit (Gauss-Newton J^T J at the optimum), scaled by the residual variance times the residuals' autocorrelation time plus a model-form tolerance of 0.05 noise standard deviations per row, mapped through the bounded fit coordinates";

@@ -108,6 +108,27 @@ fn parameter_rows(report: &Value) -> Vec<[String; 3]> {
             };
             [k.clone(), eng(v, unit), ci]
         })
+        .chain(undetermined_rows(report))
+        .collect()
+}
+
+/// The declared values the data leaves undetermined: the value kept, and the range it spans.
+fn undetermined_rows(report: &Value) -> Vec<[String; 3]> {
+    let each = report["undetermined_parameters"].as_array().cloned();
+    each.unwrap_or_default()
+        .iter()
+        .map(|u| {
+            let unit = u["unit"].as_str().unwrap_or("");
+            [
+                u["name"].as_str().unwrap_or("").to_string(),
+                format!("undetermined (kept at {})", eng(&u["held_at"], unit)),
+                format!(
+                    "the data does not decide within its range {} to {}",
+                    eng(&u["range"][0], unit),
+                    eng(&u["range"][1], unit)
+                ),
+            ]
+        })
         .collect()
 }
 
@@ -284,7 +305,33 @@ fn summary(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     };
     format!("<p>Position RMS {} (nominal) &rarr; {} (final); position noise {}; nominal residual {:.1} x noise (worst channel).{} {} rows, {} simulations, {:.1} s.</p>",
         mm(d.baseline.position_rms), mm(d.final_metrics.position_rms), mm(d.position_noise), d.noise_ratio,
-        esc(&left), d.recordings[0].rows, d.simulations, elapsed_s)
+        esc(&left), d.recordings.iter().map(|r| r.rows).sum::<usize>(), d.simulations, elapsed_s)
+        + &recordings_table(d)
+}
+
+/// Each recording of a joint diagnosis: its rows, and the position RMS before and after.
+fn recording_rows(d: &Diagnosis) -> Vec<Vec<String>> {
+    let mm = |m: f64| crate::units::engineering(m, "m");
+    d.recordings
+        .iter()
+        .map(|r| {
+            vec![
+                r.name.clone(),
+                r.rows.to_string(),
+                mm(r.baseline.position_rms),
+                mm(r.final_metrics.position_rms),
+            ]
+        })
+        .collect()
+}
+
+const RECORDING_HEAD: [&str; 4] = ["recording", "rows", "position RMS, nominal", "final"];
+
+fn recordings_table(d: &Diagnosis) -> String {
+    if d.recordings.len() < 2 {
+        return String::new();
+    }
+    table(&RECORDING_HEAD, &recording_rows(d))
 }
 
 /// How sure: the probability space with the notes on moved weight, and the alternatives.
@@ -410,12 +457,38 @@ fn where_and_next(d: &Diagnosis, report: &Value, dir: &Path) -> Result<String, F
             "the next test and what each hypothesis predicts",
         )?);
     }
+    s.push_str("<h2>Data quality</h2>");
     let q = &report["data_quality"];
-    s.push_str(&format!("<h2>Data quality</h2><p>{} rows at {:.1} Hz (jitter {}), {} empty cells, {} outliers set aside, {} gaps.</p>",
-        q["rows"], q["rate_hz"].as_f64().unwrap_or(0.0), eng(&q["time_jitter_s"], "s"), q["missing"], q["outliers"],
-        q["gaps"].as_array().map(|g| g.len()).unwrap_or(0)));
-    s.push_str(&start_sentence(q));
+    match q["by_recording"].as_array() {
+        Some(each) => {
+            for r in each {
+                s.push_str(&format!(
+                    "<p><b>{}</b>: {}</p>",
+                    esc(r["recording"].as_str().unwrap_or("")),
+                    quality_sentence(r)
+                ));
+                s.push_str(&start_sentence(r));
+            }
+        }
+        None => {
+            s.push_str(&format!("<p>{}</p>", quality_sentence(q)));
+            s.push_str(&start_sentence(q));
+        }
+    }
     Ok(s)
+}
+
+/// One recording's data quality in a sentence.
+fn quality_sentence(q: &Value) -> String {
+    format!(
+        "{} rows at {:.1} Hz (jitter {}), {} empty cells, {} outliers set aside, {} gaps.",
+        q["rows"],
+        q["rate_hz"].as_f64().unwrap_or(0.0),
+        eng(&q["time_jitter_s"], "s"),
+        q["missing"],
+        q["outliers"],
+        q["gaps"].as_array().map(|g| g.len()).unwrap_or(0)
+    )
 }
 
 /// What the replay took from the log's first rows, where the sidecar stated no initial values.
@@ -453,10 +526,10 @@ pub fn html(
     } else {
         " warn"
     };
-    let mut s = format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.recording));
+    let mut s = format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Diagnosis of {}</title><style>{STYLE}</style></head><body>", esc(&d.title()));
     s.push_str(&format!(
         "<h1>Diagnosis of {}</h1><p class=\"verdict{warn}\">{}</p>",
-        esc(&d.recording),
+        esc(&d.title()),
         esc(&headline(d))
     ));
     s.push_str(&summary(d, report, elapsed_s));
@@ -485,7 +558,7 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     let mm = |m: f64| crate::units::engineering(m, "m");
     line(
         &mut s,
-        &format!("# Diagnosis of {}\n\n**{}**\n", d.recording, headline(d)),
+        &format!("# Diagnosis of {}\n\n**{}**\n", d.title(), headline(d)),
     );
     line(
         &mut s,
@@ -498,6 +571,9 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
             elapsed_s
         ),
     );
+    if d.recordings.len() > 1 {
+        md_table(&mut s, &RECORDING_HEAD, &recording_rows(d));
+    }
     md_table(
         &mut s,
         &["hypothesis", "probability", "note"],

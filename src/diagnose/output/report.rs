@@ -10,6 +10,7 @@ use crate::diagnose::Diagnosis;
 use crate::files::FileError;
 use crate::model::params::parameter_info;
 use crate::plot::{plot_panels, Line, Panel};
+use crate::recording::quality::DataQuality;
 use crate::recording::Recording;
 use plotters::style::{BLACK, BLUE, RED};
 use serde_json::{json, Map, Value};
@@ -25,10 +26,13 @@ fn position_rms_of(f: &Fitted, d: &Diagnosis, rec: &Recording) -> (f64, f64) {
     (all.position_rms, held.fit_percent)
 }
 
+/// The fitted (`calibrated` false) or calibrated values of `f`; a declared value the data leaves
+/// undetermined is no calibration and goes to `undetermined` instead.
 fn parameters_map(f: &Fitted, calibrated: bool, uncertain: &[usize]) -> Map<String, Value> {
     f.parameter_values()
         .into_iter()
         .filter(|(i, _, _)| uncertain.contains(i) == calibrated)
+        .filter(|(i, _, _)| !(calibrated && f.undetermined(*i)))
         .map(|(i, v, _)| (parameter_info(i).name.to_string(), json!(v)))
         .collect()
 }
@@ -118,6 +122,20 @@ fn bounds_reached(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
         .collect()
 }
 
+/// The declared (uncertain) values the data does not determine: their interval spans their
+/// range. The final model and the FMU keep the value the fit ended at, which is no calibration.
+fn undetermined(f: &Fitted, uncertain: &[usize]) -> Vec<Value> {
+    f.free
+        .iter()
+        .filter(|p| uncertain.contains(&p.index) && f.undetermined(p.index))
+        .map(|p| {
+            let info = parameter_info(p.index);
+            json!({ "name": info.name, "range": [p.lo, p.hi], "unit": info.unit,
+                    "held_at": f.params.get(p.index) })
+        })
+        .collect()
+}
+
 /// The declared (uncertain) values that the nominal calibration pushed to a bound of their
 /// range: a finding about each value (its range, or the model, is off), held at the stated
 /// value in the final model and the FMU.
@@ -201,14 +219,31 @@ fn still_missing(d: &Diagnosis) -> Value {
             "visible": ratio > compare::UNEXPLAINED_RATIO })
 }
 
-fn data_quality(d: &Diagnosis) -> Value {
-    let q = &d.recordings[0].quality;
+fn quality_json(q: &DataQuality) -> Value {
     json!({ "rows": q.rows, "missing": q.missing, "outliers": q.outlier_count(),
             "outliers_by_channel": q.outliers.iter().map(|(c, n)| (c.to_string(), json!(n))).collect::<Map<_, _>>(),
             "outlier_method": OUTLIER_METHOD,
             "gaps": q.gaps.iter().map(|g| json!([g.0, g.1])).collect::<Vec<_>>(),
             "rate_hz": q.rate_hz, "time_jitter_s": q.time_jitter_s,
             "start_from_first_row": q.start_from_first_row, "left_out_at_start_s": q.left_out_at_start_s })
+}
+
+/// The first recording's data quality (the fields of measurement.md) and, when several were
+/// diagnosed together, every recording's under `by_recording`.
+fn data_quality(d: &Diagnosis) -> Value {
+    let mut first = quality_json(&d.recordings[0].quality);
+    if d.recordings.len() > 1 {
+        first["by_recording"] = d
+            .recordings
+            .iter()
+            .map(|r| {
+                let mut q = quality_json(&r.quality);
+                q["recording"] = json!(r.name);
+                q
+            })
+            .collect();
+    }
+    first
 }
 
 fn next_test_json(d: &Diagnosis) -> Value {
@@ -254,7 +289,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
     let suspects: Vec<Value> = d
         .suspects
         .iter()
-        .filter(|s| s.explains_percent >= rules::SUSPECT_LISTED_PERCENT)
+        .filter(|s| s.listed())
         .map(|s| {
             let mut v = json!({ "name": parameter_info(s.index).name, "stated": s.stated, "would_be": s.would_be,
                                 "explains_percent": s.explains_percent, "unit": parameter_info(s.index).unit });
@@ -280,6 +315,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "named_effects": d.named.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "fitted_parameters": fitted_parameters(d, &uncertain),
         "calibrated_parameters": parameters_map(&d.final_fit, true, &uncertain),
+        "undetermined_parameters": undetermined(&d.final_fit, &uncertain),
         "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
         "bounds_reached": bounds_reached(d, &uncertain),
         "declared_values_at_bound": held_at_stated(d, &uncertain),
@@ -483,6 +519,9 @@ fn write_all(
         std::fs::write(&path, text).map_err(FileError::io(&path))
     };
     write("report.json", &json)?;
+    let learned = serde_json::to_string_pretty(&super::validate::learned_json(d, rec))
+        .map_err(|e| FileError::Content(format!("{}: {e}", super::validate::LEARNED_FILE)))?;
+    write(super::validate::LEARNED_FILE, &learned)?;
     plots(rec, d, dir)?;
     if let Some(t) = &d.next_test {
         crate::diagnose::decision::next_test::write_csv(t, &dir.join("next_test.csv"))?;

@@ -2,6 +2,7 @@
 //! the structure search (effects added one at a time, up to `compare::MAX_EFFECTS`), and a wrong
 //! stated value corrected with an effect on top; each by the selection rules of `evidence::compare`.
 
+use crate::diagnose::decision::rules;
 use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::{
@@ -47,6 +48,55 @@ impl Suspect {
             }
         }
     }
+}
+
+/// The stated values that a recorded channel measures: the channel, not a fit, says what they
+/// are.
+const RECORDED_AS: [(usize, &str); 1] = [(
+    crate::model::params::param::SUPPLY_PRESSURE,
+    crate::recording::format::SUPPLY_PRESSURE,
+)];
+
+/// A change below this share (of the value, or of half a linear range) is no change: such a
+/// suspect "would be" its stated value, and what it explains is the calibration's.
+const NO_CHANGE: f64 = 0.01;
+
+impl Suspect {
+    /// Whether the report lists it: it explains a share worth checking, with a value other than
+    /// the stated one (hardware the sidecar lacks is a change by being there).
+    pub fn listed(&self) -> bool {
+        if self.explains_percent < rules::SUSPECT_LISTED_PERCENT {
+            return false;
+        }
+        if HARDWARE_SUSPECTS.contains(&self.index) {
+            return true;
+        }
+        let (lo, hi, scale) = suspect_range(self.index, &self.fit.params);
+        match scale {
+            Scale::Log => (self.would_be / self.stated).ln().abs() >= NO_CHANGE,
+            Scale::Linear => (self.would_be - self.stated).abs() >= NO_CHANGE * (hi - lo) / 2.0,
+        }
+    }
+}
+
+/// Whether a recorded channel of the same quantity contradicts the suspect's value: it lies
+/// outside what the channel reads, widened by three noise standard deviations, on some
+/// recording.
+fn overruled(data: &Dataset, index: usize, would_be: f64) -> bool {
+    let Some(&(_, channel)) = RECORDED_AS.iter().find(|r| r.0 == index) else {
+        return false;
+    };
+    data.parts.iter().any(|part| {
+        let Some(x) = part.rec.channel(channel) else {
+            return false;
+        };
+        let finite = x.iter().copied().filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        let margin = 3.0 * part.rec.noise(channel);
+        lo <= hi && (would_be < lo - margin || would_be > hi + margin)
+    })
 }
 
 /// The screen's probe of a suspect and the value `step` probe-widths from the stated one,
@@ -115,6 +165,9 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             let Hypothesis::Suspect(index) = *h else {
                 return None;
             };
+            if overruled(data, index, f.params.get(index)) {
+                return None;
+            }
             Some(Suspect {
                 stated: rec.params.get(index),
                 would_be: f.params.get(index),

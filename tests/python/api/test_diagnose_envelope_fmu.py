@@ -61,6 +61,24 @@ def test_report_fields_are_typed(dead_time, tmp_path):
     assert np.isfinite(res["position"]).all()
 
 
+def test_validate_replays_a_run_the_diagnosis_did_not_see(dead_time, tmp_path):
+    """What the noiseless log taught (its dead time, and a viscous friction its sidecar declared
+    uncertain) predicts the noisy log of a rig with the same dead time far better than the stated
+    values, as `hydrowave validate` prints it."""
+    r = hw.diagnose(dead_time, out=tmp_path / "d", progress=False)
+    unseen = hw.synthesize("valve_dead_time_m0_n1", out=tmp_path / "unseen")
+    table = r.validate(unseen)
+    pos = table.set_index("channel").loc["position"]
+    assert pos["recording"] == "valve_dead_time_m0_n1.csv"
+    assert pos["learned_beyond_noise"] < pos["stated_beyond_noise"] / 3, table
+    cli = subprocess.run([CLI, "validate", "--diagnosis", str(tmp_path / "d"), str(unseen.path)],
+                         check=True, capture_output=True, text=True).stdout
+    assert "valve.dead_time = " in cli and "valve_dead_time_m0_n1.csv" in cli
+    (tmp_path / "d" / "calibrated.json").unlink()
+    with pytest.raises(hw.DiagnosisError, match="calibrated.json.*the folder `hydrowave diagnose --out` wrote"):
+        r.validate(unseen)
+
+
 def test_a_frame_and_its_sidecar_or_a_path(dead_time, tmp_path):
     frame = dead_time.to_frame()
     by_frame = hw.diagnose(frame, sidecar=dead_time.sidecar, out=tmp_path / "f", progress=False)
