@@ -3,6 +3,11 @@
 
 use crate::model::{param, ModelError, Parameters};
 
+/// The share of the cylinder's full force (supply pressure on the larger piston area) up to which
+/// dry friction is searched: a healthy cylinder's seals drag a few percent of it, a worn one's
+/// ten.
+pub const FRICTION_FULL_FORCE_SHARE: f64 = 0.1;
+
 /// How a fitted parameter maps from the optimiser's unbounded coordinate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Scale {
@@ -145,6 +150,18 @@ impl Effect {
                 &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
             )],
         }
+    }
+
+    /// `parameters` on the rig `stated`: the ranges that scale with the rig's size reach it (dry
+    /// friction up to `FRICTION_FULL_FORCE_SHARE` of the full force), never below the ranges
+    /// sized for the paper's rig.
+    pub fn parameters_on(self, stated: &Parameters) -> Vec<FitParameter> {
+        let mut ps = self.parameters();
+        if self == Effect::CoulombFriction {
+            let full = crate::model::consistency::full_force_n(stated);
+            ps[0].hi = ps[0].hi.max(FRICTION_FULL_FORCE_SHARE * full);
+        }
+        ps
     }
 
     /// Whether the effect is absent at the high end of its main parameter's range (a pump that

@@ -149,3 +149,15 @@ fn the_cli_refuses_30_t_on_the_boom_with_the_supply_and_area() {
         "{e}"
     );
 }
+
+/// The friction a diagnosis searches follows the cylinder: up to a tenth of the boom's full force
+/// (120 bar on the 160 mm bore, 241 kN), while the paper's rig keeps the 3 kN its range was
+/// sized for.
+#[test]
+fn the_friction_search_range_follows_the_full_force() {
+    use hydrowave::effects::Effect;
+    let hi = |p: &Parameters| Effect::CoulombFriction.parameters_on(p)[0].hi;
+    let boom = boom(13000.0).unwrap();
+    assert!((hi(&boom) - 24127.4).abs() < 1.0, "{}", hi(&boom));
+    assert_eq!(hi(&Parameters::default()), 3000.0);
+}

@@ -83,6 +83,20 @@ fn bad_recordings_are_refused_with_file_line_and_column() {
                 "unknown parameter 'supply.presure'",
             ],
         ),
+        (
+            "heavy_range",
+            rows.clone(),
+            SIDECAR.replace(
+                r#""mode""#,
+                r#""uncertain": {"load.mass": [20.0, 2000.0]},
+  "mode""#,
+            ),
+            vec![
+                "line 1",
+                "uncertain range [20, 2000] of 'load.mass' reaches 2000",
+                "at most 1281 kg on this rig",
+            ],
+        ),
         ("empty", String::new(), SIDECAR.into(), vec!["empty"]),
         (
             "closed_no_reference",

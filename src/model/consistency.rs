@@ -114,10 +114,15 @@ fn inconsistent(message: String) -> ModelError {
     ModelError::Inconsistent(message)
 }
 
+/// The cylinder's full force: the supply pressure on the larger piston area.
+pub fn full_force_n(p: &Parameters) -> f64 {
+    let (a_a, a_b) = piston_areas(p);
+    p.get(SUPPLY_PRESSURE) * a_a.max(a_b)
+}
+
 /// The heaviest load the supply pressure holds on the larger piston area.
 pub fn largest_load_mass_kg(p: &Parameters) -> f64 {
-    let (a_a, a_b) = piston_areas(p);
-    p.get(SUPPLY_PRESSURE) * a_a.max(a_b) / STANDARD_GRAVITY_M_S2
+    full_force_n(p) / STANDARD_GRAVITY_M_S2
 }
 
 /// The oil the piston sweeps when the highest pressure of the rig (10 % above the supply, or an

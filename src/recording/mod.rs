@@ -336,6 +336,7 @@ impl Sidecar {
         };
         let params = sidecar_parameters(&side, mode, origin, &line_of)?;
         let uncertain = uncertain_ranges(&side, origin, &line_of)?;
+        uncertain_on_the_rig(&params, &uncertain, origin, &line_of)?;
         for (k, sensor) in &side.sensors {
             if !CHANNELS.contains(&k.as_str()) {
                 return err(format!("{origin}: unknown sensor '{k}'"));
@@ -398,6 +399,30 @@ fn sidecar_parameters(
     }
     params.check_consistency().map_err(side_err)?;
     Ok(params)
+}
+
+/// Every uncertain range's ends are values of this rig: a range whose end the rig refuses (a
+/// mass its supply cannot hold, a dead volume its bore outgrows) would be cut short in every fit
+/// without a word, so it is refused here with the rig fact that limits it.
+fn uncertain_on_the_rig(
+    params: &Parameters,
+    uncertain: &[(String, f64, f64)],
+    origin: &str,
+    line_of: &dyn Fn(&str) -> String,
+) -> Result<(), RecordingError> {
+    for (k, lo, hi) in uncertain {
+        for end in [*lo, *hi] {
+            let mut p = params.clone();
+            let refused = p.set_by_name(k, end).and_then(|_| p.check_consistency());
+            if let Err(e) = refused {
+                return err(format!(
+                    "{origin}: {}uncertain range [{lo}, {hi}] of '{k}' reaches {end}, which this rig refuses: {e}",
+                    line_of(k)
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The sidecar's uncertain ranges, each a parameter's and inside its declared range.

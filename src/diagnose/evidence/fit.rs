@@ -656,7 +656,7 @@ impl Fitted {
         let Some(last) = self.hypothesis.effects().last() else {
             return false;
         };
-        let main = last.parameters()[0];
+        let main = last.parameters_on(&self.params)[0];
         let v = self.params.get(main.index);
         match (main.scale, last.absent_at_high()) {
             (Scale::Log, false) => v < 2.0 * main.lo,

@@ -170,15 +170,16 @@ impl Hypothesis {
     pub fn free(&self, stated: &Parameters) -> Vec<FitParameter> {
         match self {
             Hypothesis::Nominal => vec![],
-            Hypothesis::Effects(e) => e.iter().flat_map(|e| e.parameters()).collect(),
+            Hypothesis::Effects(e) => e.iter().flat_map(|e| e.parameters_on(stated)).collect(),
             Hypothesis::Suspect(i) => vec![suspect_parameter(*i, stated)],
             Hypothesis::Corrected(i, e) => {
                 let mut free = vec![suspect_parameter(*i, stated)];
-                free.extend(e.iter().flat_map(|e| e.parameters()));
+                free.extend(e.iter().flat_map(|e| e.parameters_on(stated)));
                 free
             }
             Hypothesis::Discovered(e, terms) => {
-                let mut free: Vec<FitParameter> = e.iter().flat_map(|e| e.parameters()).collect();
+                let mut free: Vec<FitParameter> =
+                    e.iter().flat_map(|e| e.parameters_on(stated)).collect();
                 for (t, slot) in terms.iter().zip(term_slots(terms)) {
                     let i = t.balance.slot_parameter(slot);
                     let c = coefficient_limit(t, stated);
