@@ -531,6 +531,9 @@ fn run_diagnose(
         d.title(),
         hydrowave::diagnose::output::html::headline(&d)
     );
+    for f in &d.findings {
+        println!("  found in the data, {}: {}", f.recording, f.text);
+    }
     let mm = |m: f64| hydrowave::units::engineering(m, "m");
     if d.recordings.len() > 1 {
         for r in &d.recordings {

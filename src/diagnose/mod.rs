@@ -133,6 +133,8 @@ pub struct Diagnosis {
     pub unexplained: bool,
     /// What the final model leaves: worst channel, noise units RMS.
     pub still_missing: (&'static str, f64),
+    /// What the recordings say by themselves, before any fit.
+    pub findings: Vec<evidence::findings::Finding>,
     pub windows: Vec<Standout>,
     pub regimes_before: Vec<(&'static str, f64, usize)>,
     pub regimes_after: Vec<(&'static str, f64, usize)>,
@@ -585,6 +587,7 @@ fn diagnose_stages(
         return Err(DiagnoseError::Model("no recording to diagnose".into()));
     }
     let quality = screen(&mut recs);
+    let findings = evidence::findings::findings(&recs);
     progress.advance(
         "screen",
         1.0,
@@ -692,6 +695,7 @@ fn diagnose_stages(
         discovery,
         selection,
         final_fit,
+        findings,
         windows,
         regimes_before,
         regimes_after,

@@ -4,6 +4,7 @@
 //! vocabulary below it.
 
 pub mod compare;
+pub mod findings;
 pub mod fit;
 pub mod hypothesis;
 pub mod replay;

@@ -334,6 +334,34 @@ fn recordings_table(d: &Diagnosis) -> String {
     table(&RECORDING_HEAD, &recording_rows(d))
 }
 
+/// The findings of the data by itself, one line each with its recording.
+fn finding_lines(report: &Value) -> Vec<String> {
+    report["findings"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|f| {
+            format!(
+                "{}: {}",
+                f["recording"].as_str().unwrap_or(""),
+                f["text"].as_str().unwrap_or("")
+            )
+        })
+        .collect()
+}
+
+fn findings_section(report: &Value) -> String {
+    let lines = finding_lines(report);
+    if lines.is_empty() {
+        return String::new();
+    }
+    let items: String = lines
+        .iter()
+        .map(|l| format!("<li>{}</li>", esc(l)))
+        .collect();
+    format!("<h2>What the data says by itself</h2><p>Checks of the measured channels against balances every rig obeys, before any fit:</p><ul>{items}</ul>")
+}
+
 /// How sure: the probability space with the notes on moved weight, and the alternatives.
 fn how_sure(report: &Value) -> String {
     let mut s = String::from("<h2>How sure</h2>");
@@ -533,6 +561,7 @@ pub fn html(
         esc(&headline(d))
     ));
     s.push_str(&summary(d, report, elapsed_s));
+    s.push_str(&findings_section(report));
     s.push_str(&how_sure(report));
     s.push_str(&model_sections(report));
     s.push_str(&where_and_next(d, report, dir)?);
@@ -573,6 +602,9 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     );
     if d.recordings.len() > 1 {
         md_table(&mut s, &RECORDING_HEAD, &recording_rows(d));
+    }
+    for f in finding_lines(report) {
+        line(&mut s, &format!("\n- found in the data: {f}"));
     }
     md_table(
         &mut s,

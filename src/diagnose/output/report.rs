@@ -332,6 +332,8 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
             "named_effects": f.hypothesis.effects().iter().map(|e| e.name()).collect::<Vec<_>>(),
             "parameters": parameters_map(f, false, &uncertain) })),
         "data_quality": data_quality(d),
+        "findings": d.findings.iter().map(|f| json!({ "kind": f.kind, "recording": f.recording, "text": f.text,
+            "measured": f.measured, "expected": f.expected, "suspect": f.suspect })).collect::<Vec<_>>(),
         "baseline": { "position_rms": d.baseline.position_rms, "fit_percent": d.baseline.fit_percent },
         "final": { "position_rms": d.final_metrics.position_rms, "fit_percent": d.final_metrics.fit_percent },
         "windows": windows,
