@@ -65,8 +65,6 @@ pub const PENALTY: f64 = 1.5;
 /// Log-weight per discovered term for the search among the library's terms: picking the best of
 /// some 700 is worth about ln 700 of chance fit.
 pub const TERM_SEARCH_PENALTY: f64 = 6.5;
-/// Suspects listed in the report: those explaining at least this share of the nominal excess.
-pub const SUSPECT_LISTED_PERCENT: f64 = 10.0;
 
 /// What kind of answer a hypothesis is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

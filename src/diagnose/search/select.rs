@@ -2,7 +2,6 @@
 //! the structure search (effects added one at a time, up to `compare::MAX_EFFECTS`), and a wrong
 //! stated value corrected with an effect on top; each by the selection rules of `evidence::compare`.
 
-use crate::diagnose::decision::rules;
 use crate::diagnose::evidence::compare::{self, Comparison};
 use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::{
@@ -57,6 +56,9 @@ const RECORDED_AS: [(usize, &str); 1] = [(
     crate::recording::format::SUPPLY_PRESSURE,
 )];
 
+/// Suspects listed in the report: those explaining at least this share of the nominal excess.
+pub const SUSPECT_LISTED_PERCENT: f64 = 10.0;
+
 /// A change below this share (of the value, or of half a linear range) is no change: such a
 /// suspect "would be" its stated value, and what it explains is the calibration's.
 const NO_CHANGE: f64 = 0.01;
@@ -65,7 +67,7 @@ impl Suspect {
     /// Whether the report lists it: it explains a share worth checking, with a value other than
     /// the stated one (hardware the sidecar lacks is a change by being there).
     pub fn listed(&self) -> bool {
-        if self.explains_percent < rules::SUSPECT_LISTED_PERCENT {
+        if self.explains_percent < SUSPECT_LISTED_PERCENT {
             return false;
         }
         if HARDWARE_SUSPECTS.contains(&self.index) {
