@@ -261,9 +261,10 @@ fn print_discovered(c: &Case, report: &Value) {
 }
 
 /// What every report must hold, whatever the case: the final model never worse than the nominal
-/// one in any channel's held-out residual, nothing carried at a bound, no two carried terms
-/// acting alike, no declared value reported as calibrated at the middle of its range (where the
-/// calibration starts), and a named verdict that leaves a residual says what is still missing.
+/// one in any channel's held-out residual, nothing carried at a bound or with zero in its
+/// interval, no two carried terms acting alike, no declared value reported as calibrated at the
+/// middle of its range (where the calibration starts), and a named verdict that leaves a
+/// residual says what is still missing.
 fn report_failures(d: &Diagnosis) -> Vec<String> {
     use hydrowave::diagnose::{evidence::compare, search::discover};
     let mut f = vec![];
@@ -280,6 +281,11 @@ fn report_failures(d: &Diagnosis) -> Vec<String> {
     for (t, slot) in d.final_fit.hypothesis.term_slots() {
         if d.final_fit.at_either_bound(slot + 1) {
             f.push(format!("a discovered term carried at its bound: {t:?}"));
+        }
+        if d.final_fit.interval_contains_zero(slot + 1) {
+            f.push(format!(
+                "a discovered term carried with zero in its interval: {t:?}"
+            ));
         }
     }
     if let Some(a) = d

@@ -701,6 +701,14 @@ impl Fitted {
         })
     }
 
+    /// Whether the 95 % interval of the fitted parameter `index` contains zero: the data cannot
+    /// tell the term it scales from no term at all.
+    pub fn interval_contains_zero(&self, index: usize) -> bool {
+        self.parameter_values()
+            .iter()
+            .any(|&(i, _, (lo, hi))| i == index && lo <= 0.0 && hi >= 0.0)
+    }
+
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),

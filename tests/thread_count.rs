@@ -1,0 +1,34 @@
+//! A diagnosis does not depend on how many threads run it: report.json is the same, byte for
+//! byte, on one thread and on two (the fits run in parallel; every result is ordered by what it
+//! is, never by when it finished).
+use hydrowave::diagnose::{diagnose, output::report::report_json};
+use hydrowave::emulator::{suites, synthesize};
+use hydrowave::recording::Recording;
+
+fn report_on(threads: usize, rec: &Recording) -> String {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let d = pool.install(|| diagnose(std::slice::from_ref(rec), &|_: &str| {}).unwrap());
+    serde_json::to_string_pretty(&report_json(&d, rec)).unwrap()
+}
+
+#[test]
+fn one_thread_and_two_write_the_same_report() {
+    let dir = std::env::temp_dir().join(format!("hydrowave-threads-{}", std::process::id()));
+    // A wrong stated value beside an effect (suspects, a corrected fit) and two effects at once
+    // (the structure search).
+    for name in ["dead_time_and_wrong_pto_damping", "pair_dead_time_leakage"] {
+        let spec = suites::trust_suite(8.0)
+            .into_iter()
+            .find(|s| s.name == name)
+            .unwrap();
+        let rec = Recording::read(&synthesize(&spec, &dir).unwrap()).unwrap();
+        let (one, two) = (report_on(1, &rec), report_on(2, &rec));
+        assert!(
+            one == two,
+            "{name}: the reports differ between 1 and 2 threads"
+        );
+    }
+}
