@@ -29,6 +29,17 @@ pub struct Suspect {
 }
 
 impl Suspect {
+    /// Parameter `index` stated in `stated`, fitted alone as `f`, against the `nominal` model.
+    fn of(index: usize, stated: &Parameters, nominal: &Fitted, f: Fitted) -> Suspect {
+        Suspect {
+            stated: stated.get(index),
+            would_be: f.params.get(index),
+            explains_percent: compare::explains_percent(nominal, &f),
+            index,
+            fit: f,
+        }
+    }
+
     /// Whether its value moved far enough from the stated one to be a mistake in the test log:
     /// by `WRONG_VALUE_CHANGE` of itself, or of its range where that is linear (a stated zero).
     pub fn moved(&self) -> bool {
@@ -170,13 +181,7 @@ pub fn fit_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             if overruled(data, index, f.params.get(index)) {
                 return None;
             }
-            Some(Suspect {
-                stated: rec.params.get(index),
-                would_be: f.params.get(index),
-                explains_percent: compare::explains_percent(nominal, &f),
-                index,
-                fit: f,
-            })
+            Some(Suspect::of(index, &rec.params, nominal, f))
         })
         .collect();
     out.sort_by(|a, b| a.fit.train.rss.total_cmp(&b.fit.train.rss));
@@ -200,13 +205,7 @@ pub fn fit_hardware_suspects(data: &Dataset, nominal: &Fitted) -> Vec<Suspect> {
             let f = fit(data, h, &[start])?;
             Comparison::of(data, &f, nominal)
                 .convincing()
-                .then(|| Suspect {
-                    stated: rec.params.get(index),
-                    would_be: f.params.get(index),
-                    explains_percent: compare::explains_percent(nominal, &f),
-                    index,
-                    fit: f,
-                })
+                .then(|| Suspect::of(index, &rec.params, nominal, f))
         })
         .collect();
     out.sort_by(|a, b| a.fit.train.rss.total_cmp(&b.fit.train.rss));
