@@ -100,7 +100,7 @@ fn load_not_held(rec: &Recording) -> Option<Finding> {
     let (a_a, a_b) = piston_areas(p);
     let weight =
         p.get(param::LOAD_MASS) * STANDARD_GRAVITY_M_S2 * p.get(param::LOAD_INCLINATION).sin();
-    let full = p.get(param::SUPPLY_PRESSURE) * a_a.max(a_b);
+    let full = crate::model::consistency::full_force_n(p);
     if at_port || stated_holding || weight.abs() < WEIGHT_SHARE * full {
         return None;
     }
