@@ -70,9 +70,9 @@ class Report:
     beyond the vocabulary, with their description in words), ``suspect_parameters`` (stated
     values that may be wrong, a DataFrame), ``next_test`` (the valve command of the test that
     would decide, a DataFrame indexed by time, or None), ``fitted_parameters`` (the named
-    effects' and the correction terms' values), ``calibrated_parameters`` (uncertain nominal ones), ``undetermined_parameters`` (declared
-    values the data cannot decide),
-    ``still_missing``; ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
+    effects' and the correction terms' values), ``calibrated_parameters`` (uncertain nominal
+    ones), ``undetermined_parameters`` (declared values the data cannot decide), ``findings``
+    (what the data says by itself, before any fit), ``still_missing``; ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
     fitted model. In Jupyter the report shows inline.
     """
 
@@ -91,6 +91,7 @@ class Report:
         self.fitted_parameters: dict = dict(d.get("fitted_parameters") or {})
         self.calibrated_parameters: dict = dict(d.get("calibrated_parameters") or {})
         self.undetermined_parameters: list = list(d.get("undetermined_parameters") or [])
+        self.findings: list = list(d.get("findings") or [])
         self.still_missing: dict = dict(d.get("still_missing") or {})
         self.unexplained: bool = bool(d.get("unexplained"))
         self.calibrated_fmu: Path = self.folder / d.get("calibrated_fmu", "HydroWave.fmu")
