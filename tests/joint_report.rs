@@ -58,7 +58,13 @@ fn a_joint_diagnosis_reports_every_recording_and_no_undetermined_calibration() {
     let md = html::markdown(&d, &r, 1.0);
     assert!(md.starts_with("# Diagnosis of joint_steps.csv + joint_triangle.csv"));
     assert!(md.contains("| joint_triangle.csv |"), "{md}");
-    let page = html::html(&d, &r, &std::env::temp_dir(), 1.0).unwrap();
+    let page = html::html(
+        &d,
+        &r,
+        &std::env::temp_dir().join("hydrowave-joint-no-plots"),
+        1.0,
+    )
+    .unwrap();
     assert!(page.contains("<h1>Diagnosis of joint_steps.csv + joint_triangle.csv</h1>"));
     assert!(page.contains("<b>joint_triangle.csv</b>"));
 

@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference");
 
-/// D4 as a recording whose `pressure_b` is what a sensor at port B read; `at` goes in its sidecar.
-fn d4_recording(at: Option<&str>) -> PathBuf {
+/// D4 as a recording whose `pressure_b` is what a sensor at port B read; `at` goes in its
+/// sidecar. Each test writes its own folder (`tag`): the tests run at once.
+fn d4_recording(at: Option<&str>, tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(
-        "hydrowave-port-{}-{}",
+        "hydrowave-port-{}-{}-{tag}",
         std::process::id(),
         at.unwrap_or("none")
     ));
@@ -57,7 +58,7 @@ fn d4_recording(at: Option<&str>) -> PathBuf {
 }
 
 fn worst_pressure_b(at: Option<&str>) -> f64 {
-    let rec = Recording::read(&d4_recording(at)).unwrap();
+    let rec = Recording::read(&d4_recording(at, "compared")).unwrap();
     let trace = replay(&rec, &rec.params, rec.len()).unwrap();
     let measured = rec.channel("pressure_b").unwrap();
     trace
@@ -79,7 +80,7 @@ fn a_sensor_at_the_port_is_compared_with_the_port_pressure() {
 
 #[test]
 fn at_is_refused_on_a_sensor_that_is_no_pressure() {
-    let csv = d4_recording(Some("port"));
+    let csv = d4_recording(Some("port"), "refused");
     let side = csv.with_extension("json");
     let text = std::fs::read_to_string(&side).unwrap().replace(
         "\"pressure_b\": {",
