@@ -572,33 +572,33 @@ pub fn discover(
     })
 }
 
-/// `f` without the terms whose coefficient's interval contains zero, and those whose
-/// coefficient ended at the limit of its range (or whose interval reaches it), refitted: a term at its limit says the form is not what is missing (or not
+/// `f` without the terms whose coefficient ended at the limit of its range (or whose interval
+/// reaches it), and then those whose interval contains zero, refitted: a term at its limit says the form is not what is missing (or not
 /// alone), and is never carried. A term
 /// at the balance's typical size is first fitted again with the rig's reach as its range, and
 /// kept if it then convinces over the model without it. None when no term is left.
 fn without_terms_at_bound(data: &Dataset, mut f: Fitted, nominal: &Fitted) -> Option<Fitted> {
     loop {
         let slots = f.hypothesis.term_slots();
-        // A coefficient whose interval contains zero is no term the data supports: dropped,
-        // never widened (a wider range cannot give it a sign).
         if let Some(&(t, _)) = slots
             .iter()
-            .find(|(_, slot)| f.interval_contains_zero(slot + 1))
+            .find(|(_, slot)| f.at_either_bound(slot + 1) || f.interval_reaches_an_end(slot + 1))
         {
-            f = without(data, &f, Member::Term(t))?;
+            f = match with_wider_range(data, &f, t, nominal) {
+                Some(wide) => wide,
+                None => without(data, &f, Member::Term(t))?,
+            };
             continue;
         }
+        // Inside its range, a coefficient whose interval contains zero is no term the data
+        // supports. (At a bound its interval says nothing yet: the wider range decides.)
         let Some(&(t, _)) = slots
             .iter()
-            .find(|(_, slot)| f.at_either_bound(slot + 1) || f.interval_reaches_an_end(slot + 1))
+            .find(|(_, slot)| f.interval_contains_zero(slot + 1))
         else {
             break;
         };
-        f = match with_wider_range(data, &f, t, nominal) {
-            Some(wide) => wide,
-            None => without(data, &f, Member::Term(t))?,
-        };
+        f = without(data, &f, Member::Term(t))?;
     }
     (!f.hypothesis.terms().is_empty()).then_some(f)
 }
