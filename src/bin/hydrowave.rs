@@ -547,7 +547,8 @@ fn run_diagnose(
         }
     }
     println!(
-        "position RMS {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
+        "position RMS{} {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
+        d.figures_of(),
         mm(d.baseline.position_rms),
         mm(d.final_metrics.position_rms),
         d.baseline.position_rms / d.final_metrics.position_rms.max(1e-300),

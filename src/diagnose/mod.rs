@@ -161,6 +161,16 @@ impl Diagnosis {
             .join(" + ")
     }
 
+    /// What the headline figures (`baseline`, `final_metrics`) are of, said where several
+    /// recordings were diagnosed: the first one's.
+    pub fn figures_of(&self) -> &'static str {
+        if self.recordings.len() > 1 {
+            " of the first recording"
+        } else {
+            ""
+        }
+    }
+
     /// The named effects, most important first, or "none".
     pub fn named_label(&self) -> String {
         if self.named.is_empty() {

@@ -303,8 +303,8 @@ fn summary(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     } else {
         String::new()
     };
-    format!("<p>Position RMS {} (nominal) &rarr; {} (final); position noise {}; nominal residual {:.1} x noise (worst channel).{} {} rows, {} simulations, {:.1} s.</p>",
-        mm(d.baseline.position_rms), mm(d.final_metrics.position_rms), mm(d.position_noise), d.noise_ratio,
+    format!("<p>Position RMS{} {} (nominal) &rarr; {} (final); position noise {}; nominal residual {:.1} x noise (worst channel).{} {} rows, {} simulations, {:.1} s.</p>",
+        d.figures_of(), mm(d.baseline.position_rms), mm(d.final_metrics.position_rms), mm(d.position_noise), d.noise_ratio,
         esc(&left), d.recordings.iter().map(|r| r.rows).sum::<usize>(), d.simulations, elapsed_s)
         + &recordings_table(d)
 }
@@ -592,7 +592,8 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     line(
         &mut s,
         &format!(
-            "Position RMS {} -> {}; noise {}; {} simulations, {:.1} s.",
+            "Position RMS{} {} -> {}; noise {}; {} simulations, {:.1} s.",
+            d.figures_of(),
             mm(d.baseline.position_rms),
             mm(d.final_metrics.position_rms),
             mm(d.position_noise),
