@@ -274,10 +274,8 @@ fn screen(recs: &mut [Recording]) -> Vec<DataQuality> {
     let mut found: Vec<DataQuality> = recs.iter_mut().map(quality::screen).collect();
     for (rec, q) in recs.iter_mut().zip(found.iter_mut()) {
         q.start_from_first_row = rec.start.from_first_row.clone();
-        if let Some(window) = evidence::replay::settling_s(rec) {
-            let volts = evidence::replay::fit_controller_integral(rec, &rec.params, window);
-            rec.start.controller_integral_v = volts.unwrap_or(0.0);
-            quality::leave_out_start(rec, window);
+        let params = rec.params.clone();
+        if let Some(window) = evidence::replay::settle_moving_start(rec, &params) {
             q.left_out_at_start_s = window;
         }
     }
@@ -347,7 +345,7 @@ fn correct(
         };
         let measured = rec.channel("position").unwrap_or(&[]);
         results.push(RecordingResult {
-            name: file_name(rec),
+            name: rec.file_name(),
             rows: rec.len(),
             quality: q,
             baseline: metrics(measured, &before.position, 0..rec.len()),
@@ -404,13 +402,6 @@ fn localise(rec: &Recording, nominal: &Trace, corrected: &Trace, v_cap: f64) -> 
         regimes::rms_by_regime(&windows, &before),
         regimes::rms_by_regime(&windows, &after),
     )
-}
-
-fn file_name(rec: &Recording) -> String {
-    rec.csv
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
 }
 
 /// Stage: a stated value in play (its fit is the most probable hypothesis tried, or close to it)
@@ -685,7 +676,7 @@ fn diagnose_stages(
     fitted.extend(discoveries.iter().map(|d| &d.fit));
     fitted.extend(all_suspects.iter().map(|s| &s.fit));
     Ok(Diagnosis {
-        recording: file_name(&recs[0]),
+        recording: recs[0].file_name(),
         train: data.parts[0].train.clone(),
         heldout_rows: data.parts[0].held.clone(),
         position_noise: recs[0].noise("position"),

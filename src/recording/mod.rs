@@ -50,6 +50,14 @@ impl Recording {
         self.sensors.get(name).and_then(|s| s.at) == Some(format::SensorAt::Port)
     }
 
+    /// The CSV's file name, as reports name the recording.
+    pub fn file_name(&self) -> String {
+        self.csv
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    }
+
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
         self.channels.get(name).map(|v| v.as_slice())
     }

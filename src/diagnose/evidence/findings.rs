@@ -19,7 +19,7 @@
 use crate::model::chamber::piston_areas;
 use crate::model::params::param;
 use crate::model::rod::STANDARD_GRAVITY_M_S2;
-use crate::recording::{format, Mode, Recording};
+use crate::recording::{format, quality, Mode, Recording};
 
 /// Below this share of the weight carried, the pressures do not hold the load.
 const HELD_SHARE: f64 = 0.5;
@@ -63,11 +63,9 @@ pub fn findings(recs: &[Recording]) -> Vec<Finding> {
         .collect()
 }
 
-fn name(rec: &Recording) -> String {
-    rec.csv
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
+/// Half the span of the velocity's central difference: 10 ms of rows, at the recording's rate.
+fn half_span_rows(rec: &Recording) -> usize {
+    ((0.01 * quality::rate_hz(&rec.time)).round() as usize).max(1)
 }
 
 /// Velocity and acceleration by central differences over `half` rows each side.
@@ -104,8 +102,7 @@ fn load_not_held(rec: &Recording) -> Option<Finding> {
     if at_port || stated_holding || weight.abs() < WEIGHT_SHARE * full {
         return None;
     }
-    let rate = (rec.len() as f64 - 1.0) / (rec.time[rec.len() - 1] - rec.time[0]);
-    let half = ((0.01 * rate).round() as usize).max(1);
+    let half = half_span_rows(rec);
     let mass = p.get(param::LOAD_MASS);
     let damping = p.get(param::PTO_DAMPING) + p.get(param::LOAD_VISCOUS_FRICTION);
     let mut steady = 0;
@@ -132,10 +129,13 @@ fn load_not_held(rec: &Recording) -> Option<Finding> {
     if carried.len() < STEADY_ROWS.max(steady / 10) {
         return None;
     }
-    let (c, d) = (median(&mut carried), median(&mut demanded));
+    let (c, d) = (
+        quality::median(&mut carried),
+        quality::median(&mut demanded),
+    );
     Some(Finding {
         kind: "load_not_held",
-        recording: name(rec),
+        recording: rec.file_name(),
         text: format!(
             "on {} of {steady} rows of steady motion the recorded pressures carry less than half of what the weight and the PTO demand (median {} against {}): the pressures cannot hold the load as stated; a load-holding (counterbalance) valve between the sensors and the chamber, sensors that are not at the chambers (say \"at\": \"port\" in the sidecar), or a stated load.mass or load.inclination that is wrong",
             carried.len(),
@@ -146,11 +146,6 @@ fn load_not_held(rec: &Recording) -> Option<Finding> {
         expected: d,
         suspect: Some("counterbalance.cracking_pressure"),
     })
-}
-
-fn median(x: &mut [f64]) -> f64 {
-    x.sort_by(f64::total_cmp);
-    x[x.len() / 2]
 }
 
 /// Rows where an open-loop command has held its value long enough for the spool to settle
@@ -206,7 +201,7 @@ fn feedback_not_command(rec: &Recording) -> Option<Finding> {
     }
     Some(Finding {
         kind: "spool_feedback_not_command",
-        recording: name(rec),
+        recording: rec.file_name(),
         text: format!(
             "where the command has settled ({} rows), the spool feedback reads {gain:.3} x the command {:+.3} V ({:.0} x its noise of {:.3} V): the settled spool follows the command exactly in the model, so this is the feedback sensor's offset or gain (or a null bias of the valve), not an effect",
             rows.len(),
@@ -240,9 +235,9 @@ fn metered_rows(rec: &Recording) -> Option<Vec<Metered>> {
     );
     let supply = rec.channel(format::SUPPLY_PRESSURE);
     let (a_a, a_b) = piston_areas(p);
-    let rate = (rec.len() as f64 - 1.0) / (rec.time[rec.len() - 1] - rec.time[0]);
-    let half = ((0.01 * rate).round() as usize).max(1);
-    let v_floor = 10.0 * rec.noise(format::POSITION) * rate / (2 * half) as f64;
+    let half = half_span_rows(rec);
+    let v_floor =
+        10.0 * rec.noise(format::POSITION) * quality::rate_hz(&rec.time) / (2 * half) as f64;
     let d = derivatives(&rec.time, y, half);
     let rows = settled_rows(rec, command)
         .into_iter()
@@ -336,7 +331,7 @@ fn flow_ignores_drop(rec: &Recording) -> Option<Finding> {
     let l_min = |q: f64| q * 60e3;
     Some(Finding {
         kind: "flow_ignores_pressure_drop",
-        recording: name(rec),
+        recording: rec.file_name(),
         text: format!(
             "at one command the flow follows the drop across the valve's inlet edge as drop^{exponent:.2}, where an orifice's follows drop^0.5 ({} steady rows; at {u:.2} V either way, {:.1} L/min across {:.1} bar and {:.1} L/min across {:.1} bar): a pressure compensator keeps the flow, which the sidecar does not state (valve.compensator_margin)",
             rows.len(),

@@ -153,6 +153,16 @@ pub fn settling_s(rec: &Recording) -> Option<f64> {
     Some(5.0 * tau)
 }
 
+/// A closed-loop log that starts with the rod moving: the rig controller's integral at the first
+/// row fitted under `params`, and the settling that history still shapes left out of every
+/// measured channel. Returns the seconds left out (None: the log starts at rest or in open loop).
+pub fn settle_moving_start(rec: &mut Recording, params: &Parameters) -> Option<f64> {
+    let window = settling_s(rec)?;
+    rec.start.controller_integral_v = fit_controller_integral(rec, params, window).unwrap_or(0.0);
+    crate::recording::quality::leave_out_start(rec, window);
+    Some(window)
+}
+
 /// The controller integral at a closed-loop log's first row that brings the nominal model's
 /// position nearest the measured one over the rows from `from_s` on, by Gauss-Newton (the
 /// position is nearly linear in it: a few steps of two replays each). A start value, like the

@@ -3,12 +3,12 @@
 //! recording of the same rig, replayed from that recording's own inputs and sidecar, and
 //! compared channel by channel with the model before calibration.
 
-use crate::diagnose::evidence::replay::{fit_controller_integral, replay, settling_s, Trace};
+use crate::diagnose::evidence::replay::{replay, settle_moving_start, Trace};
 use crate::diagnose::Diagnosis;
 use crate::files::FileError;
 use crate::model::params::{variable_by_name, VARIABLES};
 use crate::model::Parameters;
-use crate::recording::quality::{leave_out_start, MEASURED};
+use crate::recording::quality::MEASURED;
 use crate::recording::Recording;
 use serde_json::{json, Map, Value};
 use std::path::Path;
@@ -132,11 +132,7 @@ fn with_learned(rec: &Recording, learned: &[(String, f64)]) -> Result<Parameters
 /// with the rod moving gets its controller integral fitted and its settling time left out.
 fn replayed(rec: &Recording, params: &Parameters) -> Result<(Trace, Recording), FileError> {
     let mut rec = rec.clone();
-    if let Some(window) = settling_s(&rec) {
-        rec.start.controller_integral_v =
-            fit_controller_integral(&rec, params, window).unwrap_or(0.0);
-        leave_out_start(&mut rec, window);
-    }
+    settle_moving_start(&mut rec, params);
     let trace = replay(&rec, params, rec.len()).map_err(|e| {
         FileError::Content(format!(
             "the model cannot replay {}: {e}",
@@ -174,11 +170,7 @@ pub fn validate(rec: &Recording, learned: &[(String, f64)]) -> Result<Validation
         })
         .collect();
     Ok(Validation {
-        recording: rec
-            .csv
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
+        recording: rec.file_name(),
         rows: rec.len(),
         channels,
     })
