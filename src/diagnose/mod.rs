@@ -521,18 +521,7 @@ fn without_bound_values(data: &Dataset, f: Fitted) -> Fitted {
     if at_bound.is_empty() {
         return f;
     }
-    let keep = |i: &usize| !at_bound.contains(&data.uncertain[*i].index);
-    let held = Dataset {
-        uncertain: (0..data.uncertain.len())
-            .filter(keep)
-            .map(|i| data.uncertain[i])
-            .collect(),
-        uncertain_start: (0..data.uncertain.len())
-            .filter(keep)
-            .map(|i| data.uncertain_start[i])
-            .collect(),
-        ..data.clone()
-    };
+    let held = data.keeping_uncertain(|i| !at_bound.contains(&data.uncertain[i].index));
     let start: Vec<f64> = f
         .free
         .iter()
@@ -597,6 +586,7 @@ fn diagnose_stages(
     let mut data = Dataset::new(&recs);
     data.cancel = cancel;
     let nominal = calibrate(&data)?;
+    data.calibrated = nominal.values.clone();
     progress.advance("calibrate", 1.0, "nominal model replayed");
     let n_effects = effects::ALL.len() as f64;
     let singles = select::fit_singles(&data, &|name| {

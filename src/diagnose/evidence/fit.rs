@@ -43,6 +43,21 @@ const MODEL_FORM: f64 = 0.05;
 /// integrator's own error (relative 1e-4) does not drown the derivative.
 const FD_STEP: f64 = 1e-2;
 
+/// Function evaluations per free coordinate (plus one) a descent may take: the crate's
+/// patience.
+const PATIENCE: usize = 12;
+
+/// The damping a polishing step tries, in turn, relative to the curvature's diagonal: the
+/// first is nearly Gauss-Newton, the last nearly a short gradient step.
+const POLISH_DAMPING: [f64; 3] = [1e-3, 1e-1, 1e1];
+
+/// A training span longer than `COARSE_FROM_S` is fitted coarse to fine: its first
+/// `COARSE_SPAN_S` choose the start and carry the descent (a quarter or less of the
+/// integration), the whole span finishes it. Shorter logs (every synthetic suite and shared
+/// tier recording) are fitted on all their rows at once, as before.
+pub const COARSE_SPAN_S: f64 = 15.0;
+pub const COARSE_FROM_S: f64 = 30.0;
+
 /// Starts lie within tanh(2.5) = 0.987 of the range's middle-to-bound distance.
 const START_THETA: f64 = 2.5;
 
@@ -89,9 +104,19 @@ pub struct Dataset<'a> {
     /// Where every fit starts the uncertain parameters: the middle of their ranges (a start at the
     /// nominal calibration would carry its bias, often a bound, into every hypothesis).
     pub uncertain_start: Vec<f64>,
+    /// Where the calibration of the nominal model left them (empty until it ran): every later
+    /// fit also starts there, so that a hypothesis that contains the nominal model starts no
+    /// worse than the baseline it is measured from.
+    pub calibrated: Vec<f64>,
     /// Set from another thread to stop: every later simulation is refused, so the stages run
     /// out quickly and the caller reports the cancellation.
     pub cancel: Option<&'a AtomicBool>,
+    /// How the fits' replays get their integrator's Jacobian: afresh at every step, except on a
+    /// coarse window (`coarse`), whose optimum only starts the descent on every row.
+    pub jacobians: Jacobians,
+    /// A training span longer than this is fitted coarse to fine (`COARSE_FROM_S`; infinite:
+    /// every fit descends on all its rows).
+    pub coarse_from_s: f64,
 }
 
 /// Adds a channel's sum of squares `s` over `n` rows to its entry of `per` (a channel recorded
@@ -184,8 +209,12 @@ impl<'a> Dataset<'a> {
                 let span = rec.time[window - 1] - rec.time[0];
                 let block_rows = ((BLOCK_S / span * window as f64).round() as usize).max(8);
                 let half = split / 2;
+                // A long log's screen, like its coarse fits, sees its first `COARSE_SPAN_S`.
                 let start_end = if rec.time[half] - rec.time[0] >= SCREEN_START_MIN_S {
-                    half
+                    half.min(
+                        rec.time
+                            .partition_point(|&t| t - rec.time[0] <= COARSE_SPAN_S),
+                    )
                 } else {
                     split
                 };
@@ -207,7 +236,57 @@ impl<'a> Dataset<'a> {
             parts,
             uncertain,
             uncertain_start,
+            calibrated: vec![],
             cancel: None,
+            jacobians: Jacobians::EveryStep,
+            coarse_from_s: COARSE_FROM_S,
+        }
+    }
+
+    /// The same data with each training span cut to its first `COARSE_SPAN_S` and replayed with
+    /// kept Jacobians, when one lasts longer than `coarse_from_s` (else None: the data is fitted
+    /// as it is).
+    pub fn coarse(&self) -> Option<Dataset<'a>> {
+        let span = |p: &Part, rows: &Range<usize>| {
+            rows.end
+                .checked_sub(1)
+                .map_or(0.0, |last| p.rec.time[last] - p.rec.time[rows.start])
+        };
+        if !self
+            .parts
+            .iter()
+            .any(|p| span(p, &p.train) > self.coarse_from_s)
+        {
+            return None;
+        }
+        let mut coarse = self.clone();
+        coarse.jacobians = Jacobians::Kept;
+        for p in &mut coarse.parts {
+            let t0 = p.rec.time[p.train.start];
+            let end = p.rec.time[p.train.clone()].partition_point(|&t| t - t0 <= COARSE_SPAN_S);
+            p.train = p.train.start..p.train.start + end.max(1);
+        }
+        Some(coarse)
+    }
+
+    /// The same data with only the uncertain parameters at the positions `keep` accepts (the
+    /// others held at their stated values).
+    pub fn keeping_uncertain(&self, keep: impl Fn(usize) -> bool) -> Dataset<'a> {
+        let pick = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .enumerate()
+                .filter(|(i, _)| keep(*i))
+                .map(|(_, &x)| x)
+                .collect()
+        };
+        Dataset {
+            uncertain: (0..self.uncertain.len())
+                .filter(|&i| keep(i))
+                .map(|i| self.uncertain[i])
+                .collect(),
+            uncertain_start: pick(&self.uncertain_start),
+            calibrated: pick(&self.calibrated),
+            ..self.clone()
         }
     }
 
@@ -248,7 +327,7 @@ impl<'a> Dataset<'a> {
         values: &[f64],
         which: Rows,
     ) -> Option<Prediction> {
-        self.predict_rows_by(h, free, values, which, Jacobians::EveryStep)
+        self.predict_rows_by(h, free, values, which, self.jacobians)
     }
 
     fn predict_rows_by(
@@ -765,7 +844,8 @@ fn bic(rss: f64, n: usize, k: usize) -> f64 {
 }
 
 /// The start points: column i of the scan takes each parameter's i-th point (or its current
-/// value), plus the caller's.
+/// value), with the uncertain parameters at the middle of their ranges and, once the nominal
+/// model is calibrated, again at its values; plus the caller's.
 fn start_points(
     data: &Dataset,
     free: &[FitParameter],
@@ -773,21 +853,28 @@ fn start_points(
     extra: &[Vec<f64>],
 ) -> Vec<Vec<f64>> {
     let n_scan = free.iter().map(|p| p.scan.len()).max().unwrap_or(1).max(1);
-    let start_of = |p: &FitParameter| {
+    let mut sets = vec![&data.uncertain_start];
+    if !data.calibrated.is_empty() && !data.uncertain.is_empty() {
+        sets.push(&data.calibrated);
+    }
+    let start_of = |p: &FitParameter, set: &[f64]| {
         match data.uncertain.iter().position(|u| u.index == p.index) {
-            Some(u) => data.uncertain_start[u],
+            Some(u) => set[u],
             // Inside the range, away from the bounds where the tanh map has no slope.
             None => p.coordinate_of(base).clamp(p.lo, p.hi),
         }
     };
-    let mut starts: Vec<Vec<f64>> = (0..n_scan)
-        .map(|i| {
-            free.iter()
-                .map(|p| match p.scan.len() {
-                    0 => start_of(p),
-                    m => p.scan[i.min(m - 1)],
-                })
-                .collect()
+    let mut starts: Vec<Vec<f64>> = sets
+        .iter()
+        .flat_map(|set| {
+            (0..n_scan).map(move |i| {
+                free.iter()
+                    .map(|p| match p.scan.len() {
+                        0 => start_of(p, set),
+                        m => p.scan[i.min(m - 1)],
+                    })
+                    .collect()
+            })
         })
         .collect();
     starts.extend(extra.iter().cloned());
@@ -840,29 +927,52 @@ fn intervals(prob: &Problem, rss: f64, tau: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn minimize(prob: Problem) -> Problem {
+fn minimize(prob: Problem, patience: usize) -> Problem {
     LevenbergMarquardt::new()
-        .with_patience(12)
+        .with_patience(patience)
         .with_xtol(1e-5)
         .with_ftol(1e-6)
         .minimize(prob)
         .0
 }
 
-/// Fits `h` on the training rows: scan, Levenberg-Marquardt, interval, evidence.
+/// Fits `h` on the training rows: scan, Levenberg-Marquardt, interval, evidence. A long
+/// training span is fitted coarse to fine: scan and descent on its first
+/// `COARSE_SPAN_S`, then a short descent on all of it from there (`Dataset::coarse`).
 pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<Fitted> {
     let free = data.free(h);
     let base = data.parts[0].rec.params.clone();
-    let mut sims = 0;
     // A pair starts where its first member's fit ended: no scan.
     let starts = if h.effects().len() > 1 && !extra_starts.is_empty() {
         extra_starts.to_vec()
     } else {
         start_points(data, &free, &base, extra_starts)
     };
+    let (prob, sims) = match data.coarse() {
+        Some(coarse) => {
+            let (rough, coarse_sims) = descend(&coarse, h, &free, &starts, PATIENCE)?;
+            let start = rough.values_at(&rough.params());
+            let rough_sims = coarse_sims + *rough.simulations.borrow();
+            (polish(data, h, &free, &start), rough_sims)
+        }
+        None => descend(data, h, &free, &starts, PATIENCE)?,
+    };
+    evidence_of(data, h, &free, prob, sims)
+}
+
+/// The best of `starts` (and the midpoints to its neighbours), descended from: the problem at
+/// its optimum and the simulations it took.
+fn descend<'a>(
+    data: &'a Dataset<'a>,
+    h: &'a Hypothesis,
+    free: &'a [FitParameter],
+    starts: &[Vec<f64>],
+    patience: usize,
+) -> Option<(Problem<'a>, usize)> {
+    let mut sims = 0;
     let mut costs: Vec<f64> = vec![];
-    for s in &starts {
-        let prob = Problem::new(data, h, &free, s);
+    for s in starts {
+        let prob = Problem::new(data, h, free, s);
         costs.push(prob.cost());
         sims += *prob.simulations.borrow();
     }
@@ -878,35 +988,79 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
             .zip(starts[i_best].iter().zip(other))
             .map(|(p, (&a, &b))| to_value(p, 0.5 * (to_theta(p, a) + to_theta(p, b))))
             .collect();
-        let prob = Problem::new(data, h, &free, &mid);
+        let prob = Problem::new(data, h, free, &mid);
         let c = prob.cost();
         sims += *prob.simulations.borrow();
         if c < best.0 {
             best = (c, mid);
         }
     }
-    let best = Some(best);
-    let start = best.map(|b| b.1).unwrap_or_default();
-    let mut prob = Problem::new(data, h, &free, &start);
-    if !free.is_empty() {
-        prob = minimize(prob);
-        // A coordinate that ran into its bound may have been led there by the others' start: one
-        // more descent with it brought back inside, kept if it ends lower. A coordinate alone
-        // has no others; its scan already started it across its range.
-        let theta = prob.params();
-        if theta.len() > 1 && theta.iter().any(|t| t.abs() > PINNED_THETA) {
-            let again: Vec<f64> = free
-                .iter()
-                .zip(theta.iter())
-                .map(|(p, &t)| to_value(p, if t.abs() > PINNED_THETA { 0.0 } else { t }))
-                .collect();
-            let mut retry = minimize(Problem::new(data, h, &free, &again));
-            if retry.cost() < prob.cost() {
-                std::mem::swap(&mut prob, &mut retry);
-            }
-            sims += *retry.simulations.borrow();
+    let mut prob = Problem::new(data, h, free, &best.1);
+    if free.is_empty() {
+        return Some((prob, sims));
+    }
+    prob = minimize(prob, patience);
+    // A coordinate that ran into its bound may have been led there by the others' start: one
+    // more descent with it brought back inside, kept if it ends lower. A coordinate alone
+    // has no others; its scan already started it across its range.
+    let theta = prob.params();
+    if theta.len() > 1 && theta.iter().any(|t| t.abs() > PINNED_THETA) {
+        let again: Vec<f64> = free
+            .iter()
+            .zip(theta.iter())
+            .map(|(p, &t)| to_value(p, if t.abs() > PINNED_THETA { 0.0 } else { t }))
+            .collect();
+        let mut retry = minimize(Problem::new(data, h, free, &again), patience);
+        if retry.cost() < prob.cost() {
+            std::mem::swap(&mut prob, &mut retry);
+        }
+        sims += *retry.simulations.borrow();
+    }
+    Some((prob, sims))
+}
+
+/// A coarse optimum finished on every training row: one damped Gauss-Newton step, kept where
+/// it lowers the cost. From a coarse optimum the rest of a descent moves the values by far less
+/// than their intervals, at many Jacobians of the whole span; this takes one (which the
+/// interval then reuses when the step is refused).
+fn polish<'a>(
+    data: &'a Dataset<'a>,
+    h: &'a Hypothesis,
+    free: &'a [FitParameter],
+    start: &[f64],
+) -> Problem<'a> {
+    let mut prob = Problem::new(data, h, free, start);
+    let theta = prob.params();
+    let r = prob.residuals_at(&theta);
+    let j = prob.jacobian_at(&theta);
+    let (jtj, gradient) = (j.tr_mul(&j), j.tr_mul(&r));
+    let cost = r.norm_squared();
+    for damping in POLISH_DAMPING {
+        let mut a = jtj.clone();
+        for i in 0..a.nrows() {
+            a[(i, i)] += damping * jtj[(i, i)].max(1e-12);
+        }
+        let Some(step) = a.cholesky().map(|c| c.solve(&-&gradient)) else {
+            continue;
+        };
+        let next = &theta + step;
+        if prob.residuals_at(&next).norm_squared() < cost {
+            prob.theta = next;
+            break;
         }
     }
+    prob
+}
+
+/// The fitted hypothesis at `prob`'s optimum: interval, scores, prediction over the windows.
+fn evidence_of(
+    data: &Dataset,
+    h: &Hypothesis,
+    free: &[FitParameter],
+    prob: Problem,
+    mut sims: usize,
+) -> Option<Fitted> {
+    let base = &data.parts[0].rec.params;
     let theta = prob.params();
     let values = prob.values_at(&theta);
     let residual = prob.residuals_at(&theta);
@@ -918,8 +1072,8 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
         intervals(&prob, rss, tau)
     };
     sims += *prob.simulations.borrow();
-    let prediction = data.predict(h, &free, &values)?;
-    let params = apply(h, &free, &values, &base)?;
+    let prediction = data.predict(h, free, &values)?;
+    let params = apply(h, free, &values, base)?;
     let train = data.score(&prediction, Rows::Train);
     Some(Fitted {
         hypothesis: h.clone(),
@@ -928,7 +1082,7 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
         held: data.score(&prediction, Rows::Held),
         window: data.score(&prediction, Rows::Window),
         train,
-        free,
+        free: free.to_vec(),
         values,
         ci95,
         params,

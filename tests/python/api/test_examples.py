@@ -17,6 +17,25 @@ def test_tdms_example_reads_a_labview_log_and_diagnoses_it(tmp_path):
     assert abs(rec.columns["position"]).max() < 0.25 and rec.columns["pressure_a"].max() > 1e5
 
 
+def test_faster_example_calibrates_a_real_rig_on_one_half_and_predicts_the_other(tmp_path):
+    """The real fatigue rig (examples/faster): every rig value uncertain, calibrated on the first
+    half; the second half, never seen, is predicted better with what was learned."""
+    import hashlib
+
+    csv = ROOT / "examples" / "faster" / "faster.csv"
+    assert hashlib.sha256(csv.read_bytes()).hexdigest().startswith("fceef225f7cb83ea")
+    example = runpy.run_path(str(ROOT / "examples" / "faster" / "faster.py"))
+    report, table = example["main"](tmp_path)
+    position = table[table.channel == "position"].iloc[0]
+    assert position.learned_rms < 0.5 * position.stated_rms, position
+    # A calibration is a value the data chose, never the middle of a declared range.
+    ranges = example["UNCERTAIN"]
+    for name, value in report.calibrated_parameters.items():
+        lo, hi = ranges[name]
+        assert abs(value - 0.5 * (lo + hi)) > 0.01 * (hi - lo), (name, value)
+    assert set(report.calibrated_parameters) <= set(ranges)
+
+
 def report_sidecar(folder):
     import json
 
