@@ -19,7 +19,7 @@ use hydrowave::diagnose::{diagnose, Diagnosis};
 use hydrowave::emulator::{
     foreign_suite, outside_suite, suite, synthesize, trust_suite, InputSignal, Spec,
 };
-use hydrowave::model::params::param;
+use hydrowave::model::params::{param, parameter_info};
 use hydrowave::recording::Recording;
 use rayon::prelude::*;
 use serde_json::Value;
@@ -322,8 +322,17 @@ fn failures(c: &Case) -> Vec<String> {
     f.extend(wrong_value_failures(&c.spec, &c.first));
     f.extend(contested_failures(c));
     f.extend(outside_failures(&c.spec, &c.first));
+    let declared: Vec<&str> = c
+        .first
+        .uncertain_indices()
+        .into_iter()
+        .map(|i| parameter_info(i).name)
+        .collect();
     for (name, report) in &c.reports {
         if let Some(why) = trust::contradiction(report) {
+            f.push(format!("{name}: {why}"));
+        }
+        if let Some(why) = trust::unaccounted(report, &declared) {
             f.push(format!("{name}: {why}"));
         }
     }

@@ -133,6 +133,9 @@ pub struct Diagnosis {
     pub unexplained: bool,
     /// What the final model leaves: worst channel, noise units RMS.
     pub still_missing: (&'static str, f64),
+    /// The declared values the data pushed to a bound of their range, held at the stated value
+    /// in the final model and the FMU (each with the bound it reached).
+    pub held_at_stated: Vec<fit::BoundReached>,
     /// What the recordings say by themselves, before any fit.
     pub findings: Vec<evidence::findings::Finding>,
     pub windows: Vec<Standout>,
@@ -510,31 +513,33 @@ fn final_model(
 /// `f` refitted with every declared (uncertain) value that ended at its bound held at the
 /// stated value instead: a bound is where the data pushed a value the sidecar limits, not a
 /// value to carry into the FMU. The refit keeps `f`'s structure and starts from its values.
-fn without_bound_values(data: &Dataset, f: Fitted) -> Fitted {
+/// Also returns every value so held, with the bound it reached (a refit may push another).
+fn without_bound_values(data: &Dataset, f: Fitted) -> (Fitted, Vec<fit::BoundReached>) {
     let uncertain = data.uncertain_indices();
-    let at_bound: Vec<usize> = f
+    let at_bound: Vec<fit::BoundReached> = f
         .bounds_reached(&uncertain)
-        .iter()
-        .map(|b| b.index)
-        .filter(|i| uncertain.contains(i))
+        .into_iter()
+        .filter(|b| uncertain.contains(&b.index))
         .collect();
     if at_bound.is_empty() {
-        return f;
+        return (f, vec![]);
     }
-    let held = data.keeping_uncertain(|i| !at_bound.contains(&data.uncertain[i].index));
+    let is_held = |index: usize| at_bound.iter().any(|b| b.index == index);
+    let held = data.keeping_uncertain(|i| !is_held(data.uncertain[i].index));
     let start: Vec<f64> = f
         .free
         .iter()
         .zip(&f.values)
-        .filter(|(p, _)| !at_bound.contains(&p.index))
+        .filter(|(p, _)| !is_held(p.index))
         .map(|(_, &v)| v)
         .collect();
-    let refit = fit::fit(&held, &f.hypothesis, &[start]);
-    match refit {
-        Some(r) if r.bounds_reached(&held.uncertain_indices()).is_empty() => r,
-        // Held once more where the refit pushed another value to its bound.
-        Some(r) => without_bound_values(&held, r),
-        None => f,
+    match fit::fit(&held, &f.hypothesis, &[start]) {
+        Some(r) => {
+            // Held once more where the refit pushed another value to its bound.
+            let (r, more) = without_bound_values(&held, r);
+            (r, at_bound.into_iter().chain(more).collect())
+        }
+        None => (f, vec![]),
     }
 }
 
@@ -651,7 +656,7 @@ fn diagnose_stages(
         },
     );
     let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
-    let final_fit = without_bound_values(&data, final_fit);
+    let (final_fit, held_at_stated) = without_bound_values(&data, final_fit);
     let (recordings, nominal_trace, corrected_trace) =
         correct(&recs, quality, &nominal, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");
@@ -675,6 +680,7 @@ fn diagnose_stages(
         noise_ratio: nominal.window.max_ratio(),
         unexplained: visible && compare::leaves_residual(&final_fit),
         still_missing: final_fit.window.worst_channel(),
+        held_at_stated,
         named: final_fit.hypothesis.effects().to_vec(),
         simulations: simulations(&fitted),
         recordings,

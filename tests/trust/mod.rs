@@ -142,3 +142,35 @@ pub fn contradiction(report: &Value) -> Option<String> {
         _ => None,
     }
 }
+
+/// A declared (uncertain) value the report does not account for, if there is one: each must be
+/// calibrated, undetermined, or held at its stated value at a bound, and only one of those.
+pub fn unaccounted(report: &Value, declared: &[&str]) -> Option<String> {
+    let names_in = |field: &str| -> Vec<String> {
+        report[field]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|v| v["name"].as_str().map(String::from))
+            .collect()
+    };
+    let calibrated: Vec<String> = report["calibrated_parameters"]
+        .as_object()
+        .map(|m| m.keys().cloned().collect())
+        .unwrap_or_default();
+    let (undetermined, held) = (
+        names_in("undetermined_parameters"),
+        names_in("declared_values_at_bound"),
+    );
+    declared.iter().find_map(|name| {
+        let count = [&calibrated, &undetermined, &held]
+            .iter()
+            .filter(|list| list.iter().any(|n| n == name))
+            .count();
+        (count != 1).then(|| {
+            format!(
+                "declared value {name} is in {count} of calibrated, undetermined, held at a bound"
+            )
+        })
+    })
+}

@@ -136,15 +136,12 @@ fn undetermined(f: &Fitted, uncertain: &[usize]) -> Vec<Value> {
         .collect()
 }
 
-/// The declared (uncertain) values that the nominal calibration pushed to a bound of their
-/// range: a finding about each value (its range, or the model, is off), held at the stated
-/// value in the final model and the FMU.
-fn held_at_stated(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
-    let free_in_final = |i: usize| d.final_fit.free.iter().any(|p| p.index == i);
-    d.nominal_fit
-        .bounds_reached(uncertain)
+/// The declared (uncertain) values that the data pushed to a bound of their range: a finding
+/// about each value (its range, or the model, is off), held at the stated value in the final
+/// model and the FMU.
+fn held_at_stated(d: &Diagnosis) -> Vec<Value> {
+    d.held_at_stated
         .iter()
-        .filter(|b| uncertain.contains(&b.index) && !free_in_final(b.index))
         .map(|b| {
             let info = parameter_info(b.index);
             json!({ "name": info.name, "bound": if b.lower { "lower" } else { "upper" },
@@ -318,7 +315,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "undetermined_parameters": undetermined(&d.final_fit, &uncertain),
         "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
         "bounds_reached": bounds_reached(d, &uncertain),
-        "declared_values_at_bound": held_at_stated(d, &uncertain),
+        "declared_values_at_bound": held_at_stated(d),
         "still_missing": still_missing(d),
         "discovered": discovered(d),
         "discovered_largest_alikeness": d.carried_discovery().and_then(|x| x.largest_alikeness),

@@ -33,7 +33,13 @@ def test_faster_example_calibrates_a_real_rig_on_one_half_and_predicts_the_other
     for name, value in report.calibrated_parameters.items():
         lo, hi = ranges[name]
         assert abs(value - 0.5 * (lo + hi)) > 0.01 * (hi - lo), (name, value)
-    assert set(report.calibrated_parameters) <= set(ranges)
+    # Every declared value is accounted for: calibrated, undetermined, or held at a bound.
+    import json
+
+    d = json.loads(report.to_json())
+    accounted = [*d["calibrated_parameters"], *(u["name"] for u in d["undetermined_parameters"]),
+                 *(h["name"] for h in d["declared_values_at_bound"])]
+    assert sorted(accounted) == sorted(ranges), accounted
 
 
 def report_sidecar(folder):
