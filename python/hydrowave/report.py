@@ -72,7 +72,10 @@ class Report:
     would decide, a DataFrame indexed by time, or None), ``fitted_parameters`` (the named
     effects' and the correction terms' values), ``calibrated_parameters`` (uncertain nominal
     ones), ``undetermined_parameters`` (declared values the data cannot decide), ``findings``
-    (what the data says by itself, before any fit), ``still_missing``; ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
+    (what the data says by itself, before any fit), ``still_missing``, ``leave_one_out`` (with
+    several recordings: each predicted by the final model fitted on the others, one row per
+    recording and measured channel: ``noise``, ``stated_rms``, ``learned_rms``, SI units);
+    ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
     fitted model. In Jupyter the report shows inline.
     """
 
@@ -93,6 +96,9 @@ class Report:
         self.undetermined_parameters: list = list(d.get("undetermined_parameters") or [])
         self.findings: list = list(d.get("findings") or [])
         self.still_missing: dict = dict(d.get("still_missing") or {})
+        self.leave_one_out: pd.DataFrame = pd.DataFrame(
+            [{"recording": r["recording"], **c} for r in d.get("leave_one_out") or [] for c in r["channels"]],
+            columns=["recording", "channel", "noise", "stated_rms", "learned_rms"])
         self.unexplained: bool = bool(d.get("unexplained"))
         self.calibrated_fmu: Path = self.folder / d.get("calibrated_fmu", "HydroWave.fmu")
         csv = self.folder / "next_test.csv"

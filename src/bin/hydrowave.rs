@@ -546,6 +546,16 @@ fn run_diagnose(
             );
         }
     }
+    for v in &d.leave_one_out {
+        if let Some(c) = v.channel("position") {
+            println!(
+                "  {} left out: position RMS {} with the stated values, {} fitted on the others",
+                v.recording,
+                mm(c.before_rms),
+                mm(c.after_rms)
+            );
+        }
+    }
     println!(
         "position RMS{} {} -> {} ({:.1}x), noise {}; {} simulations in {secs:.1} s",
         d.figures_of(),

@@ -34,6 +34,7 @@ use evidence::compare;
 use evidence::fit::{self, fit, Dataset, Fitted};
 use evidence::hypothesis::Hypothesis;
 use evidence::replay::{replay, Trace};
+use evidence::unseen::Validation;
 use search::discover;
 use search::select::{self, Structures, Suspect};
 use std::sync::Mutex;
@@ -136,6 +137,8 @@ pub struct Diagnosis {
     /// The declared values the data pushed to a bound of their range, held at the stated value
     /// in the final model and the FMU (each with the bound it reached).
     pub held_at_stated: Vec<fit::BoundReached>,
+    /// Each recording predicted by the final structure fitted on the others (with two or more).
+    pub leave_one_out: Vec<Validation>,
     /// What the recordings say by themselves, before any fit.
     pub findings: Vec<evidence::findings::Finding>,
     pub windows: Vec<Standout>,
@@ -217,7 +220,7 @@ pub struct Progress<'a> {
 }
 
 /// Expected share of the work of each stage (they add up to 100).
-const WORK: [(&str, f64); 10] = [
+const WORK: [(&str, f64); 11] = [
     ("screen", 1.0),
     ("calibrate", 3.0),
     ("fit effects", 32.0),
@@ -226,6 +229,7 @@ const WORK: [(&str, f64); 10] = [
     ("corrected", 6.0),
     ("discover", 10.0),
     ("next test", 2.0),
+    ("leave one out", 2.0),
     ("correct", 6.0),
     ("localise", 2.0),
 ];
@@ -543,6 +547,46 @@ fn without_bound_values(data: &Dataset, f: Fitted) -> (Fitted, Vec<fit::BoundRea
     }
 }
 
+/// Stage: leave one recording out. With several recordings, each is predicted from its own
+/// inputs by the final structure refitted on the others (declared values held as the final
+/// model holds them, the fit started from its values), against its stated values: what the
+/// calibration is worth on a run it did not see. Empty with one recording, or when the final
+/// model changes nothing.
+fn leave_one_out(recs: &[Recording], final_fit: &Fitted) -> Vec<Validation> {
+    use rayon::prelude::*;
+    if recs.len() < 2 || final_fit.free.is_empty() {
+        return vec![];
+    }
+    (0..recs.len())
+        .into_par_iter()
+        .filter_map(|left| {
+            let others: Vec<Recording> = (0..recs.len())
+                .filter(|&i| i != left)
+                .map(|i| recs[i].clone())
+                .collect();
+            let all = Dataset::new(&others);
+            let kept = |index: usize| final_fit.free.iter().any(|p| p.index == index);
+            let rest = all.keeping_uncertain(|i| kept(all.uncertain[i].index));
+            let h = &final_fit.hypothesis;
+            let start: Vec<f64> = rest
+                .free(h)
+                .iter()
+                .map(
+                    |p| match final_fit.free.iter().position(|q| q.index == p.index) {
+                        Some(k) => final_fit.values[k],
+                        None => 0.5 * (p.lo + p.hi),
+                    },
+                )
+                .collect();
+            let refit = fit::fit(&rest, h, &[start])?;
+            let uncertain = rest.uncertain_indices();
+            let undetermined = |i: usize| uncertain.contains(&i) && refit.undetermined(i);
+            let learned = evidence::unseen::changed(&refit.params, &others[0].params, undetermined);
+            evidence::unseen::validate(&recs[left], &learned).ok()
+        })
+        .collect()
+}
+
 /// The simulations every stage ran.
 fn simulations(parts: &[&Fitted]) -> usize {
     parts.iter().map(|f| f.simulations).sum()
@@ -657,6 +701,16 @@ fn diagnose_stages(
     );
     let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
     let (final_fit, held_at_stated) = without_bound_values(&data, final_fit);
+    let leave_one_out = leave_one_out(&recs, &final_fit);
+    progress.advance(
+        "leave one out",
+        1.0,
+        if leave_one_out.is_empty() {
+            "not needed (one recording, or nothing learned)"
+        } else {
+            "each recording predicted from the others"
+        },
+    );
     let (recordings, nominal_trace, corrected_trace) =
         correct(&recs, quality, &nominal, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");
@@ -681,6 +735,7 @@ fn diagnose_stages(
         unexplained: visible && compare::leaves_residual(&final_fit),
         still_missing: final_fit.window.worst_channel(),
         held_at_stated,
+        leave_one_out,
         named: final_fit.hypothesis.effects().to_vec(),
         simulations: simulations(&fitted),
         recordings,

@@ -9,3 +9,4 @@ pub mod fit;
 pub mod hypothesis;
 pub mod replay;
 pub mod terms;
+pub mod unseen;

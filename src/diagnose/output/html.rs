@@ -331,7 +331,41 @@ fn recordings_table(d: &Diagnosis) -> String {
     if d.recordings.len() < 2 {
         return String::new();
     }
-    table(&RECORDING_HEAD, &recording_rows(d))
+    let mut html = table(&RECORDING_HEAD, &recording_rows(d));
+    if !d.leave_one_out.is_empty() {
+        html += "<p>Each recording predicted by the final model fitted on the others only \
+                 (leave one recording out), against its stated values:</p>";
+        html += &table(&LEFT_OUT_HEAD, &left_out_rows(d));
+    }
+    html
+}
+
+const LEFT_OUT_HEAD: [&str; 5] = [
+    "left out",
+    "channel",
+    "noise",
+    "RMS, stated values",
+    "fitted on the others",
+];
+
+/// One row per left-out recording and measured channel, in the channel's unit.
+pub fn left_out_rows(d: &Diagnosis) -> Vec<Vec<String>> {
+    d.leave_one_out
+        .iter()
+        .flat_map(|v| {
+            v.channels.iter().map(|c| {
+                let unit = crate::recording::format::channel_unit(c.channel);
+                let show = |x: f64| crate::units::engineering(x, unit);
+                vec![
+                    v.recording.clone(),
+                    c.channel.to_string(),
+                    show(c.noise),
+                    show(c.before_rms),
+                    show(c.after_rms),
+                ]
+            })
+        })
+        .collect()
 }
 
 /// The findings of the data by itself, one line each with its recording.
@@ -603,6 +637,13 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
     );
     if d.recordings.len() > 1 {
         md_table(&mut s, &RECORDING_HEAD, &recording_rows(d));
+    }
+    if !d.leave_one_out.is_empty() {
+        line(
+            &mut s,
+            "\nEach recording predicted by the final model fitted on the others only:",
+        );
+        md_table(&mut s, &LEFT_OUT_HEAD, &left_out_rows(d));
     }
     for f in finding_lines(report) {
         line(&mut s, &format!("\n- found in the data: {f}"));

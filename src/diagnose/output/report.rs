@@ -151,6 +151,26 @@ fn held_at_stated(d: &Diagnosis) -> Vec<Value> {
         .collect()
 }
 
+/// Each recording predicted by the final structure fitted on the others: per measured channel
+/// the noise and the RMS of measured minus model with the stated values and with the values
+/// fitted without it, SI units.
+fn leave_one_out(d: &Diagnosis) -> Vec<Value> {
+    d.leave_one_out
+        .iter()
+        .map(|v| {
+            let channels: Vec<Value> = v
+                .channels
+                .iter()
+                .map(|c| {
+                    json!({ "channel": c.channel, "noise": c.noise,
+                                 "stated_rms": c.before_rms, "learned_rms": c.after_rms })
+                })
+                .collect();
+            json!({ "recording": v.recording, "rows": v.rows, "channels": channels })
+        })
+        .collect()
+}
+
 /// The terms discovered beyond the vocabulary that the final model carries (measurement.md,
 /// "Version 3"): balance, form, what it does in words, coefficients with units and intervals,
 /// share of the nominal residual, held-out gain.
@@ -316,6 +336,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
         "bounds_reached": bounds_reached(d, &uncertain),
         "declared_values_at_bound": held_at_stated(d),
+        "leave_one_out": leave_one_out(d),
         "still_missing": still_missing(d),
         "discovered": discovered(d),
         "discovered_largest_alikeness": d.carried_discovery().and_then(|x| x.largest_alikeness),

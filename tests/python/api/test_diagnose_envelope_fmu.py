@@ -79,6 +79,17 @@ def test_validate_replays_a_run_the_diagnosis_did_not_see(dead_time, tmp_path):
         r.validate(unseen)
 
 
+def test_two_recordings_each_predicted_from_the_other(dead_time, tmp_path):
+    """Diagnosed together, each of two logs of one rig is predicted by the model fitted on the
+    other alone (leave one recording out), and better than by the stated values."""
+    other = hw.synthesize("valve_dead_time_m0_n1", out=tmp_path / "other")
+    r = hw.diagnose([dead_time, other], out=tmp_path / "joint", progress=False)
+    loo = r.leave_one_out[r.leave_one_out.channel == "position"].set_index("recording")
+    assert list(loo.index) == ["valve_dead_time_m0_n0.csv", "valve_dead_time_m0_n1.csv"], r.leave_one_out
+    assert (loo.learned_rms < loo.stated_rms).all(), loo
+    assert list(r.leave_one_out.columns) == ["recording", "channel", "noise", "stated_rms", "learned_rms"]
+
+
 def test_a_frame_and_its_sidecar_or_a_path(dead_time, tmp_path):
     frame = dead_time.to_frame()
     by_frame = hw.diagnose(frame, sidecar=dead_time.sidecar, out=tmp_path / "f", progress=False)
