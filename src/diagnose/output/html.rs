@@ -465,10 +465,13 @@ fn model_sections(report: &Value) -> String {
         .flatten()
     {
         s.push_str(&format!(
-            "<p class=\"warn\">{} went to the {} bound of its declared range when calibrated: check that range (or what the model lacks); the final model and the FMU keep the stated {}.</p>",
+            "<p class=\"warn\">{} went to the {} bound of its declared range in a fit: check that range (or what the model lacks); the final model and the FMU keep the stated {}.</p>",
             esc(b["name"].as_str().unwrap_or("")),
             esc(b["bound"].as_str().unwrap_or("")),
-            b["held_at"].as_f64().map(|v| format!("{v:.4}")).unwrap_or_default()
+            b["held_at"]
+                .as_f64()
+                .map(|v| crate::units::engineering(v, b["unit"].as_str().unwrap_or("")))
+                .unwrap_or_default()
         ));
     }
     // Hardware the sidecar lacks has no stated value: its cell says which part is missing.
