@@ -301,7 +301,7 @@ fn screen(recs: &mut [Recording]) -> Vec<DataQuality> {
 
 /// Stage 2: the nominal model, the sidecar's uncertain parameters calibrated.
 fn calibrate(data: &Dataset) -> Result<Fitted, DiagnoseError> {
-    let mids: Vec<f64> = data.uncertain.iter().map(|p| 0.5 * (p.lo + p.hi)).collect();
+    let mids = data.uncertain_start.clone();
     let lows = data
         .uncertain
         .iter()

@@ -180,6 +180,12 @@ impl Score {
     }
 }
 
+/// The end of the first rows of `rows` that lie within `span_s` of its first row's time.
+fn end_within(time: &[f64], rows: Range<usize>, span_s: f64) -> usize {
+    let t0 = time[rows.start];
+    rows.start + time[rows].partition_point(|&t| t - t0 <= span_s)
+}
+
 fn part_rows(p: &Part, which: Rows) -> Range<usize> {
     match which {
         Rows::Train => p.train.clone(),
@@ -211,10 +217,7 @@ impl<'a> Dataset<'a> {
                 let half = split / 2;
                 // A long log's screen, like its coarse fits, sees its first `COARSE_SPAN_S`.
                 let start_end = if rec.time[half] - rec.time[0] >= SCREEN_START_MIN_S {
-                    half.min(
-                        rec.time
-                            .partition_point(|&t| t - rec.time[0] <= COARSE_SPAN_S),
-                    )
+                    half.min(end_within(&rec.time, 0..window, COARSE_SPAN_S))
                 } else {
                     split
                 };
@@ -262,9 +265,8 @@ impl<'a> Dataset<'a> {
         let mut coarse = self.clone();
         coarse.jacobians = Jacobians::Kept;
         for p in &mut coarse.parts {
-            let t0 = p.rec.time[p.train.start];
-            let end = p.rec.time[p.train.clone()].partition_point(|&t| t - t0 <= COARSE_SPAN_S);
-            p.train = p.train.start..p.train.start + end.max(1);
+            let end = end_within(&p.rec.time, p.train.clone(), COARSE_SPAN_S);
+            p.train = p.train.start..end.max(p.train.start + 1);
         }
         Some(coarse)
     }
@@ -927,9 +929,9 @@ fn intervals(prob: &Problem, rss: f64, tau: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn minimize(prob: Problem, patience: usize) -> Problem {
+fn minimize(prob: Problem) -> Problem {
     LevenbergMarquardt::new()
-        .with_patience(patience)
+        .with_patience(PATIENCE)
         .with_xtol(1e-5)
         .with_ftol(1e-6)
         .minimize(prob)
@@ -937,8 +939,8 @@ fn minimize(prob: Problem, patience: usize) -> Problem {
 }
 
 /// Fits `h` on the training rows: scan, Levenberg-Marquardt, interval, evidence. A long
-/// training span is fitted coarse to fine: scan and descent on its first
-/// `COARSE_SPAN_S`, then a short descent on all of it from there (`Dataset::coarse`).
+/// training span is fitted coarse to fine: scan and descent on its first `COARSE_SPAN_S`, then
+/// one polishing step on all of it from there (`Dataset::coarse`, `polish`).
 pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<Fitted> {
     let free = data.free(h);
     let base = data.parts[0].rec.params.clone();
@@ -950,12 +952,12 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
     };
     let (prob, sims) = match data.coarse() {
         Some(coarse) => {
-            let (rough, coarse_sims) = descend(&coarse, h, &free, &starts, PATIENCE)?;
+            let (rough, coarse_sims) = descend(&coarse, h, &free, &starts)?;
             let start = rough.values_at(&rough.params());
             let rough_sims = coarse_sims + *rough.simulations.borrow();
             (polish(data, h, &free, &start), rough_sims)
         }
-        None => descend(data, h, &free, &starts, PATIENCE)?,
+        None => descend(data, h, &free, &starts)?,
     };
     evidence_of(data, h, &free, prob, sims)
 }
@@ -967,7 +969,6 @@ fn descend<'a>(
     h: &'a Hypothesis,
     free: &'a [FitParameter],
     starts: &[Vec<f64>],
-    patience: usize,
 ) -> Option<(Problem<'a>, usize)> {
     let mut sims = 0;
     let mut costs: Vec<f64> = vec![];
@@ -999,7 +1000,7 @@ fn descend<'a>(
     if free.is_empty() {
         return Some((prob, sims));
     }
-    prob = minimize(prob, patience);
+    prob = minimize(prob);
     // A coordinate that ran into its bound may have been led there by the others' start: one
     // more descent with it brought back inside, kept if it ends lower. A coordinate alone
     // has no others; its scan already started it across its range.
@@ -1010,7 +1011,7 @@ fn descend<'a>(
             .zip(theta.iter())
             .map(|(p, &t)| to_value(p, if t.abs() > PINNED_THETA { 0.0 } else { t }))
             .collect();
-        let mut retry = minimize(Problem::new(data, h, free, &again), patience);
+        let mut retry = minimize(Problem::new(data, h, free, &again));
         if retry.cost() < prob.cost() {
             std::mem::swap(&mut prob, &mut retry);
         }
