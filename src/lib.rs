@@ -30,4 +30,5 @@ pub mod sea;
 pub mod simulator;
 pub mod solver;
 pub mod summary;
+pub mod testday;
 pub mod units;

@@ -134,6 +134,11 @@ enum Command {
         /// counterbalance valve in line B.
         #[arg(long)]
         foreign: bool,
+        /// Write only the runs of a test day instead: one rig in open and closed loop, its
+        /// leakage growing and its oil warming from run to run (both declared uncertain), the
+        /// seventh run with a transient fault (`hydrowave testday` reads such a folder).
+        #[arg(long)]
+        test_day: bool,
         /// DAQ fault: this many outlier spikes per channel.
         #[arg(long, default_value_t = 0)]
         spikes: usize,
@@ -169,6 +174,25 @@ enum Command {
         plan: bool,
         /// Only run this one run and print its row as JSON (what a cluster worker does);
         /// OUT is not touched.
+        #[arg(long)]
+        run: Option<usize>,
+    },
+    /// Diagnose a test day: every recording in DIR (NAME.csv with NAME.json) on its own, each
+    /// report in OUT/NAME/, and one table of what each run calibrated (OUT/testday.csv,
+    /// testday.md) with which declared values move from run to run (OUT/drift.csv). Started
+    /// again, diagnoses only the runs OUT lacks.
+    Testday {
+        dir: PathBuf,
+        #[arg(long, default_value = "out/testday")]
+        out: PathBuf,
+        /// The cdylib to package into each run's FMU (default: beside this executable).
+        #[arg(long)]
+        lib: Option<PathBuf>,
+        /// Only say, as JSON, which runs OUT lacks (for a client that farms them out).
+        #[arg(long, conflicts_with = "run")]
+        plan: bool,
+        /// Only diagnose this run (from 0, in name order) into OUT/NAME/ (what a cluster worker
+        /// does); the tables are written by a run without --run.
         #[arg(long)]
         run: Option<usize>,
     },
@@ -211,6 +235,8 @@ enum CliError {
     Sim(#[from] hydrowave::simulator::SimError),
     #[error(transparent)]
     Model(#[from] hydrowave::model::ModelError),
+    #[error(transparent)]
+    TestDay(#[from] hydrowave::testday::TestDayError),
     #[error("{0}")]
     Usage(String),
 }
@@ -290,6 +316,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             trust,
             outside,
             foreign,
+            test_day,
             spikes,
             dropouts,
             jitter,
@@ -305,7 +332,11 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let input = input
                 .map(|p| hydrowave::emulator::InputSignal::read(&p))
                 .transpose()?;
-            let mut specs = hydrowave::emulator::suite(duration);
+            let mut specs = if test_day {
+                hydrowave::emulator::test_day(duration)
+            } else {
+                hydrowave::emulator::suite(duration)
+            };
             if trust {
                 specs.extend(hydrowave::emulator::trust_suite(duration));
             }
@@ -349,6 +380,13 @@ fn run(cli: Cli) -> Result<(), CliError> {
             plan,
             run,
         } => envelope(&campaign, &out, max_runs, plan, run)?,
+        Command::Testday {
+            dir,
+            out,
+            lib,
+            plan,
+            run,
+        } => testday(&dir, &out, lib, plan, run)?,
         Command::Parameters { out } => {
             std::fs::write(&out, hydrowave::docs::parameters()).map_err(FileError::io(&out))?;
             println!("wrote {}", out.display());
@@ -711,6 +749,68 @@ fn envelope(
         out.display(),
         plots.len()
     );
+    Ok(())
+}
+
+/// `hydrowave testday`: the runs OUT lacks diagnosed (or only the plan, or one run), then the
+/// day's tables.
+fn testday(
+    dir: &Path,
+    out: &Path,
+    lib: Option<PathBuf>,
+    plan: bool,
+    run: Option<usize>,
+) -> Result<(), CliError> {
+    use hydrowave::testday as day;
+    let csvs = day::recordings(dir)?;
+    if plan {
+        let missing = day::missing(&csvs, out);
+        println!(
+            "{}",
+            serde_json::json!({ "total": csvs.len(), "missing": missing })
+        );
+        return Ok(());
+    }
+    let lib = lib.or_else(package::default_library).ok_or_else(|| {
+        CliError::Usage(
+            "no shared library found beside this executable to package the runs' FMUs; pass --lib"
+                .into(),
+        )
+    })?;
+    if let Some(i) = run {
+        let csv = csvs.get(i).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--run {i}: {} holds runs 0 to {}",
+                dir.display(),
+                csvs.len() - 1
+            ))
+        })?;
+        day::diagnose_run(csv, out, &lib)?;
+        println!(
+            "{}",
+            serde_json::json!({ "run": i, "recording": csv.display().to_string() })
+        );
+        return Ok(());
+    }
+    let missing = day::missing(&csvs, out).len();
+    let bar = indicatif::ProgressBar::new(missing as u64);
+    bar.set_message(format!("diagnosing {missing} of {} runs", csvs.len()));
+    let failed = day::diagnose_missing(&csvs, out, &lib, &|_| bar.inc(1));
+    bar.finish_and_clear();
+    if let Some((csv, why)) = failed.first() {
+        return Err(CliError::Usage(format!(
+            "{} of {} runs failed (the others are kept in {}; started again, only the failed run): {}: {why}",
+            failed.len(),
+            missing,
+            out.display(),
+            csv.display()
+        )));
+    }
+    let (runs, drifts) = day::collect(&csvs, out)?;
+    let paths = day::table::write(out, &runs, &drifts)?;
+    print!("{}", day::table::markdown(&runs, &drifts));
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    println!("wrote {} and a report folder per run", names.join(", "));
     Ok(())
 }
 

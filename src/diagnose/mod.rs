@@ -134,9 +134,9 @@ pub struct Diagnosis {
     pub unexplained: bool,
     /// What the final model leaves: worst channel, noise units RMS.
     pub still_missing: (&'static str, f64),
-    /// The declared values the data pushed to a bound of their range, held at the stated value
-    /// in the final model and the FMU (each with the bound it reached).
-    pub held_at_stated: Vec<fit::BoundReached>,
+    /// The declared values the data pushed to a bound of their range or left undetermined, held
+    /// at the stated value in the baseline, the final model and the FMU.
+    pub held_at_stated: Held,
     /// Each recording predicted by the final structure fitted on the others (with two or more).
     pub leave_one_out: Vec<Validation>,
     /// What the recordings say by themselves, before any fit.
@@ -514,37 +514,121 @@ fn final_model(
     }
 }
 
-/// `f` refitted with every declared (uncertain) value that ended at its bound held at the
-/// stated value instead: a bound is where the data pushed a value the sidecar limits, not a
-/// value to carry into the FMU. The refit keeps `f`'s structure and starts from its values.
-/// Also returns every value so held, with the bound it reached (a refit may push another).
-fn without_bound_values(data: &Dataset, f: Fitted) -> (Fitted, Vec<fit::BoundReached>) {
-    let uncertain = data.uncertain_indices();
-    let at_bound: Vec<fit::BoundReached> = f
-        .bounds_reached(&uncertain)
-        .into_iter()
-        .filter(|b| uncertain.contains(&b.index))
-        .collect();
-    if at_bound.is_empty() {
-        return (f, vec![]);
+/// The declared (uncertain) values a fit cannot carry, held at the stated value instead: those
+/// the data pushed to a bound of their range (the range, or the model, is off) and those it
+/// leaves undetermined (any value in the range fits about as well).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Held {
+    pub at_bound: Vec<fit::BoundReached>,
+    pub undetermined: Vec<Undetermined>,
+}
+
+/// A declared value the data leaves undetermined, with its declared range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Undetermined {
+    pub index: usize,
+    pub range: (f64, f64),
+}
+
+impl Held {
+    fn of(data: &Dataset, f: &Fitted) -> Held {
+        let uncertain = data.uncertain_indices();
+        let at_bound: Vec<fit::BoundReached> = f
+            .bounds_reached(&uncertain)
+            .into_iter()
+            .filter(|b| uncertain.contains(&b.index))
+            .collect();
+        let undetermined = data
+            .uncertain
+            .iter()
+            .filter(|p| !at_bound.iter().any(|b| b.index == p.index) && f.undetermined(p.index))
+            .map(|p| Undetermined {
+                index: p.index,
+                range: (p.lo, p.hi),
+            })
+            .collect();
+        Held {
+            at_bound,
+            undetermined,
+        }
     }
-    let is_held = |index: usize| at_bound.iter().any(|b| b.index == index);
-    let held = data.keeping_uncertain(|i| !is_held(data.uncertain[i].index));
-    let start: Vec<f64> = f
+
+    pub fn contains(&self, index: usize) -> bool {
+        self.at_bound.iter().any(|b| b.index == index)
+            || self.undetermined.iter().any(|u| u.index == index)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.at_bound.is_empty() && self.undetermined.is_empty()
+    }
+
+    fn and(mut self, more: Held) -> Held {
+        self.at_bound.extend(more.at_bound);
+        self.undetermined.extend(more.undetermined);
+        self
+    }
+}
+
+/// `f` refitted with every declared value it cannot carry (`Held`) held at the stated value, so
+/// that the model reported is the model carried into the FMU and calibrated.json. The refit
+/// keeps `f`'s structure and starts from its values, and from `baseline`'s declared values with
+/// `f`'s own (a structure that holds the baseline must not end worse than it for want of a
+/// start); a value the refit pushes to a bound, or leaves undetermined, is held in turn.
+fn without_unsettled_values(data: &Dataset, f: Fitted, baseline: &Fitted) -> (Fitted, Held) {
+    let held = Held::of(data, &f);
+    if held.is_empty() {
+        return (f, held);
+    }
+    let rest = hold_declared(data.clone(), &held);
+    let value_in = |fit: &Fitted, index: usize| {
+        let k = fit.free.iter().position(|p| p.index == index)?;
+        Some(fit.values[k])
+    };
+    let free = rest.free(&f.hypothesis);
+    let from_f: Option<Vec<f64>> = free.iter().map(|p| value_in(&f, p.index)).collect();
+    let from_baseline: Option<Vec<f64>> = free
+        .iter()
+        .map(|p| value_in(baseline, p.index).or_else(|| value_in(&f, p.index)))
+        .collect();
+    let starts: Vec<Vec<f64>> = [from_f, from_baseline].into_iter().flatten().collect();
+    match fit::fit(&rest, &f.hypothesis, &starts) {
+        Some(r) => {
+            let (r, more) = without_unsettled_values(&rest, r, baseline);
+            (r, held.and(more))
+        }
+        None => (f, Held::default()),
+    }
+}
+
+/// `data` with the declared values of `held` no longer uncertain (held at the stated value).
+fn hold_declared<'a>(data: Dataset<'a>, held: &Held) -> Dataset<'a> {
+    if held.is_empty() {
+        return data;
+    }
+    data.keeping_uncertain(|i| !held.contains(data.uncertain[i].index))
+}
+
+/// The model the final one is measured from in the report (position RMS before -> after, the
+/// regimes, the plots): the nominal structure with the declared values the final model holds at
+/// the stated value held too, so that both are the same rig but for what the diagnosis added.
+/// The hypotheses' fits keep every declared value free: a value the nominal calibration cannot
+/// settle may settle once the missing effect is in.
+fn baseline(data: &Dataset, nominal: &Fitted, final_fit: &Fitted, held: &Held) -> Fitted {
+    if final_fit.hypothesis == nominal.hypothesis {
+        return final_fit.clone();
+    }
+    if held.is_empty() {
+        return nominal.clone();
+    }
+    let rest = hold_declared(data.clone(), held);
+    let start: Vec<f64> = nominal
         .free
         .iter()
-        .zip(&f.values)
-        .filter(|(p, _)| !is_held(p.index))
+        .zip(&nominal.values)
+        .filter(|(p, _)| !held.contains(p.index))
         .map(|(_, &v)| v)
         .collect();
-    match fit::fit(&held, &f.hypothesis, &[start]) {
-        Some(r) => {
-            // Held once more where the refit pushed another value to its bound.
-            let (r, more) = without_bound_values(&held, r);
-            (r, at_bound.into_iter().chain(more).collect())
-        }
-        None => (f, vec![]),
-    }
+    fit::fit(&rest, &nominal.hypothesis, &[start]).unwrap_or_else(|| nominal.clone())
 }
 
 /// Stage: leave one recording out. With several recordings, each is predicted from its own
@@ -700,7 +784,15 @@ fn diagnose_stages(
         },
     );
     let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
-    let (final_fit, held_at_stated) = without_bound_values(&data, final_fit);
+    let held_first = Held::of(&data, &final_fit);
+    let first_baseline = baseline(&data, &nominal, &final_fit, &held_first);
+    let (final_fit, held_at_stated) = without_unsettled_values(&data, final_fit, &first_baseline);
+    let baseline_fit = if held_at_stated == held_first && final_fit.hypothesis != nominal.hypothesis
+    {
+        first_baseline
+    } else {
+        baseline(&data, &nominal, &final_fit, &held_at_stated)
+    };
     let leave_one_out = leave_one_out(&recs, &final_fit);
     progress.advance(
         "leave one out",
@@ -712,7 +804,7 @@ fn diagnose_stages(
         },
     );
     let (recordings, nominal_trace, corrected_trace) =
-        correct(&recs, quality, &nominal, &final_fit)?;
+        correct(&recs, quality, &baseline_fit, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");
     let v_cap = crate::model::Rig::new(recs[0].params.clone())
         .map(|r| r.velocity_capacity_m_s())

@@ -25,5 +25,6 @@ mod truth;
 pub use input::InputSignal;
 pub use physics::Hidden;
 pub use record::synthesize;
-pub use spec::{Excitation, Faults, Spec};
-pub use suites::{foreign_suite, outside_suite, suite, trust_suite};
+pub use spec::{Declared, Excitation, Faults, Spec};
+pub use suites::{foreign_suite, outside_suite, suite, test_day, test_day_truth, trust_suite};
+pub use suites::{TEST_DAY_FAULT_RUN, TEST_DAY_RUNS};

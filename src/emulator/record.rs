@@ -323,6 +323,12 @@ fn write_sidecar(
         side.uncertain
             .insert("load.viscous_friction".into(), [1000.0, 2500.0]);
     }
+    for d in &spec.declared {
+        let name = crate::model::params::parameter_info(d.index).name;
+        side.parameters
+            .insert(name.into(), Parameters::default().get(d.index));
+        side.uncertain.insert(name.into(), d.range);
+    }
     side.write(&dir.join(format!("{}.json", spec.name)))?;
     Ok(dir.join(format!("{}.csv", spec.name)))
 }

@@ -70,6 +70,17 @@ pub struct Spec {
     /// starts with the run and the sidecar states the initial values; more = the rod is in
     /// motion at the first row and the sidecar states none (the log cannot know them).
     pub lead_in_s: f64,
+    /// Values the sidecar states at the model's default and declares uncertain over a range,
+    /// while the rig has its own (a leakage that grows, an oil that warms across a test day).
+    pub declared: Vec<Declared>,
+}
+
+/// A value a rig's file declares uncertain: the rig's true value and the declared range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Declared {
+    pub index: usize,
+    pub truth: f64,
+    pub range: [f64; 2],
 }
 
 /// The faults of a data acquisition (spec: never to be named as effects).
@@ -103,6 +114,7 @@ impl Spec {
             position_only: false,
             input: None,
             lead_in_s: 0.0,
+            declared: vec![],
         }
     }
 

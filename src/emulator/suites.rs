@@ -1,7 +1,7 @@
 //! The suites of synthetic recordings the diagnosis is tested on.
 
 use super::physics::Hidden;
-use super::spec::{Excitation, Faults, Spec};
+use super::spec::{Declared, Excitation, Faults, Spec};
 use crate::effects::Effect;
 use crate::model::params::param;
 use crate::model::Parameters;
@@ -390,4 +390,57 @@ fn stated(seed: u64, hidden: Hidden, duration_s: f64) -> Spec {
         rig: hidden.hardware(),
         ..Spec::plain()
     }
+}
+
+/// The runs of one test day, `duration_s` each, in the order they were made: the same rig in
+/// open and closed loop, its piston seal wearing (the internal leakage grows run by run) while
+/// the oil warms (its viscous friction falls, as the viscosity does), both declared uncertain by
+/// the rig's file; the seventh run has a transient fault, a spool that lags by 12 ms.
+pub fn test_day(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let kinds = [OpenSteps, ClosedSteps, OpenTriangle, ClosedMultisine];
+    (0..TEST_DAY_RUNS)
+        .map(|k| {
+            let (leakage, viscous) = test_day_truth(k);
+            Spec {
+                name: format!("run{:02}_{}", k + 1, kinds[k % kinds.len()].name()),
+                effects: if k == TEST_DAY_FAULT_RUN {
+                    vec![Effect::ValveDeadTime]
+                } else {
+                    vec![]
+                },
+                magnitude: 1,
+                excitation: kinds[k % kinds.len()],
+                duration_s,
+                seed: 3100 + k as u64,
+                declared: vec![
+                    Declared {
+                        index: param::CYLINDER_INTERNAL_LEAKAGE,
+                        truth: leakage,
+                        range: [1e-13, 4e-11],
+                    },
+                    Declared {
+                        index: param::LOAD_VISCOUS_FRICTION,
+                        truth: viscous,
+                        range: [300.0, 4000.0],
+                    },
+                ],
+                ..Spec::plain()
+            }
+        })
+        .collect()
+}
+
+/// How many runs a test day has, and which of them (from 0) has the fault.
+pub const TEST_DAY_RUNS: usize = 12;
+pub const TEST_DAY_FAULT_RUN: usize = 6;
+
+/// The rig's true internal leakage, m^3/(s Pa), and viscous friction, N s/m, in run `k` of the
+/// test day: the leakage grows sixfold over the day, the friction falls from 2800 towards 1000 as
+/// the oil warms (an exponential approach, the way a tank's temperature settles).
+pub fn test_day_truth(k: usize) -> (f64, f64) {
+    let day = k as f64 / (TEST_DAY_RUNS - 1) as f64;
+    let leakage = 2e-12 * 6f64.powf(day);
+    let viscous = 1000.0 + 1800.0 * (-2.5 * day).exp();
+    (leakage, viscous)
 }

@@ -58,6 +58,9 @@ pub(super) fn truth(spec: &Spec) -> Result<(Parameters, Option<LuGre>), FileErro
     if spec.uncertain_viscous {
         p.set(param::LOAD_VISCOUS_FRICTION, 1800.0).map_err(e)?;
     }
+    for d in &spec.declared {
+        p.set(d.index, d.truth).map_err(e)?;
+    }
     let mut lugre = None;
     for effect in &spec.effects {
         lugre = apply_truth(*effect, spec.magnitude, &mut p).or(lugre);

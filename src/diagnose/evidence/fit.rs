@@ -9,7 +9,7 @@
 
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::{replay_by, Jacobians, Trace};
-use crate::effects::{FitParameter, Scale};
+use crate::effects::{Effect, FitParameter, Scale};
 use crate::model::Parameters;
 use crate::recording::Recording;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
@@ -307,6 +307,18 @@ impl<'a> Dataset<'a> {
         let mut free = h.free(&self.parts[0].rec.params);
         free.extend(self.uncertain.iter().copied());
         free
+    }
+
+    /// The vocabulary's effects a hypothesis can add: those whose parameters the sidecar has not
+    /// all declared uncertain (a declared one is calibrated in every hypothesis already, the
+    /// nominal model included, so the effect would add nothing to it).
+    pub fn open_effects(&self) -> Vec<Effect> {
+        let declared = self.uncertain_indices();
+        crate::effects::ALL
+            .iter()
+            .copied()
+            .filter(|e| !e.parameters().iter().all(|p| declared.contains(&p.index)))
+            .collect()
     }
 
     /// Simulates each part's window with `h` at `values`; None if a parameter set is refused or

@@ -123,15 +123,16 @@ fn bounds_reached(d: &Diagnosis, uncertain: &[usize]) -> Vec<Value> {
 }
 
 /// The declared (uncertain) values the data does not determine: their interval spans their
-/// range. The final model and the FMU keep the value the fit ended at, which is no calibration.
-fn undetermined(f: &Fitted, uncertain: &[usize]) -> Vec<Value> {
-    f.free
+/// range, so they are no calibration; the baseline, the final model and the FMU hold them at the
+/// stated value.
+fn undetermined(d: &Diagnosis) -> Vec<Value> {
+    d.held_at_stated
+        .undetermined
         .iter()
-        .filter(|p| uncertain.contains(&p.index) && f.undetermined(p.index))
-        .map(|p| {
-            let info = parameter_info(p.index);
-            json!({ "name": info.name, "range": [p.lo, p.hi], "unit": info.unit,
-                    "held_at": f.params.get(p.index) })
+        .map(|u| {
+            let info = parameter_info(u.index);
+            json!({ "name": info.name, "range": [u.range.0, u.range.1], "unit": info.unit,
+                    "held_at": d.final_fit.params.get(u.index) })
         })
         .collect()
 }
@@ -141,6 +142,7 @@ fn undetermined(f: &Fitted, uncertain: &[usize]) -> Vec<Value> {
 /// model and the FMU.
 fn held_at_stated(d: &Diagnosis) -> Vec<Value> {
     d.held_at_stated
+        .at_bound
         .iter()
         .map(|b| {
             let info = parameter_info(b.index);
@@ -332,7 +334,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         "named_effects": d.named.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "fitted_parameters": fitted_parameters(d, &uncertain),
         "calibrated_parameters": parameters_map(&d.final_fit, true, &uncertain),
-        "undetermined_parameters": undetermined(&d.final_fit, &uncertain),
+        "undetermined_parameters": undetermined(d),
         "parameter_uncertainty": uncertainty(&d.final_fit, &uncertain),
         "bounds_reached": bounds_reached(d, &uncertain),
         "declared_values_at_bound": held_at_stated(d),

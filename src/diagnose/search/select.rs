@@ -7,8 +7,8 @@ use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
 use crate::diagnose::evidence::hypothesis::{
     hardware_start, hardware_suspects, suspect_range, suspects, Hypothesis, HARDWARE_SUSPECTS,
 };
+use crate::effects::Effect;
 use crate::effects::Scale;
-use crate::effects::{Effect, ALL};
 use crate::model::Parameters;
 use crate::recording::Mode;
 use rayon::prelude::*;
@@ -126,7 +126,8 @@ fn probe(index: usize, stated: &Parameters) -> impl Fn(f64) -> f64 {
 
 /// Fits every effect of the vocabulary alone, in parallel; `progress` hears of each.
 pub fn fit_singles(data: &Dataset, progress: &(dyn Fn(&str) + Sync)) -> Vec<Fitted> {
-    let mut fits: Vec<Fitted> = ALL
+    let mut fits: Vec<Fitted> = data
+        .open_effects()
         .par_iter()
         .filter_map(|&e| {
             let f = fit(data, &Hypothesis::Effects(vec![e]), &[]);
@@ -369,7 +370,8 @@ fn survives_drop_one(
 /// it: the hypotheses "stated:NAME+effect".
 pub fn fit_corrected(data: &Dataset, suspect: &Suspect) -> Vec<Fitted> {
     let s = suspect;
-    ALL.par_iter()
+    data.open_effects()
+        .par_iter()
         .filter_map(|&e| {
             let h = Hypothesis::Corrected(s.index, vec![e]);
             let free = data.free(&h);

@@ -21,7 +21,6 @@ use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::Jacobians;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, typical_magnitude, TermForm};
 use crate::effects::FitParameter;
-use crate::effects::ALL;
 use crate::model::correction::{Balance, Form};
 use rayon::prelude::*;
 
@@ -443,7 +442,7 @@ fn effect_tries(
         return (fitted, tries);
     }
     let from_nominal = have.is_empty() && base.hypothesis.terms().is_empty();
-    for e in ALL.iter().filter(|e| !have.contains(e)) {
+    for e in data.open_effects().iter().filter(|e| !have.contains(e)) {
         let mut effects = have.to_vec();
         effects.push(*e);
         let alone = Hypothesis::Effects(effects.clone());
