@@ -29,7 +29,7 @@ pub struct Drift {
 }
 
 /// The chi-square value a `dof`-degree variable exceeds with probability 0.1 % (Wilson and
-/// Hilferty's cube-root normal approximation, within 1 % from 3 degrees up).
+/// Hilferty's cube-root normal approximation: 2 % high at 3 degrees, under 1 % from 10 up).
 fn chi2_limit(dof: usize) -> f64 {
     let k = dof as f64;
     let a = 2.0 / (9.0 * k);
@@ -38,13 +38,7 @@ fn chi2_limit(dof: usize) -> f64 {
 
 /// Each declared value calibrated in three or more unflagged runs, in name order.
 pub fn drift(runs: &[Run]) -> Vec<Drift> {
-    let mut names: Vec<(String, String)> = runs
-        .iter()
-        .flat_map(|r| r.declared.iter().map(|(n, u, _)| (n.clone(), u.clone())))
-        .collect();
-    names.sort();
-    names.dedup();
-    names
+    super::declared_names(runs)
         .into_iter()
         .filter_map(|(name, unit)| {
             let points: Vec<(f64, f64, f64)> = runs
@@ -103,9 +97,9 @@ mod tests {
     #[test]
     fn the_limit_is_the_chi_square_quantile() {
         // Tabulated 99.9 % points of chi-square: 3 -> 16.27, 10 -> 29.59, 30 -> 59.70.
-        for (dof, table) in [(3, 16.27), (10, 29.59), (30, 59.70)] {
+        for (dof, table, within) in [(3, 16.27, 0.02), (10, 29.59, 0.01), (30, 59.70, 0.003)] {
             let approx = chi2_limit(dof);
-            assert!((approx / table - 1.0).abs() < 0.01, "{dof}: {approx}");
+            assert!((approx / table - 1.0).abs() < within, "{dof}: {approx}");
         }
     }
 

@@ -211,6 +211,17 @@ fn declared_of(r: &Value) -> Vec<(String, String, Calibration)> {
     out
 }
 
+/// The declared values of the day (name, unit), in name order.
+pub fn declared_names(runs: &[Run]) -> Vec<(String, String)> {
+    let mut names: Vec<(String, String)> = runs
+        .iter()
+        .flat_map(|r| r.declared.iter().map(|(n, u, _)| (n.clone(), u.clone())))
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
 /// The day: every run's row in the order of `csvs`, and each declared value's drift.
 pub fn collect(csvs: &[PathBuf], out: &Path) -> Result<(Vec<Run>, Vec<Drift>), TestDayError> {
     let runs = csvs

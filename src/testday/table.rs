@@ -2,21 +2,10 @@
 //! value with its interval, SI units), OUT/drift.csv (a row per declared value) and
 //! OUT/testday.md (both, in engineering units, for a person).
 
-use super::{Calibration, Drift, Run};
+use super::{declared_names, Calibration, Drift, Run};
 use crate::files::FileError;
 use crate::units::engineering;
 use std::path::{Path, PathBuf};
-
-/// The declared values of the day, in name order.
-fn declared_names(runs: &[Run]) -> Vec<(String, String)> {
-    let mut names: Vec<(String, String)> = runs
-        .iter()
-        .flat_map(|r| r.declared.iter().map(|(n, u, _)| (n.clone(), u.clone())))
-        .collect();
-    names.sort();
-    names.dedup();
-    names
-}
 
 /// A number as a CSV cell: plain where that reads well, else in exponent form (a leakage of
 /// 2e-12 m^3/(s Pa) is not twenty digits).
