@@ -83,5 +83,16 @@ fn a_joint_diagnosis_reports_every_recording_and_no_undetermined_calibration() {
     assert_eq!(undetermined.len(), 1, "{undetermined:?}");
     assert_eq!(undetermined[0]["name"], "friction.smoothing_velocity");
     assert_eq!(undetermined[0]["range"], json!([1e-5, 1e-3]));
-    assert!(page.contains("undetermined (kept at"));
+    assert!(page.contains("undetermined (held at the stated"));
+    // Held at the stated value in the model the report and the FMU carry, not where a fit left it.
+    let stated_smoothing = recs[0]
+        .params
+        .get(hydrowave::model::params::param::FRICTION_SMOOTHING_VELOCITY);
+    assert_eq!(undetermined[0]["held_at"], json!(stated_smoothing));
+    assert_eq!(
+        d.final_fit
+            .params
+            .get(hydrowave::model::params::param::FRICTION_SMOOTHING_VELOCITY),
+        stated_smoothing
+    );
 }

@@ -631,6 +631,48 @@ fn baseline(data: &Dataset, nominal: &Fitted, final_fit: &Fitted, held: &Held) -
     fit::fit(&rest, &nominal.hypothesis, &[start]).unwrap_or_else(|| nominal.clone())
 }
 
+/// The final model as it is carried, the declared values it holds, and the baseline it is
+/// measured from.
+struct Settled {
+    final_fit: Fitted,
+    held: Held,
+    baseline: Fitted,
+}
+
+/// Stage: the final model with the declared values it cannot settle held (and the rest
+/// refitted), and its baseline. A discovery whose refit leaves a term the data no longer
+/// supports (its interval contains zero) or that predicts a held-out channel worse than its
+/// baseline is not carried: `None` comes back for it.
+fn settle(
+    data: &Dataset,
+    nominal: &Fitted,
+    final_fit: Fitted,
+    discovery: Option<discover::Discovery>,
+) -> (Settled, Option<discover::Discovery>) {
+    let held_first = Held::of(data, &final_fit);
+    let first_baseline = baseline(data, nominal, &final_fit, &held_first);
+    let (final_fit, held) = without_unsettled_values(data, final_fit, &first_baseline);
+    let baseline_fit = if held == held_first && final_fit.hypothesis != nominal.hypothesis {
+        first_baseline
+    } else {
+        baseline(data, nominal, &final_fit, &held)
+    };
+    let unsupported = final_fit
+        .hypothesis
+        .term_slots()
+        .iter()
+        .any(|&(_, slot)| final_fit.interval_contains_zero(slot + 1));
+    let kept = discovery.filter(|_| {
+        held.is_empty() || (!unsupported && compare::never_worse(&final_fit, &baseline_fit))
+    });
+    let settled = Settled {
+        final_fit,
+        held,
+        baseline: baseline_fit,
+    };
+    (settled, kept)
+}
+
 /// Stage: leave one recording out. With several recordings, each is predicted from its own
 /// inputs by the final structure refitted on the others (declared values held as the final
 /// model holds them, the fit started from its values), against its stated values: what the
@@ -784,15 +826,17 @@ fn diagnose_stages(
         },
     );
     let (final_fit, discovery) = final_model(&selection, &discoveries, &nominal);
-    let held_first = Held::of(&data, &final_fit);
-    let first_baseline = baseline(&data, &nominal, &final_fit, &held_first);
-    let (final_fit, held_at_stated) = without_unsettled_values(&data, final_fit, &first_baseline);
-    let baseline_fit = if held_at_stated == held_first && final_fit.hypothesis != nominal.hypothesis
-    {
-        first_baseline
-    } else {
-        baseline(&data, &nominal, &final_fit, &held_at_stated)
-    };
+    let (mut settled, discovery) = settle(&data, &nominal, final_fit, discovery);
+    if discovery.is_none() && !settled.final_fit.hypothesis.terms().is_empty() {
+        // The discovery fell; what is left is the vocabulary's winner or the nominal model.
+        let fallback = selection.winner.clone().unwrap_or_else(|| nominal.clone());
+        settled = settle(&data, &nominal, fallback, None).0;
+    }
+    let Settled {
+        final_fit,
+        held: held_at_stated,
+        baseline: baseline_fit,
+    } = settled;
     let leave_one_out = leave_one_out(&recs, &final_fit);
     progress.advance(
         "leave one out",

@@ -112,7 +112,8 @@ fn parameter_rows(report: &Value) -> Vec<[String; 3]> {
         .collect()
 }
 
-/// The declared values the data leaves undetermined: the value kept, and the range it spans.
+/// The declared values the data leaves undetermined: the stated value they are held at, and the
+/// range the data does not decide within.
 fn undetermined_rows(report: &Value) -> Vec<[String; 3]> {
     let each = report["undetermined_parameters"].as_array().cloned();
     each.unwrap_or_default()
@@ -121,7 +122,7 @@ fn undetermined_rows(report: &Value) -> Vec<[String; 3]> {
             let unit = u["unit"].as_str().unwrap_or("");
             [
                 u["name"].as_str().unwrap_or("").to_string(),
-                format!("undetermined (kept at {})", eng(&u["held_at"], unit)),
+                format!("undetermined (held at the stated {})", eng(&u["held_at"], unit)),
                 format!(
                     "the data does not decide within its range {} to {}",
                     eng(&u["range"][0], unit),
