@@ -122,7 +122,10 @@ fn undetermined_rows(report: &Value) -> Vec<[String; 3]> {
             let unit = u["unit"].as_str().unwrap_or("");
             [
                 u["name"].as_str().unwrap_or("").to_string(),
-                format!("undetermined (held at the stated {})", eng(&u["held_at"], unit)),
+                format!(
+                    "undetermined (held at the stated {})",
+                    eng(&u["held_at"], unit)
+                ),
                 format!(
                     "the data does not decide within its range {} to {}",
                     eng(&u["range"][0], unit),
