@@ -13,6 +13,7 @@ Quick start::
     report                                               # shows inline in Jupyter
 
     table = hw.envelope("campaigns/small.toml")           # or a dict; client=dask Client
+    runs, drift, md = hw.testday("day/", "out/day")       # a test day; client=dask Client
     hw.fmu("out/")                                        # HydroWave.fmu and HydroWave3.fmu
 
 Every error is a ``hydrowave.HydroWaveError`` (a ``ValueError``) with the CLI's message.
@@ -35,6 +36,7 @@ from .references import CommandStep, Jonswap, Regular, Series, Sine, Step
 from .report import Report, diagnose
 from .rig import Rig, RigWarning, parameters
 from .synth import synthesize, synthetic_names
+from .testday import testday
 
 __all__ = [
     "CampaignError",
@@ -61,4 +63,5 @@ __all__ = [
     "parameters",
     "synthesize",
     "synthetic_names",
+    "testday",
 ]

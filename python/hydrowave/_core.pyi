@@ -64,3 +64,15 @@ def synthetic_names() -> list[str]:
 
 def synthesize(name: str, out: Union[str, PathLike], duration: float = 8.0, input_csv: Optional[Union[str, PathLike]] = None, round: int = 1) -> str:
     """Writes synthetic recording `name` (or it playing `input_csv`) into `out`; its CSV path."""
+
+def testday_recordings(dir: Union[str, PathLike]) -> list[str]:
+    """The test day's recordings in `dir`, in name order."""
+
+def testday_missing(dir: Union[str, PathLike], out: Union[str, PathLike]) -> list[int]:
+    """The runs whose report folder `out` lacks."""
+
+def testday_run(dir: Union[str, PathLike], out: Union[str, PathLike], index: int) -> str:
+    """Diagnoses run `index` into `out`/NAME/; its folder."""
+
+def testday_tables(dir: Union[str, PathLike], out: Union[str, PathLike]) -> str:
+    """Writes testday.csv, drift.csv and testday.md into `out`; the markdown."""

@@ -129,6 +129,17 @@ pub fn trust_suite(duration_s: f64) -> Vec<Spec> {
             ..base("triple_droop_overlap_dead_time", 1212, OpenSteps)
         },
         Spec {
+            // Every channel recorded (both chambers and the supply): each of the three shows
+            // where the others do not.
+            effects: vec![
+                Effect::ValveDeadTime,
+                Effect::InternalLeakage,
+                Effect::SupplyPressureDroop,
+            ],
+            magnitude: 1,
+            ..base("triple_dead_time_leakage_droop", 1213, OpenSteps)
+        },
+        Spec {
             faults: faults.clone(),
             ..base("faults_none_open_steps", 1301, OpenSteps)
         },

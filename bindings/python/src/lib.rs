@@ -9,6 +9,7 @@ mod fmu;
 mod interrupt;
 mod simulate;
 mod synth;
+mod testday;
 
 use pyo3::prelude::*;
 
@@ -21,5 +22,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     envelope::register(m)?;
     fmu::register(m)?;
     synth::register(m)?;
+    testday::register(m)?;
     Ok(())
 }
