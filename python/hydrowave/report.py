@@ -74,7 +74,9 @@ class Report:
     ones), ``undetermined_parameters`` (declared values the data cannot decide), ``findings``
     (what the data says by itself, before any fit), ``still_missing``, ``leave_one_out`` (with
     several recordings: each predicted by the final model fitted on the others, one row per
-    recording and measured channel: ``noise``, ``stated_rms``, ``learned_rms``, SI units);
+    recording and measured channel: ``noise``, ``stated_rms``, ``learned_rms``, SI units),
+    ``parts`` (each part of the final model taken out: one row per part and measured channel,
+    ``part``, ``kind``, ``with``, ``without``: the held-out RMS in noise units);
     ``data`` is the whole report.json. ``calibrated_fmu`` is the FMU with the
     fitted model. In Jupyter the report shows inline.
     """
@@ -99,6 +101,10 @@ class Report:
         self.leave_one_out: pd.DataFrame = pd.DataFrame(
             [{"recording": r["recording"], **c} for r in d.get("leave_one_out") or [] for c in r["channels"]],
             columns=["recording", "channel", "noise", "stated_rms", "learned_rms"])
+        self.parts: pd.DataFrame = pd.DataFrame(
+            [{"part": p["part"], "kind": p["kind"], "channel": c, "with": v["with"], "without": v["without"]}
+             for p in d.get("parts") or [] for c, v in p["heldout_rms_over_noise"].items()],
+            columns=["part", "kind", "channel", "with", "without"])
         self.unexplained: bool = bool(d.get("unexplained"))
         self.calibrated_fmu: Path = self.folder / d.get("calibrated_fmu", "HydroWave.fmu")
         csv = self.folder / "next_test.csv"

@@ -139,6 +139,8 @@ pub struct Diagnosis {
     pub held_at_stated: Held,
     /// Each recording predicted by the final structure fitted on the others (with two or more).
     pub leave_one_out: Vec<Validation>,
+    /// What each part of the final model is worth on the held-out rows, per channel.
+    pub parts: Vec<evidence::parts::PartGain>,
     /// What the recordings say by themselves, before any fit.
     pub findings: Vec<evidence::findings::Finding>,
     pub windows: Vec<Standout>,
@@ -673,6 +675,25 @@ fn settle(
     (settled, kept)
 }
 
+/// Stage: what each part of the final model is worth on the held-out rows (`evidence::parts`),
+/// each part taken out of the final model as it is carried: with declared values held, the
+/// structures without a part are fitted with them held too, not taken from the stages' fits.
+fn part_gains(
+    data: &Dataset,
+    final_fit: &Fitted,
+    held: &Held,
+    pool: &[&Fitted],
+    discovery: Option<&discover::Discovery>,
+) -> Vec<evidence::parts::PartGain> {
+    let carried = discovery.filter(|x| x.fit.hypothesis == final_fit.hypothesis);
+    let terms_without = carried.map(|x| x.without.as_slice()).unwrap_or(&[]);
+    if held.is_empty() {
+        return evidence::parts::gains(data, final_fit, pool, terms_without);
+    }
+    let rest = hold_declared(data.clone(), held);
+    evidence::parts::gains(&rest, final_fit, &[], &[])
+}
+
 /// Stage: leave one recording out. With several recordings, each is predicted from its own
 /// inputs by the final structure refitted on the others (declared values held as the final
 /// model holds them, the fit started from its values), against its stated values: what the
@@ -837,6 +858,16 @@ fn diagnose_stages(
         held: held_at_stated,
         baseline: baseline_fit,
     } = settled;
+    let mut pool: Vec<&Fitted> = vec![&nominal];
+    pool.extend(singles.iter().chain(&structures.tried).chain(&corrected));
+    pool.extend(discoveries.iter().map(|d| &d.fit));
+    let parts = part_gains(
+        &data,
+        &final_fit,
+        &held_at_stated,
+        &pool,
+        discovery.as_ref(),
+    );
     let leave_one_out = leave_one_out(&recs, &final_fit);
     progress.advance(
         "leave one out",
@@ -872,6 +903,7 @@ fn diagnose_stages(
         still_missing: final_fit.window.worst_channel(),
         held_at_stated,
         leave_one_out,
+        parts,
         named: final_fit.hypothesis.effects().to_vec(),
         simulations: simulations(&fitted),
         recordings,

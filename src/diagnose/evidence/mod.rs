@@ -7,6 +7,7 @@ pub mod compare;
 pub mod findings;
 pub mod fit;
 pub mod hypothesis;
+pub mod parts;
 pub mod replay;
 pub mod terms;
 pub mod unseen;

@@ -311,6 +311,7 @@ fn summary(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
         d.figures_of(), mm(d.baseline.position_rms), mm(d.final_metrics.position_rms), mm(d.position_noise), d.noise_ratio,
         esc(&left), d.recordings.iter().map(|r| r.rows).sum::<usize>(), d.simulations, elapsed_s)
         + &recordings_table(d)
+        + &parts_table(d)
 }
 
 /// Each recording of a joint diagnosis: its rows, and the position RMS before and after.
@@ -344,6 +345,18 @@ fn recordings_table(d: &Diagnosis) -> String {
     html
 }
 
+/// What each part of the final model is worth on the held-out rows.
+fn parts_table(d: &Diagnosis) -> String {
+    if d.parts.is_empty() {
+        return String::new();
+    }
+    let intro = "<p>Each part of the final model taken out: the held-out rows' RMS of measured \
+                 minus model per channel, in noise units, with the part -> without it.</p>";
+    let head = parts_head(d);
+    let head: Vec<&str> = head.iter().map(String::as_str).collect();
+    format!("{intro}{}", table(&head, &part_rows(d)))
+}
+
 const LEFT_OUT_HEAD: [&str; 5] = [
     "left out",
     "channel",
@@ -368,6 +381,32 @@ pub fn left_out_rows(d: &Diagnosis) -> Vec<Vec<String>> {
                     show(c.after_rms),
                 ]
             })
+        })
+        .collect()
+}
+
+/// The head of the parts' table: part, kind, then each measured channel.
+pub fn parts_head(d: &Diagnosis) -> Vec<String> {
+    let mut head = vec!["part".to_string(), "kind".to_string()];
+    if let Some(p) = d.parts.first() {
+        head.extend(p.channels.iter().map(|c| c.0.to_string()));
+    }
+    head
+}
+
+/// One row per part of the final model: per measured channel, the held-out RMS over noise with
+/// it -> without it.
+pub fn part_rows(d: &Diagnosis) -> Vec<Vec<String>> {
+    d.parts
+        .iter()
+        .map(|p| {
+            let mut row = vec![p.part.clone(), p.kind.name().to_string()];
+            row.extend(
+                p.channels
+                    .iter()
+                    .map(|&(_, with, without)| format!("{with:.1} -> {without:.1}")),
+            );
+            row
         })
         .collect()
 }
@@ -651,6 +690,15 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
             "\nEach recording predicted by the final model fitted on the others only:",
         );
         md_table(&mut s, &LEFT_OUT_HEAD, &left_out_rows(d));
+    }
+    if !d.parts.is_empty() {
+        line(
+            &mut s,
+            "\nEach part of the final model taken out (held-out RMS / noise, with it -> without):",
+        );
+        let head = parts_head(d);
+        let head: Vec<&str> = head.iter().map(String::as_str).collect();
+        md_table(&mut s, &head, &part_rows(d));
     }
     for f in finding_lines(report) {
         line(&mut s, &format!("\n- found in the data: {f}"));

@@ -173,6 +173,24 @@ fn leave_one_out(d: &Diagnosis) -> Vec<Value> {
         .collect()
 }
 
+/// What each part of the final model is worth on the held-out rows: per measured channel the
+/// RMS of measured minus model in noise units, with the part and without it.
+fn parts(d: &Diagnosis) -> Vec<Value> {
+    d.parts
+        .iter()
+        .map(|p| {
+            let channels: Map<String, Value> = p
+                .channels
+                .iter()
+                .map(|&(c, with, without)| {
+                    (c.to_string(), json!({ "with": with, "without": without }))
+                })
+                .collect();
+            json!({ "part": p.part, "kind": p.kind.name(), "heldout_rms_over_noise": channels })
+        })
+        .collect()
+}
+
 /// The terms discovered beyond the vocabulary that the final model carries (measurement.md,
 /// "Version 3"): balance, form, what it does in words, coefficients with units and intervals,
 /// share of the nominal residual, held-out gain.
@@ -323,7 +341,7 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
         .iter()
         .map(|w| json!({ "t_start": w.t_start, "t_end": w.t_end, "regime": w.regime, "position_rms": w.position_rms }))
         .collect();
-    json!({
+    let mut report = json!({
         "format": "hydrowave-diagnosis/3",
         "recording": d.recording,
         "recordings": d.recordings.iter().map(|r| json!({ "recording": r.name, "rows": r.rows,
@@ -368,7 +386,10 @@ pub fn report_json(d: &Diagnosis, rec: &Recording) -> Value {
                         "other_floor_noise_ratio": rules::OTHER_FLOOR },
         "calibrated_fmu": "HydroWave.fmu",
         "fmu_changed": d.changes_model()
-    })
+    });
+    // Beside the macro: one more field there passes its recursion limit.
+    report["parts"] = json!(parts(d));
+    report
 }
 
 /// Every n-th row, so that a plot of a long recording keeps its shape without millions of points.

@@ -88,6 +88,9 @@ def test_two_recordings_each_predicted_from_the_other(dead_time, tmp_path):
     assert list(loo.index) == ["valve_dead_time_m0_n0.csv", "valve_dead_time_m0_n1.csv"], r.leave_one_out
     assert (loo.learned_rms < loo.stated_rms).all(), loo
     assert list(r.leave_one_out.columns) == ["recording", "channel", "noise", "stated_rms", "learned_rms"]
+    # The named dead time, taken out of the final model, is worth it on the held-out rows.
+    part = r.parts[(r.parts.part == "valve_dead_time") & (r.parts.channel == "position")]
+    assert len(part) == 1 and part["without"].iloc[0] > 3 * part["with"].iloc[0], r.parts
 
 
 def test_a_frame_and_its_sidecar_or_a_path(dead_time, tmp_path):
