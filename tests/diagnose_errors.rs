@@ -155,3 +155,32 @@ fn recordings_from_memory_are_checked_and_a_set_cancel_flag_stops_the_diagnosis(
     let r = diagnose_with(&[rec], &|_| {}, Some(&flag));
     assert!(matches!(r, Err(DiagnoseError::Cancelled)), "{:?}", r.err());
 }
+
+#[test]
+fn a_test_day_without_recordings_or_with_a_run_it_lacks_is_refused_with_the_folder() {
+    let dir = std::env::temp_dir().join(format!("hydrowave-bad-day-{}", std::process::id()));
+    let testday = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_hydrowave"))
+            .arg("testday")
+            .arg(&dir)
+            .args(["--out", dir.join("out").to_str().unwrap()])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    std::fs::create_dir_all(&dir).unwrap();
+    let e = testday(&[]);
+    assert!(
+        e.contains("no recording") && e.contains(&*dir.to_string_lossy()),
+        "{e}"
+    );
+    write(&dir, "only_run", &good_rows(), SIDECAR);
+    let e = testday(&["--run", "3"]);
+    assert!(
+        e.contains("run 3") && e.contains("holds runs 0 to 0"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -778,14 +778,8 @@ fn testday(
         )
     })?;
     if let Some(i) = run {
-        let csv = csvs.get(i).ok_or_else(|| {
-            CliError::Usage(format!(
-                "--run {i}: {} holds runs 0 to {}",
-                dir.display(),
-                csvs.len() - 1
-            ))
-        })?;
-        day::diagnose_run(csv, out, &lib)?;
+        let csv = day::run_of(dir, &csvs, i)?;
+        day::diagnose_run(&csv, out, &lib)?;
         println!(
             "{}",
             serde_json::json!({ "run": i, "recording": csv.display().to_string() })

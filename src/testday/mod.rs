@@ -91,6 +91,17 @@ pub fn recordings(dir: &Path) -> Result<Vec<PathBuf>, TestDayError> {
     Ok(csvs)
 }
 
+/// Run `index` of the day in `dir` (from 0, in name order), or why there is none.
+pub fn run_of(dir: &Path, csvs: &[PathBuf], index: usize) -> Result<PathBuf, TestDayError> {
+    csvs.get(index).cloned().ok_or_else(|| {
+        TestDayError::Content(format!(
+            "run {index}: {} holds runs 0 to {}",
+            dir.display(),
+            csvs.len().saturating_sub(1)
+        ))
+    })
+}
+
 /// Where run `csv`'s report folder goes in `out`.
 pub fn run_dir(out: &Path, csv: &Path) -> PathBuf {
     let stem = csv.file_stem().unwrap_or_default().to_string_lossy();

@@ -35,17 +35,11 @@ fn testday_missing(dir: PathBuf, out: PathBuf) -> PyResult<Vec<usize>> {
 #[pyfunction]
 fn testday_run(py: Python<'_>, dir: PathBuf, out: PathBuf, index: usize) -> PyResult<String> {
     let csvs = day::recordings(&dir).map_err(error)?;
-    let csv = csvs.get(index).ok_or_else(|| {
-        DiagnosisError::new_err(format!(
-            "run {index}: {} holds runs 0 to {}",
-            dir.display(),
-            csvs.len() - 1
-        ))
-    })?;
+    let csv = day::run_of(&dir, &csvs, index).map_err(error)?;
     let library = fmu::library(py)?;
-    py.detach(|| day::diagnose_run(csv, &out, &library))
+    py.detach(|| day::diagnose_run(&csv, &out, &library))
         .map_err(error)?;
-    Ok(day::run_dir(&out, csv).display().to_string())
+    Ok(day::run_dir(&out, &csv).display().to_string())
 }
 
 /// Writes testday.csv, drift.csv and testday.md into `out` from its run folders; returns the
