@@ -582,15 +582,11 @@ fn without_unsettled_values(data: &Dataset, f: Fitted, baseline: &Fitted) -> (Fi
         return (f, held);
     }
     let rest = hold_declared(data.clone(), &held);
-    let value_in = |fit: &Fitted, index: usize| {
-        let k = fit.free.iter().position(|p| p.index == index)?;
-        Some(fit.values[k])
-    };
     let free = rest.free(&f.hypothesis);
-    let from_f: Option<Vec<f64>> = free.iter().map(|p| value_in(&f, p.index)).collect();
+    let from_f: Option<Vec<f64>> = free.iter().map(|p| f.value_of(p.index)).collect();
     let from_baseline: Option<Vec<f64>> = free
         .iter()
-        .map(|p| value_in(baseline, p.index).or_else(|| value_in(&f, p.index)))
+        .map(|p| baseline.value_of(p.index).or_else(|| f.value_of(p.index)))
         .collect();
     let starts: Vec<Vec<f64>> = [from_f, from_baseline].into_iter().flatten().collect();
     match fit::fit(&rest, &f.hypothesis, &starts) {
@@ -858,16 +854,19 @@ fn diagnose_stages(
         held: held_at_stated,
         baseline: baseline_fit,
     } = settled;
-    let mut pool: Vec<&Fitted> = vec![&nominal];
-    pool.extend(singles.iter().chain(&structures.tried).chain(&corrected));
-    pool.extend(discoveries.iter().map(|d| &d.fit));
+    // The fits of structures (where a part's check finds its structure without the part), then
+    // with the suspects every fit the stages made (what the simulations are counted over).
+    let mut fitted: Vec<&Fitted> = vec![&nominal];
+    fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
+    fitted.extend(discoveries.iter().map(|d| &d.fit));
     let parts = part_gains(
         &data,
         &final_fit,
         &held_at_stated,
-        &pool,
+        &fitted,
         discovery.as_ref(),
     );
+    fitted.extend(all_suspects.iter().map(|s| &s.fit));
     let leave_one_out = leave_one_out(&recs, &final_fit);
     progress.advance(
         "leave one out",
@@ -887,10 +886,6 @@ fn diagnose_stages(
     let (windows, regimes_before, regimes_after) =
         localise(&recs[0], &nominal_trace, &corrected_trace, v_cap);
     progress.advance("localise", 1.0, "regimes tagged");
-    let mut fitted: Vec<&Fitted> = vec![&nominal];
-    fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
-    fitted.extend(discoveries.iter().map(|d| &d.fit));
-    fitted.extend(all_suspects.iter().map(|s| &s.fit));
     Ok(Diagnosis {
         recording: recs[0].file_name(),
         train: data.parts[0].train.clone(),

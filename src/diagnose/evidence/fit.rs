@@ -743,6 +743,12 @@ impl Fitted {
         self.hypothesis.label()
     }
 
+    /// The fitted value of free parameter `index`, if it is one of this fit's.
+    pub fn value_of(&self, index: usize) -> Option<f64> {
+        let k = self.free.iter().position(|p| p.index == index)?;
+        Some(self.values[k])
+    }
+
     /// The effect's main parameter came out at the "absent" end of its range (within a factor 2
     /// of a log range's end or 2 % of a linear one): the fit switched it off.
     pub fn at_absent_bound(&self) -> bool {

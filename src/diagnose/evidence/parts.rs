@@ -68,14 +68,7 @@ fn fit_of(data: &Dataset, h: &Hypothesis, f: &Fitted, pool: &[&Fitted]) -> Optio
     if let Some(found) = pool.iter().find(|x| &x.hypothesis == h) {
         return Some((*found).clone());
     }
-    let start: Option<Vec<f64>> = data
-        .free(h)
-        .iter()
-        .map(|p| {
-            let k = f.free.iter().position(|q| q.index == p.index)?;
-            Some(f.values[k])
-        })
-        .collect();
+    let start: Option<Vec<f64>> = data.free(h).iter().map(|p| f.value_of(p.index)).collect();
     fit::fit(data, h, &start.into_iter().collect::<Vec<_>>())
 }
 

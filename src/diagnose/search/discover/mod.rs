@@ -89,10 +89,7 @@ fn values_for(data: &Dataset, h: &Hypothesis, base: &Fitted, extra: &[(usize, f6
     data.free(h)
         .iter()
         .map(|p| {
-            base.free
-                .iter()
-                .position(|q| q.index == p.index)
-                .map(|u| base.values[u])
+            base.value_of(p.index)
                 .or_else(|| extra.iter().find(|e| e.0 == p.index).map(|e| e.1))
                 .unwrap_or(0.0)
         })
