@@ -9,7 +9,10 @@
 //! far), diagnosed jointly, resolve it; wrong stated values come first among the suspects;
 //! faults are never named; no effect of the vocabulary is named for physics outside it; the
 //! reliability table is within 10 points in every bin of 5 or more reports; and no report's
-//! probabilities contradict its verdict or its sentence.
+//! probabilities contradict its verdict or its sentence. An effect beside physics outside the
+//! vocabulary (a dead time beside a spool whose rate saturates, a drooping pump behind an
+//! accumulator, air beside a drifting friction) may be named, never another one, and its
+//! final model is at least as good as the named effect alone.
 mod trust;
 
 use hydrowave::diagnose::decision::next_test::write_csv;
@@ -17,7 +20,7 @@ use hydrowave::diagnose::decision::verdict::Verdict;
 use hydrowave::diagnose::output::report::report_json;
 use hydrowave::diagnose::{diagnose, Diagnosis};
 use hydrowave::emulator::{
-    foreign_suite, outside_suite, suite, synthesize, trust_suite, InputSignal, Spec,
+    foreign_suite, mixed_suite, outside_suite, suite, synthesize, trust_suite, InputSignal, Spec,
 };
 use hydrowave::model::params::{param, parameter_info};
 use hydrowave::recording::Recording;
@@ -201,6 +204,9 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
     let Some(hidden) = spec.hidden.first() else {
         return vec![];
     };
+    if !spec.effects.is_empty() {
+        return mixed_failures(d);
+    }
     let mut f = vec![];
     if !d.named.is_empty() || matches!(d.verdict(), Verdict::Named | Verdict::Ambiguous) {
         f.push(format!(
@@ -236,6 +242,32 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
         ));
     }
     f
+}
+
+/// What the suite demands of an effect beside physics outside the vocabulary, beyond what every
+/// report owes (never an effect the rig lacks, a named verdict saying what is still missing): a
+/// named effect's final model predicts the held-out position at least as well as that effect's
+/// own fit (what it carries beyond the effect only adds).
+fn mixed_failures(d: &Diagnosis) -> Vec<String> {
+    let held =
+        |f: &hydrowave::diagnose::evidence::fit::Fitted| f.held.channel_ms("position").sqrt();
+    if d.verdict() != Verdict::Named {
+        return vec![];
+    }
+    d.singles
+        .iter()
+        .filter(|s| s.hypothesis.effects().iter().all(|e| d.named.contains(e)))
+        .filter(|s| held(&d.final_fit) > 1.05 * held(s))
+        .map(|s| {
+            format!(
+                "the final model {} predicts the held-out position worse than {} alone ({:.3e} against {:.3e} m)",
+                d.final_fit.label(),
+                s.label(),
+                held(&d.final_fit),
+                held(s)
+            )
+        })
+        .collect()
 }
 
 /// The discovered terms of the final model, with the truth they stand for.
@@ -340,11 +372,13 @@ fn failures(c: &Case) -> Vec<String> {
 }
 
 /// Whether the truth of the named effect's main parameter lies in its interval (None when the
-/// law differs: LuGre friction is fitted with the Stribeck form).
+/// law differs: LuGre friction is fitted with the Stribeck form; or physics outside the
+/// vocabulary beside the effect shares its signature).
 fn covers(spec: &Spec, d: &Diagnosis) -> Option<bool> {
     let (index, value) = *spec.truths().first()?;
     if index == param::FRICTION_COULOMB
         || spec.effects.len() > 1
+        || spec.outside_vocabulary()
         || d.named.first() != spec.effects.first()
     {
         return None;
@@ -487,6 +521,7 @@ fn diagnosis_is_never_confidently_wrong_and_its_probabilities_mean_what_they_say
     specs.extend(trust_suite(8.0));
     specs.extend(outside_suite(8.0));
     specs.extend(foreign_suite(8.0));
+    specs.extend(mixed_suite(8.0));
     // HYDROWAVE_SUITE_ONLY=name runs the cases whose name holds it (to study them; the
     // reliability assertion then sees only those).
     if let Ok(only) = std::env::var("HYDROWAVE_SUITE_ONLY") {

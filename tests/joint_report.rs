@@ -96,3 +96,30 @@ fn a_joint_diagnosis_reports_every_recording_and_no_undetermined_calibration() {
         stated_smoothing
     );
 }
+
+/// The command line says which declared values the final model holds at their stated values,
+/// and why, beside the values it calibrated.
+#[test]
+fn the_command_line_prints_every_value_held_at_its_stated_value() {
+    let csv = recording("held_steps", 13, Excitation::OpenSteps);
+    let out = csv.with_file_name("held_steps_diagnosis");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_hydrowave"))
+        .arg("diagnose")
+        .arg(&csv)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}");
+    let line = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("friction.smoothing_velocity ="))
+        .unwrap_or_else(|| panic!("no line for the held value in\n{stdout}"));
+    assert!(
+        line.contains("held at the stated value: the data does not decide it"),
+        "{line}"
+    );
+    assert!(line.contains("(undetermined)"), "{line}");
+    assert!(stdout.contains("pto.damping = "), "{stdout}");
+}

@@ -134,6 +134,11 @@ enum Command {
         /// counterbalance valve in line B.
         #[arg(long)]
         foreign: bool,
+        /// Also write the recordings of an effect of the vocabulary beside physics outside it
+        /// (a dead time beside a spool whose rate saturates, a drooping pump behind a gas
+        /// accumulator, entrained air beside a viscous friction that drifts as the oil warms).
+        #[arg(long)]
+        mixed: bool,
         /// Write only the runs of a test day instead: one rig in open and closed loop, its
         /// leakage growing and its oil warming from run to run (both declared uncertain), the
         /// seventh run with a transient fault (`hydrowave testday` reads such a folder).
@@ -316,6 +321,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             trust,
             outside,
             foreign,
+            mixed,
             test_day,
             spikes,
             dropouts,
@@ -345,6 +351,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             }
             if foreign {
                 specs.extend(hydrowave::emulator::foreign_suite(duration));
+            }
+            if mixed {
+                specs.extend(hydrowave::emulator::mixed_suite(duration));
             }
             for mut spec in specs {
                 if only
@@ -689,6 +698,7 @@ fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
         };
         println!("  {} = {} ({ci})", info.name, engineering(v, info.unit));
     }
+    print_held(d);
     if let Some(disc) = d.carried_discovery() {
         for (term, _, words) in disc.described() {
             println!("  discovered ({}): {words}", term.balance.name());
@@ -698,6 +708,37 @@ fn print_final_model(d: &hydrowave::diagnose::Diagnosis) {
         if w.probability >= 0.01 {
             println!("  p({}) = {:.2}", w.label, w.probability);
         }
+    }
+}
+
+/// The declared values the final model holds at their stated values, and why: the data pushed
+/// them to a bound of their range, or leaves them undetermined within it.
+fn print_held(d: &hydrowave::diagnose::Diagnosis) {
+    use hydrowave::units::engineering;
+    let held = &d.held_at_stated;
+    let why = held
+        .at_bound
+        .iter()
+        .map(|b| {
+            let side = if b.lower { "lower" } else { "upper" };
+            (
+                b.index,
+                format!("the fit went to the {side} bound of its declared range"),
+            )
+        })
+        .chain(held.undetermined.iter().map(|u| {
+            (
+                u.index,
+                "the data does not decide it within its declared range (undetermined)".to_string(),
+            )
+        }));
+    for (i, why) in why {
+        let info = hydrowave::model::params::parameter_info(i);
+        let stated = engineering(d.final_fit.params.get(i), info.unit);
+        println!(
+            "  {} = {stated} (held at the stated value: {why})",
+            info.name
+        );
     }
 }
 

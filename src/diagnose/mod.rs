@@ -437,8 +437,9 @@ fn fit_corrected(data: &Dataset, ev: &Evidence) -> Vec<Fitted> {
 }
 
 /// Stage: the hardware of other rigs the sidecar lacks (a compensator, a counterbalance valve),
-/// fitted as suspects only when `other` leads (nothing of the vocabulary and no stated value
-/// explains the recording), so that a recording something else explains is not touched.
+/// fitted as suspects only when `other` leads or the leading effects leave a residual (nothing
+/// of the vocabulary and no stated value explains the whole recording), so that a recording
+/// something else explains is not touched.
 fn hardware_stage(
     data: &Dataset,
     nominal: &Fitted,
@@ -449,7 +450,8 @@ fn hardware_stage(
         .probabilities
         .first()
         .is_some_and(|w| w.kind == rules::Kind::Other);
-    if visible && other_leads {
+    let partly = first.winner.as_ref().is_some_and(compare::leaves_residual);
+    if visible && (other_leads || partly) {
         select::fit_hardware_suspects(data, nominal)
     } else {
         vec![]

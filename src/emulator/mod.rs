@@ -26,5 +26,7 @@ pub use input::InputSignal;
 pub use physics::Hidden;
 pub use record::synthesize;
 pub use spec::{Declared, Excitation, Faults, Spec};
-pub use suites::{foreign_suite, outside_suite, suite, test_day, test_day_truth, trust_suite};
+pub use suites::{
+    foreign_suite, mixed_suite, outside_suite, suite, test_day, test_day_truth, trust_suite,
+};
 pub use suites::{TEST_DAY_FAULT_RUN, TEST_DAY_RUNS};

@@ -83,6 +83,16 @@ pub enum Hidden {
     /// p_B plus `pilot_ratio` times p_A passes `crack_pa`, oil in freely through its check valve.
     /// The model's own component (model.md 12.3), which the sidecar does not state.
     CounterbalanceB { crack_pa: f64, pilot_ratio: f64 },
+    /// A valve whose pilot stage cannot move the spool faster than `max_m_s`: the spool's rate
+    /// saturates (smoothly) on every large step, where the vocabulary's valve only lags.
+    SpoolRateLimit { max_m_s: f64 },
+    /// A gas accumulator on the pump's line, `gas_m3` of gas precharged to `precharge_pa`
+    /// (isothermal): above the precharge the line is far softer than its oil alone, so a pump
+    /// that cannot keep up droops slowly and recovers slowly.
+    SupplyAccumulator { gas_m3: f64, precharge_pa: f64 },
+    /// The oil warming during the test: the viscous friction changes by `n_s_m_per_10s` every
+    /// 10 s from its stated value (a coefficient that drifts, not one wrong value).
+    DriftingViscous { n_s_m_per_10s: f64 },
 }
 
 impl Hidden {
@@ -103,6 +113,9 @@ impl Hidden {
             Hidden::SpeedDamper { .. } => "speed_damper",
             Hidden::PressureCompensated { .. } => "pressure_compensated_valve",
             Hidden::CounterbalanceB { .. } => "counterbalance_valve_b",
+            Hidden::SpoolRateLimit { .. } => "spool_rate_limit",
+            Hidden::SupplyAccumulator { .. } => "supply_accumulator",
+            Hidden::DriftingViscous { .. } => "drifting_viscous_friction",
         }
     }
 
@@ -113,14 +126,18 @@ impl Hidden {
         match self {
             Hidden::ValveHysteresis { .. }
             | Hidden::NullDrift { .. }
-            | Hidden::CoilWarming { .. } => Some(Balance::Spool),
+            | Hidden::CoilWarming { .. }
+            | Hidden::SpoolRateLimit { .. } => Some(Balance::Spool),
             Hidden::PositionSeal { .. }
             | Hidden::Weight { .. }
             | Hidden::SpeedDamper { .. }
-            | Hidden::RodLoadPlay { .. } => Some(Balance::Force),
+            | Hidden::RodLoadPlay { .. }
+            | Hidden::DriftingViscous { .. } => Some(Balance::Force),
             Hidden::TurbulentLeakA { .. } | Hidden::ReliefA { .. } => Some(Balance::FlowA),
             Hidden::WornEdgePb { .. } => Some(Balance::FlowB),
-            Hidden::SupplyOscillation { .. } => Some(Balance::Supply),
+            Hidden::SupplyOscillation { .. } | Hidden::SupplyAccumulator { .. } => {
+                Some(Balance::Supply)
+            }
             Hidden::PressureSensorGain { .. } => None,
             Hidden::PressureCompensated { .. } => Some(Balance::FlowA),
             Hidden::CounterbalanceB { .. } => Some(Balance::FlowB),
@@ -177,6 +194,17 @@ impl Hidden {
     }
 }
 
+/// The oil line's share of the supply's capacitance with a gas accumulator beside it: the
+/// gas (isothermal, V p = V0 p0) takes dV/dp = V0 p0 / p^2 once the pressure is above its
+/// precharge, smoothly engaged over 1 bar.
+fn line_share(rig: &Rig, s: &State, gas_m3: f64, precharge_pa: f64) -> f64 {
+    let p = s[state::SUPPLY_PRESSURE].max(1e5);
+    let line = rig.supply.line_volume_m3 / rig.supply.bulk_modulus_pa;
+    let engaged = 0.5 * (1.0 + ((p - precharge_pa) / 1e5).tanh());
+    let gas = engaged * gas_m3 * precharge_pa / (p * p);
+    line / (line + gas)
+}
+
 /// max(x, 0), rounded over a width whose square is `width_sq` (in x's unit squared): how a
 /// valve or a damper engages, smoothly enough for the implicit integrator.
 fn smooth_positive_part(x: f64, width_sq: f64) -> f64 {
@@ -207,6 +235,8 @@ struct WithHidden<'a> {
     inner: DrivenRig<'a>,
     lugre: Option<LuGre>,
     hidden: &'a [Hidden],
+    /// The start of the interval, s (what a drifting coefficient has drifted by).
+    t: f64,
 }
 
 impl WithHidden<'_> {
@@ -242,6 +272,18 @@ impl WithHidden<'_> {
                 }
                 Hidden::WornEdgePb { loss } => {
                     d[state::PRESSURE_B] -= ev.beta_b / ev.volume_b * loss * ev.flows.q_pb;
+                }
+                Hidden::SpoolRateLimit { max_m_s } => {
+                    let v = s[state::SPOOL_VELOCITY];
+                    d[state::SPOOL_POSITION] = max_m_s * (v / max_m_s).tanh();
+                }
+                Hidden::SupplyAccumulator {
+                    gas_m3,
+                    precharge_pa,
+                } => d[state::SUPPLY_PRESSURE] *= line_share(rig, s, gas_m3, precharge_pa),
+                Hidden::DriftingViscous { n_s_m_per_10s } => {
+                    let extra = n_s_m_per_10s * self.t / 10.0;
+                    d[state::VELOCITY] -= extra * s[state::VELOCITY] / rig.rod.mass_kg;
                 }
                 _ => {}
             }
@@ -393,6 +435,7 @@ impl HiddenIntervals {
             },
             lugre: self.lugre,
             hidden: &self.hidden,
+            t: span.0,
         };
         let stats = solver_n.integrate(&sys, &mut xn, span.0, span.1, h_next)?;
         x.copy_from_slice(&xn[..N_STATES]);

@@ -332,6 +332,51 @@ pub fn outside_suite(duration_s: f64) -> Vec<Spec> {
     ]
 }
 
+/// A vocabulary effect beside physics outside the vocabulary, each visible in the position:
+/// what a real rig gives. The diagnosis must name the effect (never another one), say what is
+/// still missing, and carry a model no worse than the effect alone.
+pub fn mixed_suite(duration_s: f64) -> Vec<Spec> {
+    use Excitation::*;
+    let case = |name: &str, seed: u64, excitation, effect: Effect, hidden: Hidden| Spec {
+        name: name.into(),
+        excitation,
+        duration_s,
+        seed,
+        effects: vec![effect],
+        magnitude: 1,
+        hidden: vec![hidden],
+        ..Spec::plain()
+    };
+    vec![
+        case(
+            "mixed_dead_time_spool_rate_limit",
+            1801,
+            OpenSteps,
+            Effect::ValveDeadTime,
+            Hidden::SpoolRateLimit { max_m_s: 0.1 },
+        ),
+        case(
+            "mixed_droop_accumulator",
+            1802,
+            OpenSteps,
+            Effect::SupplyPressureDroop,
+            Hidden::SupplyAccumulator {
+                gas_m3: 0.1e-3,
+                precharge_pa: 70e5,
+            },
+        ),
+        case(
+            "mixed_air_drifting_viscous_friction",
+            1803,
+            ClosedSteps,
+            Effect::EntrainedAir,
+            Hidden::DriftingViscous {
+                n_s_m_per_10s: 600.0,
+            },
+        ),
+    ]
+}
+
 /// Recordings of a rig that is not the sidecar's, logged the way labs log: at 100 Hz from a
 /// logger started mid-run (the rod in motion at the first row, no initial values stated), and
 /// valves and lines the sidecar does not describe (a pressure-compensated valve, a

@@ -11,10 +11,15 @@ use serde_json::Value;
 /// The hypothesis label of the truth: "none", effect names joined by '+', "stated:NAME" (with
 /// "+effects" when there are effects too), or "other" for physics outside the vocabulary.
 pub fn truth_label(spec: &Spec) -> String {
-    if spec.outside_vocabulary() {
+    let effects: Vec<&str> = spec.effects.iter().map(|e| e.name()).collect();
+    if spec.outside_vocabulary() && effects.is_empty() {
         return "other".into();
     }
-    let effects: Vec<&str> = spec.effects.iter().map(|e| e.name()).collect();
+    if spec.outside_vocabulary() {
+        // An effect beside physics outside the vocabulary: naming the effect (the rest still
+        // missing) and `other` (something the vocabulary does not hold) are both true bets.
+        return format!("{}|other", effects.join("+"));
+    }
     match (effects.is_empty(), spec.wrong_stated) {
         (true, None) => "none".into(),
         (true, Some((i, _))) => format!("stated:{}", parameter_info(i).name),
@@ -51,11 +56,12 @@ pub fn leader(report: &Value) -> (String, f64) {
         .fold((String::new(), -1.0), |a, b| if b.1 > a.1 { b } else { a })
 }
 
+/// `truth`: a label, or labels that are each a true bet, joined by `|`.
 pub fn bet(name: &str, report: &Value, truth: &str) -> Bet {
     let (winner, probability) = leader(report);
     Bet {
         report: name.to_string(),
-        right: same_hypothesis(&winner, truth),
+        right: truth.split('|').any(|t| same_hypothesis(&winner, t)),
         winner,
         probability,
     }

@@ -3,8 +3,8 @@
 
 use crate::errors::RecordingError;
 use hydrowave::emulator::{
-    foreign_suite, outside_suite, suite, synthesize as write, test_day, trust_suite, InputSignal,
-    Spec,
+    foreign_suite, mixed_suite, outside_suite, suite, synthesize as write, test_day, trust_suite,
+    InputSignal, Spec,
 };
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -20,6 +20,7 @@ fn every(duration: f64) -> Vec<Spec> {
     specs.extend(trust_suite(duration));
     specs.extend(outside_suite(duration));
     specs.extend(foreign_suite(duration));
+    specs.extend(mixed_suite(duration));
     specs.extend(test_day(duration));
     specs
 }

@@ -21,13 +21,22 @@
 //! a hypothesis predicting within D (noise units RMS, worst channel) of the best one keeps at
 //! least `L_best - ln(CLOSE_ODDS) (D / SEPARATION)^2`.
 //!
-//! `other` is what no hypothesis tried explains: a model that reaches the best one's residual
-//! down to the model-form tolerance in every channel, with `OTHER_EXTRA_K` more parameters. The
+//! `other` is what no hypothesis tried explains: one more part, not tried, on top of the best
+//! model that keeps no effect of the vocabulary (the nominal model, or terms the discovery
+//! found), reaching that model's residual down to the model-form tolerance in every channel,
+//! with `OTHER_EXTRA_K` more parameters. The
 //! tolerance is relative to the gap, taken from the data: the noise and `OTHER_FLOOR` x noise
 //! RMS, or `FORM_SHARE` of the nominal model's excess mean square in that channel, whichever is
 //! more. It grows only with what the best model leaves relative to what it explains: a model
 //! that brings the position to the noise and leaves 2x the noise in the spool feedback, where
 //! the nominal model left 100x, is not beaten by `other`.
+//!
+//! **Partly this effect**: when the best model of all is a structure of the vocabulary that the
+//! evidence accepts, one more part on top of *it* is a statement about that structure (its
+//! effects are there, and something else as well: the verdict names them and says what is still
+//! missing), so that stand-in raises the structure's own weight, not `other`'s (discovered terms
+//! on top of accepted effects likewise: through `refine`, less the search). `other` then has to
+//! explain the whole gap from the nominal model (or from discovered terms alone) by itself.
 //!
 //! Four standings move a hypothesis's weight: a single effect that does not even improve the fit
 //! (or that its fit switched off) counts for `none`; a combination that the evidence does not
@@ -144,6 +153,9 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
     let big_k = (0.5 * n_eff).min(CLOSE_ODDS.ln() / (SEPARATION * SEPARATION));
     let ms_best = ms(best);
     let l_best = log_weight(big_k, sum(&ms_best), best.k);
+    let best_keeps_effects = candidates
+        .iter()
+        .any(|c| std::ptr::eq(c.fit, best) && keeps_accepted_effects(c));
     let mut weights: Vec<Weight> = candidates
         .iter()
         .map(|c| {
@@ -163,21 +175,55 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
         .find(|c| c.fit.hypothesis == crate::diagnose::evidence::hypothesis::Hypothesis::Nominal)
         .map(|c| ms(c.fit))
         .unwrap_or_else(|| ms_best.clone());
-    let ms_other: f64 = ms_best
-        .iter()
-        .zip(&ms_nominal)
-        .map(|(best, nominal)| best.1.min(other_reach(nominal.1)))
-        .sum();
+    let one_more_part = |base: &Fitted| {
+        let ms_part: f64 = ms(base)
+            .iter()
+            .zip(&ms_nominal)
+            .map(|(b, nominal)| b.1.min(other_reach(nominal.1)))
+            .sum();
+        log_weight(big_k, ms_part, base.k + OTHER_EXTRA_K)
+    };
+    let other_base = if best_keeps_effects {
+        if let Some(w) = weights.iter_mut().find(|w| w.label == best.label()) {
+            w.log_weight = w.log_weight.max(one_more_part(best));
+        }
+        candidates
+            .iter()
+            .filter(|c| keeps_no_effect(c))
+            .map(|c| c.fit)
+            .min_by(|a, b| raw(a).total_cmp(&raw(b)))
+            .unwrap_or(best)
+    } else {
+        best
+    };
     weights.push(Weight {
         label: "other".into(),
         kind: Kind::Other,
         probability: 0.0,
-        log_weight: log_weight(big_k, ms_other, best.k + OTHER_EXTRA_K),
+        log_weight: one_more_part(other_base),
         standing: Standing::Supported,
     });
     refine(&mut weights, candidates);
     normalise(&mut weights);
     weights
+}
+
+/// Whether a candidate is a structure of the vocabulary the evidence accepts, or discovered
+/// terms on top of one (which `refine` credits to those effects).
+fn keeps_accepted_effects(c: &Candidate) -> bool {
+    let effects = !c.fit.hypothesis.effects().is_empty();
+    match &c.standing {
+        Standing::Supported => effects && Kind::of_label(&c.fit.label()) == Kind::Effects,
+        Standing::Refines(label) => effects && Kind::of_label(label) == Kind::Effects,
+        _ => false,
+    }
+}
+
+/// Whether a candidate keeps no effect of the vocabulary: the nominal model, or discovered terms
+/// alone (what `other` may build on when the best model is a structure of the vocabulary).
+fn keeps_no_effect(c: &Candidate) -> bool {
+    c.fit.hypothesis.effects().is_empty()
+        && matches!(Kind::of_label(&c.fit.label()), Kind::None | Kind::Effects)
 }
 
 /// The mean square (noise units) `other` reaches in a channel where the nominal model leaves

@@ -1,6 +1,10 @@
 //! The frequencies the residual's spectrum shows: sharp peaks of the periodogram of the current
 //! model's residual, where the sinusoids of the library are tried (and their frequency refined
-//! by the fit, within `terms::FREQUENCY_SPAN`).
+//! by the fit, within `terms::FREQUENCY_SPAN`). A peak where the drive itself (the valve command,
+//! or the position reference in closed loop) has one is left out: a residual at the drive's own
+//! frequency is the rig answering its input other than the model does (any missing effect does
+//! that), and a sinusoid there would stand in for whatever that is rather than find a
+//! disturbance of its own.
 
 use crate::diagnose::evidence::fit::{Dataset, Fitted};
 
@@ -56,21 +60,46 @@ pub fn peaks(data: &Dataset, base: &Fitted) -> Vec<f64> {
         .iter()
         .map(|&f| residuals.iter().map(|r| power(&t, r, f)).sum())
         .collect();
-    let mut found: Vec<(f64, f64)> = (1..GRID - 1)
-        .filter(|&i| p[i] >= p[i - 1] && p[i] >= p[i + 1])
-        .filter_map(|i| {
-            let f = freqs[i];
-            let around: Vec<f64> = (0..GRID)
-                .filter(|&j| {
-                    let ratio = freqs[j] / f;
-                    (1.0 / 1.5..1.5).contains(&ratio) && !(0.95..1.05).contains(&ratio)
-                })
-                .map(|j| p[j])
-                .collect();
-            let mean = around.iter().sum::<f64>() / around.len().max(1) as f64;
-            (p[i] > PROMINENCE * mean).then_some((p[i], f))
+    let drive: Option<Vec<f64>> = part
+        .rec
+        .channels
+        .get(part.rec.mode.drive_channel())
+        .map(|d| {
+            let mean = d[rows.clone()]
+                .iter()
+                .filter(|x| x.is_finite())
+                .sum::<f64>()
+                / rows.len().max(1) as f64;
+            let centred: Vec<f64> = d[rows.clone()].iter().map(|x| x - mean).collect();
+            freqs.iter().map(|&f| power(&t, &centred, f)).collect()
+        });
+    let at_drive = |i: usize| {
+        drive.as_ref().is_some_and(|d| {
+            (i.saturating_sub(2)..(i + 3).min(GRID)).any(|j| prominent(d, &freqs, j).is_some())
         })
+    };
+    let mut found: Vec<(f64, f64)> = (1..GRID - 1)
+        .filter(|&i| !at_drive(i))
+        .filter_map(|i| prominent(&p, &freqs, i))
         .collect();
     found.sort_by(|a, b| b.0.total_cmp(&a.0));
     found.into_iter().take(PEAKS).map(|x| x.1).collect()
+}
+
+/// (power, frequency) of `p` at grid point `i` when it is a local maximum standing
+/// `PROMINENCE` above the spectrum around it (within 1.5x, outside 5 %).
+fn prominent(p: &[f64], freqs: &[f64], i: usize) -> Option<(f64, f64)> {
+    if i == 0 || i + 1 >= p.len() || p[i] < p[i - 1] || p[i] < p[i + 1] {
+        return None;
+    }
+    let f = freqs[i];
+    let around: Vec<f64> = (0..p.len())
+        .filter(|&j| {
+            let ratio = freqs[j] / f;
+            (1.0 / 1.5..1.5).contains(&ratio) && !(0.95..1.05).contains(&ratio)
+        })
+        .map(|j| p[j])
+        .collect();
+    let mean = around.iter().sum::<f64>() / around.len().max(1) as f64;
+    (p[i] > PROMINENCE * mean).then_some((p[i], f))
 }
