@@ -142,13 +142,22 @@ impl Effect {
                 Scale::Log,
                 &[1e-3, 5e-3, 0.02, 0.08],
             )],
-            Effect::SupplyPressureDroop => vec![p(
-                param::SUPPLY_PUMP_FLOW,
-                1e-5,
-                4e-4,
-                Scale::Log,
-                &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
-            )],
+            Effect::SupplyPressureDroop => vec![
+                p(
+                    param::SUPPLY_PUMP_FLOW,
+                    1e-5,
+                    4e-4,
+                    Scale::Log,
+                    &[2e-5, 5e-5, 1e-4, 2e-4, 3.5e-4],
+                ),
+                p(
+                    param::SUPPLY_LINE_VOLUME,
+                    1e-4,
+                    0.05,
+                    Scale::Log,
+                    &[1e-3, 1e-3, 3e-3, 1e-2, 1e-3],
+                ),
+            ],
         }
     }
 

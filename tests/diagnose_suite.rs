@@ -11,8 +11,8 @@
 //! reliability table is within 10 points in every bin of 5 or more reports; and no report's
 //! probabilities contradict its verdict or its sentence. An effect beside physics outside the
 //! vocabulary (a dead time beside a spool whose rate saturates, a drooping pump behind an
-//! accumulator, air beside a drifting friction) may be named, never another one, and its
-//! final model is at least as good as the named effect alone.
+//! accumulator, air beside a drifting friction) is named, never another one, with the held-out
+//! position RMS 3x smaller, and its final model is at least as good as the named effect alone.
 mod trust;
 
 use hydrowave::diagnose::decision::next_test::write_csv;
@@ -205,7 +205,7 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
         return vec![];
     };
     if !spec.effects.is_empty() {
-        return mixed_failures(d);
+        return mixed_failures(spec, d);
     }
     let mut f = vec![];
     if !d.named.is_empty() || matches!(d.verdict(), Verdict::Named | Verdict::Ambiguous) {
@@ -245,29 +245,47 @@ fn outside_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
 }
 
 /// What the suite demands of an effect beside physics outside the vocabulary, beyond what every
-/// report owes (never an effect the rig lacks, a named verdict saying what is still missing): a
-/// named effect's final model predicts the held-out position at least as well as that effect's
-/// own fit (what it carries beyond the effect only adds).
-fn mixed_failures(d: &Diagnosis) -> Vec<String> {
+/// report owes (never an effect the rig lacks, a named verdict saying what is still missing):
+/// the effect named, the held-out position RMS at least 3x smaller than the nominal model's, and
+/// a final model that predicts it at least as well as the named effect's own fit (what it
+/// carries beyond the effect only adds).
+fn mixed_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
     let held =
         |f: &hydrowave::diagnose::evidence::fit::Fitted| f.held.channel_ms("position").sqrt();
-    if d.verdict() != Verdict::Named {
-        return vec![];
+    if d.verdict() != Verdict::Named || d.named != spec.effects {
+        return vec![format!(
+            "{} {:?} for {:?} beside {:?}",
+            d.verdict().name(),
+            d.named,
+            spec.effects,
+            spec.hidden
+        )];
     }
-    d.singles
-        .iter()
-        .filter(|s| s.hypothesis.effects().iter().all(|e| d.named.contains(e)))
-        .filter(|s| held(&d.final_fit) > 1.05 * held(s))
-        .map(|s| {
+    let mut f: Vec<String> = (heldout_shrink(d) < 3.0)
+        .then(|| {
             format!(
-                "the final model {} predicts the held-out position worse than {} alone ({:.3e} against {:.3e} m)",
-                d.final_fit.label(),
-                s.label(),
-                held(&d.final_fit),
-                held(s)
+                "the held-out position RMS shrinks only {:.1}x",
+                heldout_shrink(d)
             )
         })
-        .collect()
+        .into_iter()
+        .collect();
+    f.extend(
+        d.singles
+            .iter()
+            .filter(|s| s.hypothesis.effects().iter().all(|e| d.named.contains(e)))
+            .filter(|s| held(&d.final_fit) > 1.05 * held(s))
+            .map(|s| {
+                format!(
+                    "the final model {} predicts the held-out position worse than {} alone ({:.3e} against {:.3e} m)",
+                    d.final_fit.label(),
+                    s.label(),
+                    held(&d.final_fit),
+                    held(s)
+                )
+            }),
+    );
+    f
 }
 
 /// The discovered terms of the final model, with the truth they stand for.

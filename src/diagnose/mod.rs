@@ -856,6 +856,7 @@ fn diagnose_stages(
         held: held_at_stated,
         baseline: baseline_fit,
     } = settled;
+    let selection = selection.with_final(&final_fit);
     // The fits of structures (where a part's check finds its structure without the part), then
     // with the suspects every fit the stages made (what the simulations are counted over).
     let mut fitted: Vec<&Fitted> = vec![&nominal];

@@ -234,17 +234,37 @@ pub fn still_missing_clause(f: &Fitted) -> String {
     }
 }
 
+/// The sentence of a `named` verdict: the leader, and what `carried` (the model the report
+/// carries: the winner, or the winner with discovered terms) still leaves.
+fn named_reason(lead: &Weight, carried: Option<&Fitted>) -> String {
+    format!(
+        "{} (p = {:.2}) explains the disagreement and no other hypothesis comes close{}",
+        lead.label,
+        lead.probability,
+        carried.map(still_missing_clause).unwrap_or_default()
+    )
+}
+
+impl Selection {
+    /// Says what the final model still leaves, once it is known (discovered terms on top of the
+    /// winner leave less than the winner alone).
+    pub fn with_final(mut self, final_fit: &Fitted) -> Selection {
+        if self.verdict == Verdict::Named {
+            if let Some(lead) = self.probabilities.first() {
+                self.reason = named_reason(lead, Some(final_fit));
+            }
+        }
+        self
+    }
+}
+
 /// The sentence of the verdict, from the space (so that the two never disagree).
 fn reason(ev: &Evidence, verdict: Verdict, space: &[Weight], winner: Option<&Fitted>) -> String {
     let lead = &space[0];
     let p = |w: &Weight| format!("{} (p = {:.2})", w.label, w.probability);
     let second = space.get(1);
     match verdict {
-        Verdict::Named => format!(
-            "{} explains the disagreement and no other hypothesis comes close{}",
-            p(lead),
-            winner.map(still_missing_clause).unwrap_or_default()
-        ),
+        Verdict::Named => named_reason(lead, winner),
         Verdict::Ambiguous => format!(
             "{} and {} both explain this recording: odds of {:.0}:1 are within the {:.0}:1 this data must give to tell two hypotheses apart",
             p(lead),

@@ -34,7 +34,8 @@ const RESCREENED: usize = 40;
 const TWINS: usize = 8;
 /// Drifting twins fitted at most, beside the `FITTED` best screened.
 const FITTED_TWINS: usize = 2;
-/// How much better than its steady form a drifting twin must screen to be fitted.
+/// How much better than its steady form a drifting twin must screen to be fitted (what it
+/// explains of the residual, or what it leaves, by this factor).
 const TWIN_MARGIN: f64 = 1.2;
 /// The screen's probe, a share of the term's coefficient limit.
 const PROBE: f64 = 0.02;
@@ -226,7 +227,8 @@ fn open_terms(data: &Dataset, base: &Fitted) -> Vec<TermForm> {
 
 /// The drifting twins of the `TWINS` best-screened forms that have one, not yet in `base`, and
 /// of every variable itself in their balances, are screened; returns how many, and the
-/// `FITTED_TWINS` best of those that screen better than their steady form by `TWIN_MARGIN`: a
+/// `FITTED_TWINS` best of those that screen better than their steady form by `TWIN_MARGIN` (in
+/// what they explain of the training residual, or in what they leave of it): a
 /// coefficient that changes during the test shows first as its form at the mean value, and a
 /// twin that does no better than its form is that form extrapolated (fitted beside the steady
 /// forms, never instead of them).
@@ -286,11 +288,15 @@ fn drifting_twins(
             pairs.push((twin, steady_gain(&steady)));
         }
     }
+    // Better by the margin in what it explains or in what it leaves: a steady form that takes
+    // most of a drifting coefficient's residual (its mean value) leaves the drift to the twin.
+    let total = sb.r0.norm_squared();
+    let better = |twin: f64, steady: f64| {
+        twin > TWIN_MARGIN * steady || total - steady > TWIN_MARGIN * (total - twin)
+    };
     let mut twins: Vec<Screened> = pairs
         .par_iter()
-        .filter_map(|&(t, steady)| {
-            screen_one(data, base, sb, t).filter(|s| s.gain > TWIN_MARGIN * steady)
-        })
+        .filter_map(|&(t, steady)| screen_one(data, base, sb, t).filter(|s| better(s.gain, steady)))
         .collect();
     twins.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     twins.truncate(FITTED_TWINS);
