@@ -102,9 +102,14 @@ fn parameter_rows(report: &Value) -> Vec<[String; 3]> {
         .map(|(k, v)| {
             let unit = crate::model::params::variable_by_name(k).map_or("", |v| v.unit);
             let u = &report["parameter_uncertainty"][k];
+            let at_bound = report["bounds_reached"]
+                .as_array()
+                .is_some_and(|b| b.iter().any(|x| x["name"].as_str() == Some(k.as_str())));
             let ci = match u["ci95"].as_array() {
                 Some(a) if a.len() == 2 => format!("{} to {}", eng(&a[0], unit), eng(&a[1], unit)),
-                _ => "none: at the bound of its range".into(),
+                _ if at_bound => "none: at the bound of its range".into(),
+                // supply.model: the switch the effect turns on, not a fitted value.
+                _ => "none: the structure the effect switches on, not fitted".into(),
             };
             [k.clone(), eng(v, unit), ci]
         })
@@ -755,4 +760,25 @@ pub fn markdown(d: &Diagnosis, report: &Value, elapsed_s: f64) -> String {
         line(&mut s, "\n![next test](next_test.png)");
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parameter_rows;
+    use serde_json::json;
+
+    #[test]
+    fn a_value_without_interval_is_at_a_bound_only_where_the_report_says_so() {
+        let report = json!({
+            "fitted_parameters": { "supply.pump_flow": 8.0e-5, "supply.model": 1.0 },
+            "calibrated_parameters": { "load.mass": 18.75 },
+            "parameter_uncertainty": { "supply.pump_flow": { "ci95": [7.9e-5, 8.1e-5] } },
+            "bounds_reached": [ { "name": "load.mass", "bound": "lower" } ],
+        });
+        let rows = parameter_rows(&report);
+        let ci = |name: &str| rows.iter().find(|r| r[0] == name).unwrap()[2].clone();
+        assert_eq!(ci("supply.pump_flow"), "4.74 L/min to 4.86 L/min");
+        assert!(ci("supply.model").contains("switches on, not fitted"));
+        assert_eq!(ci("load.mass"), "none: at the bound of its range");
+    }
 }
