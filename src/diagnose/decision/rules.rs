@@ -138,13 +138,12 @@ fn log_weight(big_k: f64, ms_sum: f64, k: usize) -> f64 {
 /// The probability space over `candidates` and `other` (module doc), most probable first.
 pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
     let raw = |f: &Fitted| -> f64 { f.window.per_channel.iter().map(|c| c.1).sum() };
-    let Some(best) = candidates
-        .iter()
-        .map(|c| c.fit)
-        .min_by(|a, b| raw(a).total_cmp(&raw(b)))
+    let Some(best_index) = (0..candidates.len())
+        .min_by(|&a, &b| raw(candidates[a].fit).total_cmp(&raw(candidates[b].fit)))
     else {
         return vec![];
     };
+    let best = candidates[best_index].fit;
     // Spikes the screen missed weigh on every hypothesis alike: left out of all of them.
     let mask = data.outliers(&best.prediction);
     let ms = |f: &Fitted| data.masked_ms(&f.prediction, &mask);
@@ -153,9 +152,6 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
     let big_k = (0.5 * n_eff).min(CLOSE_ODDS.ln() / (SEPARATION * SEPARATION));
     let ms_best = ms(best);
     let l_best = log_weight(big_k, sum(&ms_best), best.k);
-    let best_keeps_effects = candidates
-        .iter()
-        .any(|c| std::ptr::eq(c.fit, best) && keeps_accepted_effects(c));
     let mut weights: Vec<Weight> = candidates
         .iter()
         .map(|c| {
@@ -183,10 +179,9 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
             .sum();
         log_weight(big_k, ms_part, base.k + OTHER_EXTRA_K)
     };
-    let other_base = if best_keeps_effects {
-        if let Some(w) = weights.iter_mut().find(|w| w.label == best.label()) {
-            w.log_weight = w.log_weight.max(one_more_part(best));
-        }
+    let other_base = if keeps_accepted_effects(&candidates[best_index]) {
+        let w = &mut weights[best_index];
+        w.log_weight = w.log_weight.max(one_more_part(best));
         candidates
             .iter()
             .filter(|c| keeps_no_effect(c))
@@ -211,10 +206,11 @@ pub fn probabilities(data: &Dataset, candidates: &[Candidate]) -> Vec<Weight> {
 /// Whether a candidate is a structure of the vocabulary the evidence accepts, or discovered
 /// terms on top of one (which `refine` credits to those effects).
 fn keeps_accepted_effects(c: &Candidate) -> bool {
+    // A discovered model that keeps effects refines their label (`verdict::refined_label`).
     let effects = !c.fit.hypothesis.effects().is_empty();
     match &c.standing {
         Standing::Supported => effects && Kind::of_label(&c.fit.label()) == Kind::Effects,
-        Standing::Refines(label) => effects && Kind::of_label(label) == Kind::Effects,
+        Standing::Refines(_) => effects,
         _ => false,
     }
 }

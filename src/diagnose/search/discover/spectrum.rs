@@ -60,24 +60,28 @@ pub fn peaks(data: &Dataset, base: &Fitted) -> Vec<f64> {
         .iter()
         .map(|&f| residuals.iter().map(|r| power(&t, r, f)).sum())
         .collect();
-    let drive: Option<Vec<f64>> = part
-        .rec
-        .channels
-        .get(part.rec.mode.drive_channel())
+    let drive_power: Option<Vec<f64>> =
+        part.rec
+            .channels
+            .get(part.rec.mode.drive_channel())
+            .map(|d| {
+                let mean = d[rows.clone()]
+                    .iter()
+                    .filter(|x| x.is_finite())
+                    .sum::<f64>()
+                    / rows.len().max(1) as f64;
+                let centred: Vec<f64> = d[rows.clone()].iter().map(|x| x - mean).collect();
+                freqs.iter().map(|&f| power(&t, &centred, f)).collect()
+            });
+    let drive_peaks: Vec<usize> = drive_power
         .map(|d| {
-            let mean = d[rows.clone()]
-                .iter()
-                .filter(|x| x.is_finite())
-                .sum::<f64>()
-                / rows.len().max(1) as f64;
-            let centred: Vec<f64> = d[rows.clone()].iter().map(|x| x - mean).collect();
-            freqs.iter().map(|&f| power(&t, &centred, f)).collect()
-        });
-    let at_drive = |i: usize| {
-        drive.as_ref().is_some_and(|d| {
-            (i.saturating_sub(2)..(i + 3).min(GRID)).any(|j| prominent(d, &freqs, j).is_some())
+            (1..GRID - 1)
+                .filter(|&j| prominent(&d, &freqs, j).is_some())
+                .collect()
         })
-    };
+        .unwrap_or_default();
+    // Within two grid points of a drive's peak.
+    let at_drive = |i: usize| drive_peaks.iter().any(|&j| j + 2 >= i && j <= i + 2);
     let mut found: Vec<(f64, f64)> = (1..GRID - 1)
         .filter(|&i| !at_drive(i))
         .filter_map(|i| prominent(&p, &freqs, i))
