@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The maintained source of both FMUs' interfaces. build.rs puts the version of Cargo.toml in place of
      CARGO_PKG_VERSION, so the packages, the CLI and the docs carry one version. -->
-<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d82}"
+<fmiModelDescription fmiVersion="2.0" modelName="HydroWave" guid="{6d1f3a52-8c0e-4b7a-9e1d-2a4f5c6b7d83}"
   description="Electro-hydraulic wave simulator: Rexroth 4WRPEH6 proportional valve, cylinder (the paper's 50/30 mm double rod, or a differential one, horizontal or inclined), PTO damper and spring, discrete PID position loop (Gomaa, Aly, Mahmoud, Helwan University)"
   author="HydroWave" version="CARGO_PKG_VERSION" generationTool="HydroWave" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="HydroWave" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
@@ -44,6 +44,7 @@
     </Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="m/N"><BaseUnit kg="-1" s="2"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="m2">
       <BaseUnit m="2"/>
@@ -502,6 +503,18 @@
     <!-- 142 --><ScalarVariable name="der(line_pressure)" valueReference="702" causality="local" variability="continuous" initial="calculated" description="Rate of the counterbalance line pressure">
       <Real unit="Pa/s" derivative="141"/>
     </ScalarVariable>
+    <!-- 143 --><ScalarVariable name="friction.bristle_compliance" valueReference="801" causality="parameter" variability="fixed" description="Compliance 1/sigma_0 of the friction's bristles (LuGre, Canudas de Wit et al. 1995): how far the contact deflects per newton before it slides (0 = rigid bristles, the Stribeck friction of friction.coulomb and friction.static alone)">
+      <Real unit="m/N" start="0" min="0" max="0.001"/>
+    </ScalarVariable>
+    <!-- 144 --><ScalarVariable name="friction.bristle_damping" valueReference="802" causality="parameter" variability="fixed" description="Damping sigma_1 of the bristles' deflection rate (LuGre micro-damping; used only with friction.bristle_compliance above 0)">
+      <Real unit="N.s/m" start="0" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 145 --><ScalarVariable name="bristle_deflection" valueReference="803" causality="local" variability="continuous" initial="calculated" description="Deflection z of the friction's bristles (a continuous state with friction.bristle_compliance above 0; constant otherwise)">
+      <Real unit="m" displayUnit="mm" nominal="1e-05"/>
+    </ScalarVariable>
+    <!-- 146 --><ScalarVariable name="der(bristle_deflection)" valueReference="804" causality="local" variability="continuous" initial="calculated" description="Rate of the bristles' deflection">
+      <Real unit="m/s" derivative="145"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -532,6 +545,7 @@
       <Unknown index="127"/>
       <Unknown index="128"/>
       <Unknown index="142"/>
+      <Unknown index="146"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="105"/>
@@ -562,6 +576,8 @@
       <Unknown index="140"/>
       <Unknown index="141"/>
       <Unknown index="142"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -59,6 +59,28 @@ impl FitParameter {
     }
 }
 
+/// Dry friction whose contact deflects before it slides (LuGre bristles, `model::rod`): from
+/// rigid (model.md's Stribeck form, the weak end) to 10 mm of travel per 100 N, and the
+/// bristles' micro-damping.
+pub const BRISTLE_PARAMETERS: [FitParameter; 2] = [
+    FitParameter {
+        index: param::FRICTION_BRISTLE_COMPLIANCE,
+        lo: 1e-9,
+        hi: 1e-4,
+        scale: Scale::Log,
+        scan: &[],
+        ratio_to: None,
+    },
+    FitParameter {
+        index: param::FRICTION_BRISTLE_DAMPING,
+        lo: 10.0,
+        hi: 1e5,
+        scale: Scale::Log,
+        scan: &[],
+        ratio_to: None,
+    },
+];
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Effect {
     CoulombFriction,
@@ -164,11 +186,18 @@ impl Effect {
     /// `parameters` on the rig `stated`: the ranges that scale with the rig's size reach it (dry
     /// friction up to `FRICTION_FULL_FORCE_SHARE` of the full force), never below the ranges
     /// sized for the paper's rig.
+    ///
+    /// Friction on a rig whose stated friction has bristles (`friction.bristle_compliance` above
+    /// 0, the form the diagnosis chose or the sidecar states) is fitted with them, started at
+    /// the stated values.
     pub fn parameters_on(self, stated: &Parameters) -> Vec<FitParameter> {
         let mut ps = self.parameters();
         if self == Effect::CoulombFriction {
             let full = crate::model::consistency::full_force_n(stated);
             ps[0].hi = ps[0].hi.max(FRICTION_FULL_FORCE_SHARE * full);
+            if stated.get(param::FRICTION_BRISTLE_COMPLIANCE) > 0.0 {
+                ps.extend(BRISTLE_PARAMETERS);
+            }
         }
         ps
     }

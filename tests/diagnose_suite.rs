@@ -19,6 +19,7 @@ use hydrowave::diagnose::decision::next_test::write_csv;
 use hydrowave::diagnose::decision::verdict::Verdict;
 use hydrowave::diagnose::output::report::report_json;
 use hydrowave::diagnose::{diagnose, Diagnosis};
+use hydrowave::effects::Effect;
 use hydrowave::emulator::{
     foreign_suite, mixed_suite, outside_suite, suite, synthesize, trust_suite, InputSignal, Spec,
 };
@@ -288,6 +289,39 @@ fn mixed_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
     f
 }
 
+/// What the suite demands of friction with bristle dynamics (the emulator's is LuGre, bristle
+/// stiffness 2e5 N/m: a compliance of 5e-6 m/N) recorded on every channel: named, the bristles
+/// found within a factor 2 where the rigid form leaves a residual, and a 3x held-out position
+/// shrink where the nominal model misses it by 4x the noise or more.
+fn bristle_failures(spec: &Spec, d: &Diagnosis) -> Vec<String> {
+    let plain = spec.hidden.is_empty() && spec.wrong_stated.is_none() && !spec.position_only;
+    if spec.effects != [Effect::CoulombFriction] || !plain || !spec.name.starts_with("coulomb") {
+        return vec![];
+    }
+    if d.verdict() != Verdict::Named || d.named != spec.effects {
+        return vec![format!(
+            "friction on bristles: {} {:?}",
+            d.verdict().name(),
+            d.named
+        )];
+    }
+    let mut f = vec![];
+    let compliance = d.final_fit.params.get(param::FRICTION_BRISTLE_COMPLIANCE);
+    if compliance > 0.0 && !(2.5e-6..=1e-5).contains(&compliance) {
+        f.push(format!(
+            "bristle compliance {compliance:.3e} m/N, truth 5e-6"
+        ));
+    }
+    let nominal = d.nominal_fit.held.channel_ms("position").sqrt();
+    if nominal >= 4.0 && heldout_shrink(d) < 3.0 {
+        f.push(format!(
+            "friction on bristles: the held-out position RMS shrinks only {:.1}x",
+            heldout_shrink(d)
+        ));
+    }
+    f
+}
+
 /// The discovered terms of the final model, with the truth they stand for.
 fn print_discovered(c: &Case, report: &Value) {
     for t in report["discovered"].as_array().into_iter().flatten() {
@@ -372,6 +406,7 @@ fn failures(c: &Case) -> Vec<String> {
     f.extend(wrong_value_failures(&c.spec, &c.first));
     f.extend(contested_failures(c));
     f.extend(outside_failures(&c.spec, &c.first));
+    f.extend(bristle_failures(&c.spec, &c.first));
     let declared: Vec<&str> = c
         .first
         .uncertain_indices()

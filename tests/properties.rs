@@ -164,7 +164,7 @@ proptest! {
             (va * (x[state::PRESSURE_A] / beta).exp(), vb * (x[state::PRESSURE_B] / beta).exp())
         };
         let m0 = mass(&x);
-        let solver = Rosenbrock23::<WITH_MASS> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-2, 1e-15, 1e-15], max_steps: 2_000_000 };
+        let solver = Rosenbrock23::<WITH_MASS> { rtol: 1e-9, atol: [1e-12, 1e-9, 1e-2, 1e-2, 1e-10, 1e-9, 1e-2, 1e-2, 1e-12, 1e-15, 1e-15], max_steps: 2_000_000 };
         let mut h = 1e-6;
         let floored = std::cell::Cell::new(false);
         for (k, &u) in commands.iter().enumerate() {

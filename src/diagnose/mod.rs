@@ -783,9 +783,23 @@ fn diagnose_stages(
     data.calibrated = nominal.values.clone();
     progress.advance("calibrate", 1.0, "nominal model replayed");
     let n_effects = effects::ALL.len() as f64;
-    let singles = select::fit_singles(&data, &|name| {
+    let mut singles = select::fit_singles(&data, &|name| {
         progress.advance("fit effects", 1.0 / n_effects, name)
     });
+    // Friction on bristles where they convince: every later fit sees them as stated values.
+    let mut trial = search::form::bristle_friction(&recs, &data, &singles);
+    let bristle_recs = trial.as_mut().and_then(|t| t.recs.take());
+    let (recs, data): (&[Recording], Dataset) = match &bristle_recs {
+        Some(on_bristles) => {
+            let fit = trial.take().map(|t| t.fit);
+            singles.retain(|f| Some(&f.hypothesis) != fit.as_ref().map(|f| &f.hypothesis));
+            singles.extend(fit);
+            singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+            progress.advance("fit effects", 0.0, "coulomb_friction on bristles");
+            (on_bristles, data.of_same(on_bristles))
+        }
+        None => (&recs, data),
+    };
     let visible = compare::visible(&nominal);
     let suspects = if visible {
         select::fit_suspects(&data, &nominal)
@@ -870,7 +884,8 @@ fn diagnose_stages(
         discovery.as_ref(),
     );
     fitted.extend(all_suspects.iter().map(|s| &s.fit));
-    let leave_one_out = leave_one_out(&recs, &final_fit);
+    fitted.extend(trial.as_ref().map(|t| &t.fit));
+    let leave_one_out = leave_one_out(recs, &final_fit);
     progress.advance(
         "leave one out",
         1.0,
@@ -881,7 +896,7 @@ fn diagnose_stages(
         },
     );
     let (recordings, nominal_trace, corrected_trace) =
-        correct(&recs, quality, &baseline_fit, &final_fit)?;
+        correct(recs, quality, &baseline_fit, &final_fit)?;
     progress.advance("correct", 1.0, "final model replayed over every row");
     let v_cap = crate::model::Rig::new(recs[0].params.clone())
         .map(|r| r.velocity_capacity_m_s())

@@ -228,8 +228,8 @@ fn contact_force(lead: f64, closing: f64, r: f64) -> f64 {
     CONTACT_STIFFNESS_N_M * push + CONTACT_DAMPING_N_S_M * closing * engaged
 }
 
-/// Rig plus the LuGre bristle state (index 7, still without LuGre) and, with a play between
-/// rod and load, the load's position and velocity (8, 9), friction off in the rig itself, and
+/// Rig plus the LuGre bristle state (after the rig's own) and, with a play between rod and
+/// load, the load's position and velocity (the two after it), friction off in the rig itself, and
 /// the hidden physics that enter the equations.
 struct WithHidden<'a> {
     inner: DrivenRig<'a>,

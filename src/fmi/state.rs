@@ -12,7 +12,7 @@ use crate::solver::{Carried, SolverStats};
 
 /// Version 2 carries the integrator's kept Jacobian, version 3 the correction terms' plays,
 /// version 4 the counterbalance line's pressure (an eighth state) and section 12's parameters.
-const MAGIC: &[u8; 8] = b"HYDROWV4";
+const MAGIC: &[u8; 8] = b"HYDROWV5";
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {

@@ -267,8 +267,14 @@ impl Rig {
             jac[(VELOCITY, PRESSURE_B)] = a_b / m;
         }
         jac[(VELOCITY, POSITION)] = (-self.pto.stiffness - stop_dy) / m;
+        let [df_dv, df_dz, dz_dv, dz_dz] = rod.friction_slopes(v, x[BRISTLE_DEFLECTION]);
         jac[(VELOCITY, VELOCITY)] =
-            (-rod.viscous_friction - rod.friction_slope(v) - self.pto.damping - stop_dv) / m;
+            (-rod.viscous_friction - df_dv - self.pto.damping - stop_dv) / m;
+        if rod.has_bristles() {
+            jac[(VELOCITY, BRISTLE_DEFLECTION)] = -df_dz / m;
+            jac[(BRISTLE_DEFLECTION, VELOCITY)] = dz_dv;
+            jac[(BRISTLE_DEFLECTION, BRISTLE_DEFLECTION)] = dz_dz;
+        }
         add_row(jac, VELOCITY, 1.0 / m, corr.gradient_of(Balance::Force));
 
         // Pump supply: it feeds the supply edges, whose drops see the ports' pressures.
@@ -411,7 +417,7 @@ mod tests {
 
     /// Central differences with steps scaled to each state.
     fn numeric(rig: &Rig, x: &State, drive: &Drive) -> Jacobian {
-        let scale = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7, 1e7];
+        let scale = [1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7, 1e7, 1e-4];
         let mut j = Jacobian::zeros();
         for c in 0..N_STATES {
             let h = 1e-7 * scale[c];
@@ -442,6 +448,13 @@ mod tests {
                 (param::CYLINDER_EXTERNAL_LEAKAGE, 1e-12),
             ]),
             rig(&[(param::PTO_STIFFNESS, 3e4), (param::PTO_DAMPING, 5e3)]),
+            // Friction on bristles (LuGre): the deflection is a state.
+            rig(&[
+                (param::FRICTION_COULOMB, 150.0),
+                (param::FRICTION_STATIC, 220.0),
+                (param::FRICTION_BRISTLE_COMPLIANCE, 2e-6),
+                (param::FRICTION_BRISTLE_DAMPING, 1500.0),
+            ]),
             // A differential cylinder standing with +y up: two areas and the weight.
             rig(&[
                 (param::CYLINDER_ROD_A, 0.0),
@@ -459,13 +472,13 @@ mod tests {
             with_plays(),
         ];
         let states: [State; 6] = [
-            [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5, 49e5],
-            [-7e-4, -0.1, 30e5, 71e5, -0.1, -0.004, 99e5, 30e5],
-            [0.6e-3, 0.0, 12e5, 88e5, 0.2, 0.15, 97e5, 90e5],
-            [-0.3e-3, 0.2, 65e5, 33e5, 0.2501, 0.01, 101e5, 66e5],
+            [2e-4, 0.03, 52e5, 47e5, 0.05, 0.02, 100e5, 49e5, 1e-4],
+            [-7e-4, -0.1, 30e5, 71e5, -0.1, -0.004, 99e5, 30e5, -2.5e-4],
+            [0.6e-3, 0.0, 12e5, 88e5, 0.2, 0.15, 97e5, 90e5, 3e-4],
+            [-0.3e-3, 0.2, 65e5, 33e5, 0.2501, 0.01, 101e5, 66e5, -1e-4],
             // Inside the float centre, the check valve of either line cracking.
-            [4e-5, 0.01, 40e5, 60e5, 0.0, 0.03, 95e5, 62e5],
-            [-6e-5, -0.01, 40e5, 60e5, 0.0, -0.03, 96e5, 42.1e5],
+            [4e-5, 0.01, 40e5, 60e5, 0.0, 0.03, 95e5, 62e5, 0.0],
+            [-6e-5, -0.01, 40e5, 60e5, 0.0, -0.03, 96e5, 42.1e5, 2e-4],
         ];
         let plain = Drive {
             memory: [0.0; crate::model::correction::ALL_SLOTS],

@@ -39,6 +39,9 @@ pub mod state {
     /// The counterbalance line's pressure p_L: a state only with `counterbalance.line` 1 or
     /// 2; constant otherwise.
     pub const LINE_PRESSURE: usize = 7;
+    /// The friction's bristle deflection z: a state only with `friction.bristle_compliance`
+    /// above 0 (and friction on); constant otherwise.
+    pub const BRISTLE_DEFLECTION: usize = 8;
 }
 /// The parameters of the hardware other rigs have (model.md section 12: a datasheet valve, a
 /// compensator, a float centre, a counterbalance valve), each off at its default.
@@ -55,7 +58,7 @@ pub const HARDWARE_OF_OTHER_RIGS: [usize; 10] = [
     param::COUNTERBALANCE_VOLUME,
 ];
 
-pub const N_STATES: usize = 8;
+pub const N_STATES: usize = 9;
 pub type State = [f64; N_STATES];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -314,11 +317,12 @@ impl Rig {
         );
         let piston_force = ch.piston_force(p_a, p_b);
         let pto_load = self.pto.load(y, v, drive.pto_force_n);
-        let friction = self.rod.friction(v);
+        let (friction, bristle_rate) = self.rod.friction(v, x[BRISTLE_DEFLECTION]);
         let end_stop = self.rod.end_stop(y, v);
 
         let mut dx = [0.0; N_STATES];
         dx[LINE_PRESSURE] = inflow.line_rate;
+        dx[BRISTLE_DEFLECTION] = bristle_rate;
         dx[SPOOL_POSITION] = x[SPOOL_VELOCITY];
         dx[SPOOL_VELOCITY] = self.valve.spool_acceleration(
             drive.command_v + corr.of(Balance::Spool),

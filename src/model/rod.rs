@@ -1,5 +1,6 @@
 //! Rod motion (model.md section 5, paper eq. 28): viscous and Stribeck friction, PTO damper
-//! and spring, end stops.
+//! and spring, end stops; and, beyond model.md, friction whose contact deflects before it
+//! slides (LuGre bristles).
 //!
 //! ```text
 //! m dv/dt = A_B p_B - A_A p_A - f_v v - F_fric(v) - F_L - F_g - F_stop(y, v)
@@ -9,6 +10,19 @@
 //! F_stop = max(0, k (y - L/2) + c v)   for y > L/2
 //!        = min(0, k (y + L/2) + c v)   for y < -L/2
 //! ```
+//!
+//! With `friction.bristle_compliance` c above 0 the Stribeck curve g(v) = F_C + (F_S - F_C)
+//! exp(-(v/v_S)^2) is what the bristles settle to, not the force itself (the LuGre model of
+//! Canudas de Wit, Olsson, Astrom and Lischinsky, IEEE TAC 40(3), 1995, with sigma_0 = 1/c):
+//!
+//! ```text
+//! dz/dt  = v - |v| z / (c g(v))
+//! F_fric = z / c + sigma_1 dz/dt
+//! ```
+//!
+//! A reversal then passes through a pre-sliding spring of stiffness 1/c over a deflection of
+//! about c F_C, where the tanh form switches over a velocity band; at steady sliding both give
+//! g(v) sign(v). c = 0 (rigid bristles) is model.md's form exactly.
 
 use super::params::{param, Parameters};
 
@@ -25,6 +39,10 @@ pub struct Rod {
     pub static_n: f64,
     pub stribeck_velocity: f64,
     pub smoothing_velocity: f64,
+    /// The bristles' compliance c, m/N (0: rigid, model.md's friction).
+    pub bristle_compliance_m_n: f64,
+    /// The bristles' micro-damping sigma_1, N s/m.
+    pub bristle_damping: f64,
     pub half_stroke_m: f64,
     pub stop_stiffness: f64,
     pub stop_damping: f64,
@@ -63,33 +81,59 @@ impl Rod {
             static_n: p.get(param::FRICTION_STATIC),
             stribeck_velocity: p.get(param::FRICTION_STRIBECK_VELOCITY),
             smoothing_velocity: p.get(param::FRICTION_SMOOTHING_VELOCITY),
+            bristle_compliance_m_n: p.get(param::FRICTION_BRISTLE_COMPLIANCE),
+            bristle_damping: p.get(param::FRICTION_BRISTLE_DAMPING),
             half_stroke_m: p.get(param::CYLINDER_STROKE) / 2.0,
             stop_stiffness: p.get(param::CYLINDER_END_STOP_STIFFNESS),
             stop_damping: p.get(param::CYLINDER_END_STOP_DAMPING),
         }
     }
 
-    /// Stribeck friction F_fric(v), without the viscous part.
-    pub fn friction(&self, v: f64) -> f64 {
-        if self.coulomb_n == 0.0 && self.static_n == 0.0 {
-            return 0.0;
-        }
-        let r = v / self.stribeck_velocity;
-        (self.coulomb_n + (self.static_n - self.coulomb_n) * (-r * r).exp())
-            * (v / self.smoothing_velocity).tanh()
+    /// Whether the friction has bristles (its deflection z is a state).
+    pub fn has_bristles(&self) -> bool {
+        self.bristle_compliance_m_n > 0.0 && self.coulomb_n.min(self.static_n) > 0.0
     }
 
-    /// dF_fric/dv, for the Jacobian.
-    pub fn friction_slope(&self, v: f64) -> f64 {
-        if self.coulomb_n == 0.0 && self.static_n == 0.0 {
-            return 0.0;
-        }
+    /// The Stribeck curve g(v) and its slope dg/dv.
+    fn stribeck(&self, v: f64) -> (f64, f64) {
         let r = v / self.stribeck_velocity;
         let e = (-r * r).exp();
         let g = self.coulomb_n + (self.static_n - self.coulomb_n) * e;
         let dg = (self.static_n - self.coulomb_n) * e * (-2.0 * r / self.stribeck_velocity);
-        let th = (v / self.smoothing_velocity).tanh();
-        dg * th + g * (1.0 - th * th) / self.smoothing_velocity
+        (g, dg)
+    }
+
+    /// Friction F_fric at velocity `v` and bristle deflection `z`, without the viscous part,
+    /// and dz/dt (0 without bristles).
+    pub fn friction(&self, v: f64, z: f64) -> (f64, f64) {
+        if self.coulomb_n == 0.0 && self.static_n == 0.0 {
+            return (0.0, 0.0);
+        }
+        let (g, _) = self.stribeck(v);
+        if !self.has_bristles() {
+            return (g * (v / self.smoothing_velocity).tanh(), 0.0);
+        }
+        let c = self.bristle_compliance_m_n;
+        let dz = v - v.abs() * z / (c * g);
+        (z / c + self.bristle_damping * dz, dz)
+    }
+
+    /// The friction's slopes, for the Jacobian: (dF/dv, dF/dz, d(dz/dt)/dv, d(dz/dt)/dz).
+    pub fn friction_slopes(&self, v: f64, z: f64) -> [f64; 4] {
+        if self.coulomb_n == 0.0 && self.static_n == 0.0 {
+            return [0.0; 4];
+        }
+        let (g, dg) = self.stribeck(v);
+        if !self.has_bristles() {
+            let th = (v / self.smoothing_velocity).tanh();
+            let slope = dg * th + g * (1.0 - th * th) / self.smoothing_velocity;
+            return [slope, 0.0, 0.0, 0.0];
+        }
+        let c = self.bristle_compliance_m_n;
+        let dz_dv = 1.0 - v.signum() * z / (c * g) + v.abs() * z * dg / (c * g * g);
+        let dz_dz = -v.abs() / (c * g);
+        let s1 = self.bristle_damping;
+        [s1 * dz_dv, 1.0 / c + s1 * dz_dz, dz_dv, dz_dz]
     }
 
     /// (dF_stop/dy, dF_stop/dv), for the Jacobian.

@@ -3,6 +3,13 @@
 //! 7 x 7 iteration matrix (perf, default regular sea); this straight loop does the same
 //! arithmetic without the generic bookkeeping.
 //!
+//! A state that is constant in this rig (the pump line with an ideal supply, the counterbalance
+//! line without one, the bristles of a rigid friction) has a unit row and column in the
+//! iteration matrix: its solution is its right-hand side and it enters no other. Only the live
+//! block is factorised and solved, gathered into the leading rows and columns: the nominal
+//! rig's 6 x 6 of 9 x 9 (the solves were 30 % of a diagnosis; the arithmetic on the live block
+//! is the same, term for term, since a unit row is never a pivot and gives no multiplier).
+//!
 //! Where the integrator keeps one factorisation over several steps of three solves each (a
 //! kept Jacobian), the factorisation also forms the inverse (N sweeps, once) and a solve is a
 //! product with it: independent multiply-adds instead of two triangular sweeps whose sums and
@@ -10,11 +17,15 @@
 //! is that of the inverse, of the order of the condition number times the machine epsilon, as
 //! the sweeps'. A factorisation used for one step only keeps the sweeps.
 
-/// `W = LU` of a square `N x N` matrix, with the row permutation, and `W^-1` by columns.
+/// `W = LU` of the live block of a square `N x N` matrix, with the row permutation, and `W^-1`
+/// by columns; all indexed within the block (`live` maps them to the matrix's).
 #[derive(Clone, Debug)]
 pub struct Lu<const N: usize> {
     lu: [[f64; N]; N],
     perm: [usize; N],
+    /// The matrix's index of each of the block's `m` rows and columns, increasing.
+    live: [usize; N],
+    m: usize,
     inverse_columns: Option<[[f64; N]; N]>,
 }
 
@@ -38,6 +49,8 @@ impl<const N: usize> Lu<N> {
         Lu {
             lu: [[0.0; N]; N],
             perm: [0; N],
+            live: [0; N],
+            m: 0,
             inverse_columns: None,
         }
     }
@@ -48,6 +61,7 @@ impl<const N: usize> Lu<N> {
     /// zero or not finite; the storage then holds no factorisation.
     pub fn factorise_from(&mut self, fill: impl FnOnce(&mut [[f64; N]; N]), inverse: bool) -> bool {
         fill(&mut self.lu);
+        self.gather_live();
         if !self.factorise() {
             return false;
         }
@@ -56,28 +70,59 @@ impl<const N: usize> Lu<N> {
             return true;
         }
         let rows = self.sweep_units();
-        if rows.iter().flatten().any(|v| !v.is_finite()) {
+        let m = self.m;
+        if rows[..m]
+            .iter()
+            .any(|r| r[..m].iter().any(|v| !v.is_finite()))
+        {
             return false;
         }
         let columns = self.inverse_columns.get_or_insert([[0.0; N]; N]);
-        for (i, row) in rows.iter().enumerate() {
-            for (j, v) in row.iter().enumerate() {
+        for (i, row) in rows[..m].iter().enumerate() {
+            for (j, v) in row[..m].iter().enumerate() {
                 columns[j][i] = *v;
             }
         }
         true
     }
 
-    /// The factorisation of `self.lu` in place, with partial pivoting.
+    /// Finds the rows and columns that are not unit ones and moves that block to the leading
+    /// `m` rows and columns. In place: each entry moves up and left, and row by row no entry
+    /// is overwritten before it has moved.
+    fn gather_live(&mut self) {
+        let a = &mut self.lu;
+        let unit = |i: usize| {
+            a[i][i] == 1.0 && (0..N).all(|j| j == i || (a[i][j] == 0.0 && a[j][i] == 0.0))
+        };
+        let mut m = 0;
+        for i in 0..N {
+            if !unit(i) {
+                self.live[m] = i;
+                m += 1;
+            }
+        }
+        self.m = m;
+        if m == N {
+            return;
+        }
+        for r in 0..m {
+            for c in 0..m {
+                a[r][c] = a[self.live[r]][self.live[c]];
+            }
+        }
+    }
+
+    /// The factorisation of the live block in place, with partial pivoting.
     fn factorise(&mut self) -> bool {
+        let m = self.m;
         let (a, perm) = (&mut self.lu, &mut self.perm);
-        for (i, p) in perm.iter_mut().enumerate() {
+        for (i, p) in perm[..m].iter_mut().enumerate() {
             *p = i;
         }
-        for k in 0..N {
+        for k in 0..m {
             let mut p = k;
             let mut best = a[k][k].abs();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
+            for (i, row) in a[..m].iter().enumerate().skip(k + 1) {
                 if row[k].abs() > best {
                     best = row[k].abs();
                     p = i;
@@ -91,14 +136,14 @@ impl<const N: usize> Lu<N> {
                 perm.swap(p, k);
             }
             let inv_pivot = 1.0 / a[k][k];
-            let (upper, lower) = a.split_at_mut(k + 1);
-            let row_k = &upper[k][k + 1..];
+            let (upper, lower) = a[..m].split_at_mut(k + 1);
+            let row_k = &upper[k][k + 1..m];
             for row in lower.iter_mut() {
                 let f = row[k] * inv_pivot;
                 row[k] = f;
                 // The iteration matrix is sparse (spool block, supply row): skip zero multipliers.
                 if f != 0.0 {
-                    for (x, &u) in row[k + 1..].iter_mut().zip(row_k) {
+                    for (x, &u) in row[k + 1..m].iter_mut().zip(row_k) {
                         *x -= f * u;
                     }
                 }
@@ -109,62 +154,78 @@ impl<const N: usize> Lu<N> {
 
     /// `sweep` of every unit vector at once, as the rows of W^-1: row i of the result is x_i
     /// of each unit vector's solution. Each column's sums are `sweep`'s, term for term in the
-    /// same order, but the N columns' chains of additions run side by side.
+    /// same order, but the block's columns' chains of additions run side by side.
     fn sweep_units(&self) -> [[f64; N]; N] {
+        let m = self.m;
         let mut x = [[0.0; N]; N];
-        for i in 0..N {
+        for i in 0..m {
             let mut s = [-0.0; N];
             for (l, xj) in self.lu[i][..i].iter().zip(&x[..i]) {
-                for (sc, xjc) in s.iter_mut().zip(xj) {
+                for (sc, xjc) in s[..m].iter_mut().zip(&xj[..m]) {
                     *sc += l * xjc;
                 }
             }
-            for (c, xi) in x[i].iter_mut().enumerate() {
+            for (c, xi) in x[i][..m].iter_mut().enumerate() {
                 let unit = if self.perm[i] == c { 1.0 } else { 0.0 };
                 *xi = unit - s[c];
             }
         }
-        for i in (0..N).rev() {
+        for i in (0..m).rev() {
             let mut s = [-0.0; N];
-            for (u, xj) in self.lu[i][i + 1..].iter().zip(&x[i + 1..]) {
-                for (sc, xjc) in s.iter_mut().zip(xj) {
+            for (u, xj) in self.lu[i][i + 1..m].iter().zip(&x[i + 1..m]) {
+                for (sc, xjc) in s[..m].iter_mut().zip(&xj[..m]) {
                     *sc += u * xjc;
                 }
             }
             let pivot = self.lu[i][i];
-            for (xi, sc) in x[i].iter_mut().zip(&s) {
+            for (xi, sc) in x[i][..m].iter_mut().zip(&s[..m]) {
                 *xi = (*xi - sc) / pivot;
             }
         }
         x
     }
 
-    /// Solves `W x = b`: with the inverse, x = the sum over j of b_j times its column j.
+    /// Solves `W x = b`: a unit row's x is its b; in the live block, with the inverse, the sum
+    /// over j of b_j times its column j, else the sweeps.
     pub fn solve(&self, b: &[f64; N]) -> [f64; N] {
-        let Some(columns) = &self.inverse_columns else {
-            return self.sweep(b);
-        };
-        let mut x = [0.0; N];
-        for (column, &bj) in columns.iter().zip(b) {
-            for (xi, &c) in x.iter_mut().zip(column) {
-                *xi += c * bj;
+        let m = self.m;
+        let mut block = [0.0; N];
+        for (bi, &l) in block[..m].iter_mut().zip(&self.live[..m]) {
+            *bi = b[l];
+        }
+        let y = match &self.inverse_columns {
+            None => self.sweep(&block),
+            Some(columns) => {
+                let mut y = [0.0; N];
+                for (column, &bj) in columns[..m].iter().zip(&block[..m]) {
+                    for (yi, &c) in y[..m].iter_mut().zip(&column[..m]) {
+                        *yi += c * bj;
+                    }
+                }
+                y
             }
+        };
+        let mut x = *b;
+        for (&l, &yi) in self.live[..m].iter().zip(&y[..m]) {
+            x[l] = yi;
         }
         x
     }
-    /// Solves `W x = b` by the forward and backward sweeps of the factors.
+
+    /// Solves the live block's `W y = b` by the forward and backward sweeps of the factors.
     fn sweep(&self, b: &[f64; N]) -> [f64; N] {
+        let m = self.m;
         let mut x = [0.0; N];
-        for i in 0..N {
+        for i in 0..m {
             let row = &self.lu[i];
             let s: f64 = row[..i].iter().zip(&x[..i]).map(|(l, xj)| l * xj).sum();
             x[i] = b[self.perm[i]] - s;
         }
-        for i in (0..N).rev() {
+        for i in (0..m).rev() {
             let row = &self.lu[i];
-            let s: f64 = row[i + 1..]
+            let s: f64 = row[i + 1..m]
                 .iter()
-                .zip(&x[i + 1..])
+                .zip(&x[i + 1..m])
                 .map(|(u, xj)| u * xj)
                 .sum();
             x[i] = (x[i] - s) / row[i];
@@ -212,6 +273,34 @@ mod tests {
             unit[j] = 1.0;
             let (x, y) = (sweeps.solve(&unit), inverse.solve(&unit));
             assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "column {j}");
+        }
+    }
+
+    /// A unit row and column (a constant state) is solved as itself, and the rest as if it
+    /// were not there, bit for bit.
+    #[test]
+    fn a_constant_state_is_left_out_of_the_factorisation() {
+        let small = [[4.0, 1.0, 0.5], [2.0, -3.0, 0.0], [0.0, 1.0, 2.0]];
+        let mut big = [[0.0; 5]; 5];
+        let live = [0, 2, 4];
+        for (r, &i) in live.iter().enumerate() {
+            for (c, &j) in live.iter().enumerate() {
+                big[i][j] = small[r][c];
+            }
+        }
+        big[1][1] = 1.0;
+        big[3][3] = 1.0;
+        let b = [1.0, 7.0, -2.0, 0.25, 3.0];
+        for inverse in [false, true] {
+            let mut lu = Lu::<5>::unfactorised();
+            assert!(lu.factorise_from(|w| *w = big, inverse));
+            let mut lu3 = Lu::<3>::unfactorised();
+            assert!(lu3.factorise_from(|w| *w = small, inverse));
+            let (x, y) = (lu.solve(&b), lu3.solve(&[b[0], b[2], b[4]]));
+            assert_eq!((x[1], x[3]), (7.0, 0.25));
+            for (r, &i) in live.iter().enumerate() {
+                assert_eq!(x[i].to_bits(), y[r].to_bits(), "{x:?} {y:?}");
+            }
         }
     }
 }

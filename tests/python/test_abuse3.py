@@ -147,7 +147,8 @@ def calls(inst):
     pos = (C.c_uint32 * 1)(inst.vr["position"])
     der = (C.c_uint32 * 1)(inst.vr["der(position)"])
     nx = n_states()
-    # Valid values for every state (the eighth, a counterbalance line's pressure, at 50 bar).
+    # Valid values for every state (the eighth, a counterbalance line's pressure, at 50 bar; the
+    # ninth, the friction's bristle deflection, at 0).
     val, x = (C.c_double * 1)(12.0), (C.c_double * nx)(0.0, 0.0, 0.0, 0.0, 5e6, 5e6, 1e7, 5e6)
     one, n_x, zero = C.c_size_t(1), C.c_size_t(nx), C.c_size_t(0)
     b = [C.c_bool() for _ in range(5)]

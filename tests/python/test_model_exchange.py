@@ -17,7 +17,7 @@ from fmpy.fmi2 import FMU2Model
 from conftest import load_reference
 
 STATES = ["spool_position", "spool_velocity", "pressure_a", "pressure_b", "position", "velocity", "pump_pressure",
-          "line_pressure"]
+          "line_pressure", "bristle_deflection"]
 N = len(STATES)
 
 
@@ -83,7 +83,13 @@ MEMORY = {"correction.spool_1_form": 6240, "correction.spool_1_coefficient": -0.
           "correction.force_1_form": 7716, "correction.force_1_coefficient": 800.0}
 
 
-@pytest.mark.parametrize("extra,stop", [({}, 15.0), (MEMORY, 6.0)], ids=["plain", "with_plays"])
+# Friction on bristles (LuGre): the deflection is a ninth state, 0.3 mm at the Coulomb level.
+BRISTLES = {"friction.coulomb": 150.0, "friction.static": 220.0, "friction.bristle_compliance": 2e-6,
+            "friction.bristle_damping": 1500.0}
+
+
+@pytest.mark.parametrize("extra,stop", [({}, 15.0), (MEMORY, 6.0), (BRISTLES, 6.0)],
+                         ids=["plain", "with_plays", "on_bristles"])
 def test_model_exchange_follows_co_simulation_on_an_irregular_sea(fmu, extra, stop):
     sv = {"reference.kind": 3, "wave.height": 1.5, "wave.period": 7.0, **extra}
     out = ["position", "command", "tracking_error"]
@@ -193,7 +199,8 @@ def test_directional_derivatives_are_the_jacobian_of_the_derivatives(md, unzipdi
     m.run_to(20.5e-3)
     x0, f0 = m.x(), m.dx()
     assert x0[0] > 1e-4
-    nominal = np.array([1e-3, 1.0, 1e7, 1e7, 0.1, 0.1, 1e7, 1e7])
+    by_name = {v.name: v for v in md.modelVariables}
+    nominal = np.array([1.0 if by_name[s].nominal is None else float(by_name[s].nominal) for s in STATES])
     ders = [m.vr[f"der({s})"] for s in STATES]
     states = [m.vr[s] for s in STATES]
     for j in range(6):

@@ -246,6 +246,21 @@ impl<'a> Dataset<'a> {
         }
     }
 
+    /// The same analysis of `recs` (the same recordings with other stated values): the
+    /// calibration's start, the cancel flag and the replays' settings carried over.
+    pub fn of_same<'b>(&self, recs: &'b [Recording]) -> Dataset<'b>
+    where
+        'a: 'b,
+    {
+        Dataset {
+            calibrated: self.calibrated.clone(),
+            cancel: self.cancel,
+            jacobians: self.jacobians,
+            coarse_from_s: self.coarse_from_s,
+            ..Dataset::new(recs)
+        }
+    }
+
     /// The same data with each training span cut to its first `COARSE_SPAN_S` and replayed with
     /// kept Jacobians, when one lasts longer than `coarse_from_s` (else None: the data is fitted
     /// as it is).
