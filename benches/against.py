@@ -10,9 +10,11 @@ measured in the same minutes say anything. Per repetition, in alternating order:
 
 and once per build, the diagnosis of synthetic recordings (wall time and verdict, beside the
 target set for each: a 30 s recording at 1 kHz with an effect of the vocabulary, one whose
-residual needs discovery, a 5 s recording at 100 Hz, a 600 s recording).
+residual needs discovery, a 5 s recording at 100 Hz, a 600 s recording), of the first half of
+the real fatigue rig's log (`--faster`), and of every recording of the independent tiers
+(`--tiers DIR ...`: per build the slowest, the median and the total).
 
-    python benches/against.py --old DIR --new DIR --harness EXE [--reps 5]
+    python benches/against.py --old DIR --new DIR --harness EXE [--reps 5] [--faster] [--tiers DIR ...]
 
 DIR holds a build: libhydrowave.so, the hydrowave binary and modelDescription.xml.
 """
@@ -20,6 +22,7 @@ import argparse
 import re
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -114,6 +117,42 @@ def diagnoses(old, new, recordings, folder):
               f"| {vo} | {vn} |", flush=True)
 
 
+def tiers(old, new, folders, folder):
+    """Every recording of the independent tiers with both builds, the order alternating: each
+    one's seconds and verdict, then per build the total, median and slowest, against the
+    targets (each at most 30 s, the median at most 5 s, the total at most a quarter of old's)."""
+    times = {"old": [], "new": []}
+    same = 0
+    print("\n| tier recording | old, s | new, s | verdict old | verdict new |")
+    print("|---|---|---|---|---|")
+    for k, rec in enumerate(sorted(p for d in folders for p in Path(d).glob("rec*.csv"))):
+        runs = {}
+        for b in ([old, new] if k % 2 == 0 else [new, old]):
+            runs[b.name] = b.diagnose(rec, folder / f"{b.name}-{rec.parent.name}-{rec.stem}")
+        (to, vo), (tn, vn) = runs["old"], runs["new"]
+        times["old"].append(to)
+        times["new"].append(tn)
+        same += vo.split()[0] == vn.split()[0]
+        print(f"| {rec.parent.name}/{rec.name} | {to:.1f} | {tn:.1f} | {vo} | {vn} |", flush=True)
+    print("\n| both tiers | old | new | target |")
+    print("|---|---|---|---|")
+    o, n = times["old"], times["new"]
+    print(f"| slowest, s | {max(o):.1f} | {max(n):.1f} | 30 |")
+    print(f"| median, s | {statistics.median(o):.1f} | {statistics.median(n):.1f} | 5 |")
+    print(f"| total, s | {sum(o):.0f} | {sum(n):.0f} | {sum(o) / 4:.0f} (a quarter of old's) |")
+    print(f"| same kind of verdict | {same} of {len(o)} | | all |")
+
+
+def faster_first_half(folder):
+    """The first half of examples/faster/faster.csv as a recording file, as the example declares
+    it (every rig value uncertain)."""
+    sys.path.insert(0, str(ROOT / "examples" / "faster"))
+    from faster import halves
+
+    first, _ = halves()
+    return first.write(Path(folder) / "faster" / "first_half.csv")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--old", required=True)
@@ -123,15 +162,22 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--recordings", nargs="*", default=[],
                     help="recordings to diagnose with both builds, each PATH or PATH=TARGET_SECONDS")
+    ap.add_argument("--faster", action="store_true",
+                    help="also diagnose the first half of examples/faster (target 30 s)")
+    ap.add_argument("--tiers", nargs="*", default=[], help="folders of recNN.csv recordings to diagnose")
     a = ap.parse_args()
     old, new = Build("old", a.old), Build("new", a.new)
-    report_simulations(simulations(old, new, a.harness, a.fmu, a.reps))
+    if a.reps > 0:
+        report_simulations(simulations(old, new, a.harness, a.fmu, a.reps))
     with tempfile.TemporaryDirectory() as d:
-        diagnoses(old, new, a.recordings, Path(d))
+        given = list(a.recordings)
+        if a.faster:
+            given.append(f"{faster_first_half(d)}=30")
+        diagnoses(old, new, given, Path(d))
+        if a.tiers:
+            tiers(old, new, a.tiers, Path(d))
 
 
 if __name__ == "__main__":
-    import sys
-
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     main()

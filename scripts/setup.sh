@@ -5,6 +5,11 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 export CARGO_TERM_COLOR=never
 
+# stage TEXT: a stage's header, with the seconds since the script started (where CI's time goes).
+stage() {
+  echo "== $* (at ${SECONDS} s)"
+}
+
 # ensure_venv [REQUIREMENTS]: the pinned environment of REQUIREMENTS (default requirements.txt,
 # the whole test stack; scripts/demo passes requirements-demo.txt, what the demo needs).
 ensure_venv() {
@@ -13,7 +18,7 @@ ensure_venv() {
   local want
   want=$(sha256sum "$req" | cut -d' ' -f1)
   if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
-    echo "== setting up .venv (pinned $req)"
+    stage "setting up .venv (pinned $req)"
     python3 -m venv .venv
     .venv/bin/python -m pip install --quiet --disable-pip-version-check -r "$req"
     echo "$want" > "$stamp"
@@ -22,7 +27,7 @@ ensure_venv() {
 }
 
 build_fmu() {
-  echo "== building (cargo build --release)"
+  stage "building (cargo build --release)"
   cargo build --release --locked --quiet
   ./target/release/hydrowave fmu --out target/fmu/HydroWave.fmu
   ./target/release/hydrowave header --out target/include/HydroWave_fmi2.h
@@ -34,7 +39,7 @@ build_fmu() {
 # The Python package (pyproject.toml: maturin builds bindings/python) into .venv, as a user's
 # `pip install .` installs it; maturin and the package's dependencies come pinned from the venv.
 install_package() {
-  echo "== installing the Python package hydrowave (pip install .)"
+  stage "installing the Python package hydrowave (pip install .)"
   PYO3_PYTHON="$ROOT/.venv/bin/python" .venv/bin/python -m pip install --quiet --disable-pip-version-check \
     --no-deps --no-build-isolation --force-reinstall "$ROOT"
 }
@@ -50,7 +55,7 @@ ensure_debian() {
   local file=$1
   shift
   if [ ! -e "$file" ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-    echo "== installing Debian's $*"
+    stage "installing Debian's $*"
     apt-get update -qq >/dev/null
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null
   fi

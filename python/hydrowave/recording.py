@@ -78,6 +78,20 @@ class Recording:
         df.attrs["units"] = {c: CHANNELS[c] for c in self.columns}
         return df
 
+    def write(self, csv: Union[str, Path]) -> Path:
+        """Writes the recording as a file the CLI reads (``NAME.csv``, SI units, with ``NAME.json``
+        beside it), so that ``hydrowave diagnose NAME.csv`` sees what the notebook saw; a missing
+        sample is an empty cell. Returns the CSV's path."""
+        import pandas as pd
+
+        csv = Path(csv)
+        if csv.suffix != ".csv":
+            raise ValueError(f"Recording.write: {csv} must end in .csv (its sidecar is written beside it as .json)")
+        csv.parent.mkdir(parents=True, exist_ok=True)
+        pd.DataFrame(self.columns).to_csv(csv, index=False, float_format="%.17g")
+        csv.with_suffix(".json").write_text(json.dumps(self.sidecar, indent=2))
+        return csv
+
     @classmethod
     def read(cls, csv: Union[str, Path]) -> "Recording":
         """A recording file (``NAME.csv`` with ``NAME.json`` beside it), as the CLI reads it."""

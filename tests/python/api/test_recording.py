@@ -115,3 +115,16 @@ def test_a_recording_file_reads_as_the_cli_reads_it(tmp_path):
     (tmp_path / "bad.json").write_text(json.dumps(SIDECAR))
     with pytest.raises(hw.RecordingError, match="separated by ';'"):
         hw.Recording.read(tmp_path / "bad.csv")
+
+
+def test_a_recording_written_reads_back_as_it_was_and_the_cli_reads_it(tmp_path):
+    f = si_frame()
+    f.loc[10:12, "pressure_a"] = np.nan
+    r = hw.Recording.from_frame(f, SIDECAR, name="made")
+    csv = r.write(tmp_path / "sub" / "made.csv")
+    back = hw.Recording.read(csv)
+    assert back.rows == r.rows and back.sidecar == r.sidecar
+    for c, v in r.columns.items():
+        np.testing.assert_array_equal(back.columns[c], v)
+    with pytest.raises(ValueError, match="must end in .csv"):
+        r.write(tmp_path / "made.txt")
