@@ -81,6 +81,12 @@ pub const BRISTLE_PARAMETERS: [FitParameter; 2] = [
     },
 ];
 
+/// Whether the stated friction is on bristles (the form the diagnosis chose or the sidecar
+/// states): then every fit of friction moves them too.
+pub fn on_bristles(stated: &Parameters) -> bool {
+    stated.get(param::FRICTION_BRISTLE_COMPLIANCE) > 0.0
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Effect {
     CoulombFriction,
@@ -195,7 +201,7 @@ impl Effect {
         if self == Effect::CoulombFriction {
             let full = crate::model::consistency::full_force_n(stated);
             ps[0].hi = ps[0].hi.max(FRICTION_FULL_FORCE_SHARE * full);
-            if stated.get(param::FRICTION_BRISTLE_COMPLIANCE) > 0.0 {
+            if on_bristles(stated) {
                 ps.extend(BRISTLE_PARAMETERS);
             }
         }

@@ -787,17 +787,20 @@ fn diagnose_stages(
         progress.advance("fit effects", 1.0 / n_effects, name)
     });
     // Friction on bristles where they convince: every later fit sees them as stated values.
-    let mut trial = search::form::bristle_friction(&recs, &data, &singles);
-    let bristle_recs = trial.as_mut().and_then(|t| t.recs.take());
+    // A trial the bristles lose is kept only for the simulation count.
+    let (bristle_recs, rejected_trial) =
+        match search::form::bristle_friction(&recs, &data, &singles) {
+            Some(search::form::BristleTrial { fit, recs: Some(r) }) => {
+                singles.retain(|f| f.hypothesis != fit.hypothesis);
+                singles.push(fit);
+                singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+                progress.advance("fit effects", 0.0, "coulomb_friction on bristles");
+                (Some(r), None)
+            }
+            trial => (None, trial.map(|t| t.fit)),
+        };
     let (recs, data): (&[Recording], Dataset) = match &bristle_recs {
-        Some(on_bristles) => {
-            let fit = trial.take().map(|t| t.fit);
-            singles.retain(|f| Some(&f.hypothesis) != fit.as_ref().map(|f| &f.hypothesis));
-            singles.extend(fit);
-            singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
-            progress.advance("fit effects", 0.0, "coulomb_friction on bristles");
-            (on_bristles, data.of_same(on_bristles))
-        }
+        Some(on_bristles) => (on_bristles, data.of_same(on_bristles)),
         None => (&recs, data),
     };
     let visible = compare::visible(&nominal);
@@ -884,7 +887,7 @@ fn diagnose_stages(
         discovery.as_ref(),
     );
     fitted.extend(all_suspects.iter().map(|s| &s.fit));
-    fitted.extend(trial.as_ref().map(|t| &t.fit));
+    fitted.extend(rejected_trial.as_ref());
     let leave_one_out = leave_one_out(recs, &final_fit);
     progress.advance(
         "leave one out",

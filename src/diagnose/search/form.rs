@@ -54,7 +54,7 @@ pub fn bristle_friction(
     let h = Hypothesis::Effects(vec![Effect::CoulombFriction]);
     let stribeck = singles.first().filter(|f| f.hypothesis == h)?;
     let stated = &recs.first()?.params;
-    if stated.get(param::FRICTION_BRISTLE_COMPLIANCE) > 0.0
+    if crate::effects::on_bristles(stated)
         || stribeck.at_absent_bound()
         || !compare::leaves_residual(stribeck)
     {
