@@ -48,7 +48,10 @@ fn a_screens_column_is_the_fits_column() {
     let (v0, v1) = (at(0.3), at(0.31));
     let delta = v1[0] - v0[0];
     let column = |jacobians: Jacobians| {
-        let at = |v: &[f64]| data.replayed_residuals(&h, &free, v, Rows::Train, jacobians);
+        let at = |v: &[f64]| {
+            data.replayed_residuals(&h, &free, v, Rows::Train, jacobians)
+                .expect("the leakage rig replays")
+        };
         (at(&v1) - at(&v0)) / delta
     };
     let (kept, fits) = (column(Jacobians::Kept), column(Jacobians::EveryStep));
@@ -70,4 +73,28 @@ fn a_first_screen_takes_half_the_training_rows_where_that_lasts() {
     let short = [recording("screen_short", Effect::ValveDeadTime, 12.0)];
     let part = &Dataset::new(&short).parts[0];
     assert_eq!(part.train_start, part.train);
+}
+
+/// A replay that does not run gives no residuals at all: a failed simulation's stand-in (one
+/// large constant at every row) differenced with its base is no column, and it once ranked every
+/// failing probe first with the same "drop".
+#[test]
+fn a_replay_that_does_not_run_gives_no_residuals_to_screen_with() {
+    let recs = [recording("screen_fails", Effect::InternalLeakage, 4.0)];
+    let mut data = Dataset::new(&recs);
+    let h = Hypothesis::Effects(vec![Effect::InternalLeakage]);
+    let free = data.free(&h);
+    let mid: Vec<f64> = free.iter().map(|f| 0.5 * (f.lo + f.hi)).collect();
+    let runs = data.replayed_residuals(&h, &free, &mid, Rows::TrainStart, Jacobians::Kept);
+    let rows = data.residuals(None, Rows::TrainStart).len();
+    assert_eq!(runs.map(|r| r.len()), Some(rows));
+    let cancelled = std::sync::atomic::AtomicBool::new(true);
+    data.cancel = Some(&cancelled);
+    let stopped = data.replayed_residuals(&h, &free, &mid, Rows::TrainStart, Jacobians::Kept);
+    assert!(stopped.is_none());
+    assert_eq!(
+        data.residuals(None, Rows::TrainStart).max(),
+        1e4,
+        "the fits' stand-in"
+    );
 }

@@ -482,14 +482,9 @@ fn discover_stage(
     }
     let mut starts = vec![ev.nominal];
     starts.extend(ev.structures.accepted());
-    let found: Vec<discover::Discovery> = starts
-        .into_iter()
-        .filter_map(|start| {
-            discover::discover(data, start, ev.nominal, ev.singles, &|what| {
-                progress.advance("discover", 0.1, what)
-            })
-        })
-        .collect();
+    let found = discover::discover_from(data, &starts, ev.nominal, ev.singles, &|what| {
+        progress.advance("discover", 0.1, what)
+    });
     progress.advance(
         "discover",
         0.0,

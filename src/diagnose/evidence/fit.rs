@@ -380,7 +380,8 @@ impl<'a> Dataset<'a> {
     }
 
     /// The residuals over `which` rows of `h` at `values` replayed with `jacobians`: a screen
-    /// differences two of these, a probe's and its base's replayed alike.
+    /// differences two of these, a probe's and its base's replayed alike. None when the replay
+    /// fails (a difference with a failed one measures nothing).
     pub fn replayed_residuals(
         &self,
         h: &Hypothesis,
@@ -388,9 +389,9 @@ impl<'a> Dataset<'a> {
         values: &[f64],
         which: Rows,
         jacobians: Jacobians,
-    ) -> DVector<f64> {
-        let pred = self.predict_rows_by(h, free, values, which, jacobians);
-        self.residuals(pred.as_ref(), which)
+    ) -> Option<DVector<f64>> {
+        let pred = self.predict_rows_by(h, free, values, which, jacobians)?;
+        Some(self.residuals(Some(&pred), which))
     }
 
     /// Noise-normalised residuals over `which` rows; a failed simulation gives large ones.

@@ -135,10 +135,11 @@ impl ScreenBase {
     }
 
     /// The first screen's: over the first training rows, with the Jacobian kept
-    /// (`Jacobians::Kept`, about 0.6 of the work of a replay).
-    fn first(data: &Dataset, base: &Fitted) -> Self {
+    /// (`Jacobians::Kept`, about 0.6 of the work of a replay). None when the base fails replayed
+    /// so.
+    fn first(data: &Dataset, base: &Fitted) -> Option<Self> {
         let (rows, jacobians) = (Rows::TrainStart, Jacobians::Kept);
-        ScreenBase {
+        Some(ScreenBase {
             rows,
             jacobians,
             r0: data.residuals(Some(&base.prediction), rows),
@@ -148,8 +149,8 @@ impl ScreenBase {
                 &base.values,
                 rows,
                 jacobians,
-            )),
-        }
+            )?),
+        })
     }
 
     /// The base's residual a probe's is differenced with.
@@ -159,7 +160,10 @@ impl ScreenBase {
 }
 
 /// One Gauss-Newton step from coefficient 0 for `term` on top of `base` (a sinusoid: its sine and
-/// cosine parts, for amplitude and phase): one or two simulations of the training rows.
+/// cosine parts, for amplitude and phase): one or two simulations of the training rows. None
+/// where a probe's simulation fails: its residual is no column of a Jacobian (a failed replay's
+/// residuals are one large constant, whose "drop" is the same for every failing term, and
+/// ranked them first).
 fn screen_one(data: &Dataset, base: &Fitted, sb: &ScreenBase, term: TermForm) -> Option<Screened> {
     let h = extended(&base.hypothesis, &[term]);
     let new = last_term_parameters(data, &h, base);
@@ -174,7 +178,7 @@ fn screen_one(data: &Dataset, base: &Fitted, sb: &ScreenBase, term: TermForm) ->
             extra.push((i, ph));
         }
         let v = values_for(data, &h, base, &extra);
-        let r = data.replayed_residuals(&h, &data.free(&h), &v, sb.rows, sb.jacobians);
+        let r = data.replayed_residuals(&h, &data.free(&h), &v, sb.rows, sb.jacobians)?;
         Some((r - sb.base_replayed()) / probe)
     };
     let j = jac(0.0)?;
@@ -384,7 +388,7 @@ fn screen_terms(
 fn screen_library(data: &Dataset, base: &Fitted, all: &ScreenBase) -> (usize, Vec<Screened>) {
     let terms = open_terms(data, base);
     let first = ScreenBase::first(data, base);
-    let best: Vec<TermForm> = screen_terms(data, base, &first, &terms)
+    let best: Vec<TermForm> = screen_terms(data, base, first.as_ref().unwrap_or(all), &terms)
         .into_iter()
         .take(RESCREENED)
         .map(|s| s.term)
@@ -528,30 +532,88 @@ fn drop_one(data: &Dataset, mut f: Fitted) -> Fitted {
     }
 }
 
-/// Discovery from `start` (the nominal model, or the vocabulary's accepted structure), while a
-/// residual remains: None when no term of the library passes the evidence rules. `singles`:
-/// the vocabulary's fits of each effect alone.
-pub fn discover(
+/// Discovery from each of `starts` in turn (the nominal model, the vocabulary's accepted
+/// structure): the discoveries that found terms, in the order of their starts. `singles`: the
+/// vocabulary's fits of each effect alone. A start that an earlier discovery passed through (the
+/// nominal model's first member is often the accepted effect, fitted alike) would walk that
+/// discovery's path from there on: its result is that discovery's, taken, not searched again.
+pub fn discover_from(
     data: &Dataset,
-    start: &Fitted,
+    starts: &[&Fitted],
     nominal: &Fitted,
     singles: &[Fitted],
     progress: &(dyn Fn(&str) + Sync),
-) -> Option<Discovery> {
-    let base = nominal;
-    let mut current = start.clone();
-    while compare::leaves_residual(&current) {
-        match next_member(data, &current, singles, progress) {
-            Some(f) => {
-                progress(&f.label());
-                current = f;
+) -> Vec<Discovery> {
+    let mut walks: Vec<(Vec<Fitted>, Option<Discovery>)> = vec![];
+    let mut found = vec![];
+    for &start in starts {
+        let earlier = walks
+            .iter()
+            .find(|(path, _)| path.iter().any(|f| same_model(f, start)));
+        let result = match earlier {
+            Some((_, result)) => result.clone(),
+            None => {
+                let path = walk(data, start, singles, progress);
+                let result = path.last().and_then(|end| finish(data, end, nominal));
+                walks.push((path, result.clone()));
+                result
             }
-            None => break,
-        }
+        };
+        found.extend(result);
     }
+    found
+}
+
+/// Whether two fits are one model at the same values, whatever kind of hypothesis names it
+/// (the effects alone, or the same effects with no term): discovery goes on from either alike.
+fn same_model(a: &Fitted, b: &Fitted) -> bool {
+    let parts = |h: &Hypothesis| match h {
+        Hypothesis::Effects(_) | Hypothesis::Discovered(..) => {
+            Some((h.effects().to_vec(), h.terms().to_vec()))
+        }
+        _ => None,
+    };
+    let same_values = a.values.len() == b.values.len()
+        && a.values
+            .iter()
+            .zip(&b.values)
+            .all(|(x, y)| x.to_bits() == y.to_bits());
+    parts(&a.hypothesis).is_some()
+        && parts(&a.hypothesis) == parts(&b.hypothesis)
+        && a.free == b.free
+        && same_values
+}
+
+/// The models discovery passes through from `start`, one member added at a time while a
+/// residual remains: `start` first, where it ended last.
+fn walk(
+    data: &Dataset,
+    start: &Fitted,
+    singles: &[Fitted],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Vec<Fitted> {
+    let mut path = vec![start.clone()];
+    loop {
+        let current = &path[path.len() - 1];
+        if !compare::leaves_residual(current) {
+            return path;
+        }
+        let Some(f) = next_member(data, current, singles, progress) else {
+            return path;
+        };
+        progress(&f.label());
+        path.push(f);
+    }
+}
+
+/// A discovery's end (`current`) made its result: its weak members dropped, its terms at a
+/// bound and the alike ones resolved; None when no term of the library is left.
+fn finish(data: &Dataset, current: &Fitted, nominal: &Fitted) -> Option<Discovery> {
+    let base = nominal;
     if current.hypothesis.terms().is_empty() {
         return None;
     }
+    let current = current.clone();
     // The one kept of two alike terms is refitted alone and may then end at its bound.
     let fit = without_terms_at_bound(data, drop_one(data, current), base)?;
     let (fit, alike, largest_alikeness) = one_of_alike(data, fit);
@@ -721,6 +783,53 @@ mod tests {
 
     fn term(form: Form) -> TermForm {
         TermForm::steady(Balance::Force, form)
+    }
+
+    fn fitted(hypothesis: Hypothesis, values: Vec<f64>) -> Fitted {
+        let free = crate::effects::Effect::ValveDeadTime.parameters();
+        Fitted {
+            hypothesis,
+            free,
+            ci95: vec![],
+            params: crate::model::Parameters::default(),
+            train: Default::default(),
+            held: Default::default(),
+            window: Default::default(),
+            bic: 0.0,
+            k: values.len(),
+            values,
+            tau: 1.0,
+            prediction: vec![],
+            simulations: 7,
+        }
+    }
+
+    /// Discovery goes on alike from an effect's fit and from the same fit named as a discovered
+    /// model without terms; any other value, effect, term or kind of hypothesis is another
+    /// start, searched on its own.
+    #[test]
+    fn a_start_is_an_earlier_walk_s_model_only_at_the_same_values_bit_for_bit() {
+        use crate::effects::Effect::{SpoolOverlap, ValveDeadTime};
+        let accepted = fitted(Hypothesis::Effects(vec![ValveDeadTime]), vec![0.018]);
+        let walked = fitted(
+            Hypothesis::Discovered(vec![ValveDeadTime], vec![]),
+            vec![0.018],
+        );
+        assert!(same_model(&walked, &accepted));
+        let nudged = fitted(
+            Hypothesis::Discovered(vec![ValveDeadTime], vec![]),
+            vec![0.018f64.next_up()],
+        );
+        assert!(!same_model(&nudged, &accepted));
+        let other_effect = fitted(Hypothesis::Effects(vec![SpoolOverlap]), vec![0.018]);
+        assert!(!same_model(&other_effect, &accepted));
+        let with_term = fitted(
+            Hypothesis::Discovered(vec![ValveDeadTime], vec![term(Form::Constant)]),
+            vec![0.018],
+        );
+        assert!(!same_model(&with_term, &accepted));
+        let corrected = fitted(Hypothesis::Corrected(0, vec![ValveDeadTime]), vec![0.018]);
+        assert!(!same_model(&corrected, &accepted) && !same_model(&corrected, &corrected));
     }
 
     #[test]
