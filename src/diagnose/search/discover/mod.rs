@@ -578,10 +578,8 @@ fn same_model(a: &Fitted, b: &Fitted) -> bool {
             .iter()
             .zip(&b.values)
             .all(|(x, y)| x.to_bits() == y.to_bits());
-    parts(&a.hypothesis).is_some()
-        && parts(&a.hypothesis) == parts(&b.hypothesis)
-        && a.free == b.free
-        && same_values
+    let of_a = parts(&a.hypothesis);
+    of_a.is_some() && of_a == parts(&b.hypothesis) && a.free == b.free && same_values
 }
 
 /// The models discovery passes through from `start`, one member added at a time while a
