@@ -82,7 +82,87 @@ fn print_work_per_sample(scenarios: &[BenchScenario]) {
     }
 }
 
+/// A fit's finite-difference Jacobian: its k columns replayed alone (k replays) against taken
+/// along the base's steps (the base once more, then k followers), on a synthesized 30 s
+/// closed-loop log at 1 kHz; `fit.rs` takes columns along from `ALONG_FROM_COLUMNS` on.
+fn print_jacobian_columns() {
+    use hydrowave::diagnose::evidence::replay::{replay, replay_along, Jacobians};
+    use hydrowave::emulator::{synthesize, Excitation, Spec};
+    let dir = std::env::temp_dir().join(format!("hydrowave-bench-along-{}", std::process::id()));
+    let spec = Spec {
+        name: "bench_along".into(),
+        effects: vec![hydrowave::effects::Effect::CoulombFriction],
+        magnitude: 1,
+        excitation: Excitation::ClosedSteps,
+        noise: 1,
+        duration_s: 30.0,
+        sample_rate_hz: 1000.0,
+        seed: 36,
+        ..Spec::plain()
+    };
+    let csv = synthesize(&spec, &dir).expect("a bench recording");
+    let rec = hydrowave::recording::Recording::read(&csv).expect("its csv");
+    let names = [
+        "load.mass",
+        "load.viscous_friction",
+        "valve.omega_n",
+        "valve.zeta",
+        "cylinder.bore",
+        "fluid.bulk_modulus",
+        "supply.pressure",
+        "pto.damping",
+        "pto.stiffness",
+    ];
+    let others: Vec<_> = names
+        .iter()
+        .map(|n| {
+            let mut p = rec.params.clone();
+            let v = p.get_by_name(n).expect("a bench parameter");
+            p.set_by_name(n, v * 1.005).expect("in range");
+            p
+        })
+        .collect();
+    let n = rec.len();
+    let timed = |f: &dyn Fn()| {
+        (0..5)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    println!("\na fit's Jacobian on a 30 s closed-loop log at 1 kHz: k columns replayed alone or taken along");
+    println!(
+        "{:>3} {:>12} {:>12} {:>10} {:>9}",
+        "k", "alone [ms]", "along [ms]", "followed", "ratio"
+    );
+    for k in [3, 5, 9] {
+        let refs: Vec<_> = others[..k].iter().collect();
+        let alone = timed(&|| {
+            for p in &refs {
+                replay(&rec, p, n).expect("a bench replay");
+            }
+        });
+        let along = timed(&|| {
+            replay_along(&rec, &rec.params, &refs, n, Jacobians::EveryStep)
+                .expect("a bench replay");
+        });
+        let (_, followed) = replay_along(&rec, &rec.params, &refs, n, Jacobians::EveryStep)
+            .expect("a bench replay");
+        let followed = followed.iter().flatten().count();
+        println!(
+            "{k:>3} {:>12.1} {:>12.1} {:>7}/{k:<2} {:>9.2}",
+            alone * 1e3,
+            along * 1e3,
+            followed,
+            along / alone
+        );
+    }
+}
+
 fn main() {
+    print_jacobian_columns();
     let step: &[(&str, f64)] = &[("reference.kind", 1.0), ("initial.position", -0.185)];
     let default_sea: &[(&str, f64)] = &[("reference.kind", 3.0)];
     let jonswap: &[(&str, f64)] = &[

@@ -37,7 +37,9 @@ pub const STATED_POSITION_ERROR_M: f64 = 1e-6;
 pub const STATE_SCALE: State = crate::model::params::STATE_NOMINALS;
 
 mod exchange;
+mod lockstep;
 pub use exchange::DiscreteDrive;
+pub use lockstep::Cohort;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {

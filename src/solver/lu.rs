@@ -65,8 +65,16 @@ impl<const N: usize> Lu<N> {
         if !self.factorise() {
             return false;
         }
-        if !inverse {
-            self.inverse_columns = None;
+        // The inverse of the matrix this storage held before is not this one's.
+        self.inverse_columns = None;
+        !inverse || self.form_inverse()
+    }
+
+    /// Forms `W^-1` from the factors if it is not there yet (false when it is not finite: the
+    /// factorisation is then kept without it). A copy solved with many times, as a followed
+    /// trajectory's step is (`StepLog`), then takes products.
+    pub fn form_inverse(&mut self) -> bool {
+        if self.inverse_columns.is_some() {
             return true;
         }
         let rows = self.sweep_units();

@@ -5,7 +5,7 @@
 mod lu;
 mod rosenbrock;
 
-pub use rosenbrock::{Carried, Rosenbrock23, SolverError, SolverStats};
+pub use rosenbrock::{Carried, Rosenbrock23, SolverError, SolverStats, StepLog};
 
 use nalgebra::SMatrix;
 

@@ -152,6 +152,47 @@ pub enum SolverError {
     NonFinite { t: f64 },
     #[error("singular iteration matrix at t = {t} s")]
     SingularMatrix { t: f64 },
+    /// Only ever between a replay's own trajectories ([`Rosenbrock23::follow`]): the caller
+    /// integrates that one on its own instead.
+    #[error("a step taken along another trajectory failed this one's error test at t = {t} s")]
+    NotFollowed { t: f64 },
+}
+
+/// The accepted steps of one integration, each with the factorisation it was taken with,
+/// for other trajectories to be taken along ([`Rosenbrock23::follow`]). The storage is kept
+/// over `clear`: a replay logs every row's few steps into the same slots.
+#[derive(Clone, Debug, Default)]
+pub struct StepLog<const N: usize> {
+    steps: Vec<(f64, Lu<N>)>,
+    len: usize,
+}
+
+impl<const N: usize> StepLog<N> {
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Logs a step with its factorisation, the inverse formed: each step is solved with three
+    /// times per follower, and a product with the inverse is about half a pair of sweeps.
+    fn push(&mut self, h: f64, lu: &Lu<N>) {
+        match self.steps.get_mut(self.len) {
+            Some(slot) => {
+                slot.0 = h;
+                slot.1.clone_from(lu);
+            }
+            None => self.steps.push((h, lu.clone())),
+        }
+        self.steps[self.len].1.form_inverse();
+        self.len += 1;
+    }
 }
 
 /// One attempted step: the new state, f there, and the scaled error estimate.
@@ -169,6 +210,13 @@ pub struct Rosenbrock23<const N: usize> {
     /// Work bound of one call to `integrate`.
     pub max_steps: u64,
 }
+
+/// The error a followed step may have ([`Rosenbrock23::follow`]): the order-3 estimate assumes
+/// the exact Jacobian, and under the leader's it overstates a follower's error (trajectories of
+/// a 0.5 % larger bore or bulk modulus failed a test of 1 on tier 2 rec07 while within 7e-8 m
+/// of their own integration, a fortieth of the tolerance's position error); a step whose
+/// matrix does not fit it at all, unstable under it, fails by orders of magnitude.
+const FOLLOWED_ERROR_SLACK: f64 = 4.0;
 
 /// The largest factor by which a step grows.
 const MAX_GROWTH: f64 = 5.0;
@@ -229,6 +277,74 @@ impl<const N: usize> Rosenbrock23<N> {
         t1: f64,
         reuse: &mut Carried<N>,
     ) -> Result<SolverStats, SolverError> {
+        self.integrate_observed(sys, x, t0, t1, reuse, |_, _| {})
+    }
+
+    /// `integrate_with`, appending every accepted step to `log`.
+    pub fn integrate_logged<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &mut [f64; N],
+        t0: f64,
+        t1: f64,
+        reuse: &mut Carried<N>,
+        log: &mut StepLog<N>,
+    ) -> Result<SolverStats, SolverError> {
+        self.integrate_observed(sys, x, t0, t1, reuse, |h, lu| log.push(h, lu))
+    }
+
+    /// Takes `x` from `t0` along the steps `log.range` of another integration: the same step
+    /// sizes and iteration matrices, so that a trajectory of perturbed parameters differs from
+    /// the logged one by the perturbation alone, not by another step-size sequence (internal
+    /// numerical differentiation: Bock, "Numerical treatment of inverse problems in chemical
+    /// reaction kinetics", Springer Series in Chemical Physics 18, 1981). Each step keeps
+    /// this system's own error test (the matrix may be any, the method being a W-method, but
+    /// the step must still be accurate for this system); one that fails it ends the follow
+    /// with `NotFollowed`, and the caller integrates on its own. No Jacobian, no
+    /// factorisation and no rejected step: the cost is the stages'.
+    pub fn follow<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &mut [f64; N],
+        t0: f64,
+        log: &StepLog<N>,
+        range: std::ops::Range<usize>,
+    ) -> Result<SolverStats, SolverError> {
+        let mut st = SolverStats::default();
+        let mut f0 = [0.0; N];
+        sys.rhs(x, &mut f0);
+        st.rhs_evaluations += 1;
+        let mut t = t0;
+        for (hs, lu) in &log.steps[range.start..range.end.min(log.len)] {
+            let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, *hs, lu);
+            st.rhs_evaluations += 2;
+            // `attempt` makes a non-finite error infinite, so no NaN passes.
+            if err > FOLLOWED_ERROR_SLACK {
+                return Err(SolverError::NotFollowed { t });
+            }
+            st.steps += 1;
+            t += hs;
+            *x = x_new;
+            f0 = f_new;
+            if sys.project(x) {
+                sys.rhs(x, &mut f0);
+                st.rhs_evaluations += 1;
+            }
+        }
+        Ok(st)
+    }
+
+    /// `integrate_with`, telling `accepted` each accepted step's size and the factorisation it
+    /// was taken with.
+    fn integrate_observed<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        x: &mut [f64; N],
+        t0: f64,
+        t1: f64,
+        reuse: &mut Carried<N>,
+        mut accepted: impl FnMut(f64, &Lu<N>),
+    ) -> Result<SolverStats, SolverError> {
         let mut st = SolverStats::default();
         let mut t = t0;
         let mut f0 = [0.0; N];
@@ -252,6 +368,7 @@ impl<const N: usize> Rosenbrock23<N> {
             let Attempt { x_new, f_new, err } = self.attempt(sys, x, &f0, hs, lu);
             st.rhs_evaluations += 2;
             if err <= 1.0 {
+                accepted(hs, lu);
                 st.steps += 1;
                 t = if last { t1 } else { t + hs };
                 *x = x_new;

@@ -8,7 +8,7 @@
 //! that size (26 MB for a fit of a long log at 1 kHz: 40 000 training rows, five channels).
 
 use crate::diagnose::evidence::hypothesis::Hypothesis;
-use crate::diagnose::evidence::replay::{replay_by, Jacobians, Trace};
+use crate::diagnose::evidence::replay::{replay_along, replay_by, Jacobians, Trace};
 use crate::effects::{Effect, FitParameter, Scale};
 use crate::model::Parameters;
 use crate::recording::Recording;
@@ -42,6 +42,11 @@ const MODEL_FORM: f64 = 0.05;
 /// Finite-difference step of the Jacobian in fit coordinates: wide enough that the adaptive
 /// integrator's own error (relative 1e-4) does not drown the derivative.
 const FD_STEP: f64 = 1e-2;
+
+/// A Jacobian of this many columns or more takes its columns along the base's steps: replaying
+/// the base again costs one replay, and a column taken along about half of one (0.45-0.51 on
+/// tier 2 rec07; `cargo bench --bench speed`, "a fit's Jacobian"), so two would gain nothing.
+const ALONG_FROM_COLUMNS: usize = 3;
 
 /// Function evaluations per free coordinate (plus one) a descent may take: the crate's
 /// patience.
@@ -379,6 +384,51 @@ impl<'a> Dataset<'a> {
             .collect()
     }
 
+    /// `predict_rows` of `h` at `values` and at each of `others`, the others' replays taken
+    /// along the first's integration steps (`replay::replay_along`): None where the first
+    /// fails, and an other None where it is refused or could not be taken along (the caller
+    /// replays it alone).
+    fn predict_along(
+        &self,
+        h: &Hypothesis,
+        free: &[FitParameter],
+        values: &[f64],
+        others: &[Vec<f64>],
+        which: Rows,
+    ) -> Option<(Prediction, Vec<Option<Prediction>>)> {
+        if self.cancelled() {
+            return None;
+        }
+        let mut lead = Vec::with_capacity(self.parts.len());
+        let mut followed: Vec<Option<Prediction>> = vec![Some(vec![]); others.len()];
+        for p in &self.parts {
+            let params = apply(h, free, values, &p.rec.params)?;
+            let other_params: Vec<Option<Parameters>> = others
+                .iter()
+                .map(|v| apply(h, free, v, &p.rec.params))
+                .collect();
+            let refused = other_params.iter().map(Option::is_none);
+            let refs: Vec<&Parameters> = other_params.iter().flatten().collect();
+            let rows = part_rows(p, which).end;
+            let (trace, mut traces) =
+                replay_along(p.rec, &params, &refs, rows, self.jacobians).ok()?;
+            lead.push(trace);
+            let mut along = traces.drain(..);
+            for (slot, refused) in followed.iter_mut().zip(refused) {
+                let trace = if refused {
+                    None
+                } else {
+                    along.next().flatten()
+                };
+                match (slot.as_mut(), trace) {
+                    (Some(pred), Some(tr)) => pred.push(tr),
+                    _ => *slot = None,
+                }
+            }
+        }
+        Some((lead, followed))
+    }
+
     /// The residuals over `which` rows of `h` at `values` replayed with `jacobians`: a screen
     /// differences two of these, a probe's and its base's replayed alike. None when the replay
     /// fails (a difference with a failed one measures nothing).
@@ -621,6 +671,9 @@ pub fn to_theta(p: &FitParameter, value: f64) -> f64 {
     (2.0 * u - 1.0).atanh()
 }
 
+/// The residuals at a point and, where taken along its replay's steps, at each point beside it.
+type ResidualsAlong = (DVector<f64>, Vec<Option<DVector<f64>>>);
+
 /// One fit problem: a hypothesis and its free coordinates.
 struct Problem<'a> {
     data: &'a Dataset<'a>,
@@ -687,17 +740,51 @@ impl<'a> Problem<'a> {
         self.residuals_at(&self.theta).norm_squared()
     }
 
+    /// Forward differences, each coordinate's replay taken along the base's integration steps
+    /// where there are enough of them to pay for replaying the base once more
+    /// (`ALONG_FROM_COLUMNS`); a column that could not be taken along is replayed alone.
     fn jacobian_at(&self, theta: &DVector<f64>) -> DMatrix<f64> {
-        let r0 = self.residuals_at(theta);
+        let steps: Vec<(DVector<f64>, f64)> = (0..theta.len())
+            .map(|c| {
+                let mut t = theta.clone();
+                let h = FD_STEP * (1.0 + t[c].abs());
+                t[c] += h;
+                (t, h)
+            })
+            .collect();
+        let along = (theta.len() >= ALONG_FROM_COLUMNS)
+            .then(|| self.residuals_along(theta, &steps))
+            .flatten();
+        let (r0, mut followed) = match along {
+            Some((r0, followed)) => (r0, followed),
+            None => (self.residuals_at(theta), vec![None; steps.len()]),
+        };
         let mut j = DMatrix::zeros(r0.len(), theta.len());
-        for c in 0..theta.len() {
-            let mut t = theta.clone();
-            let h = FD_STEP * (1.0 + t[c].abs());
-            t[c] += h;
-            let r = self.residuals_at(&t);
-            j.set_column(c, &((r - &r0) / h));
+        for (c, (t, h)) in steps.iter().enumerate() {
+            let r = followed[c].take().unwrap_or_else(|| self.residuals_at(t));
+            j.set_column(c, &((r - &r0) / *h));
         }
         j
+    }
+
+    /// The residuals at `theta` and, where taken along its steps, at each of `steps`' points.
+    fn residuals_along(
+        &self,
+        theta: &DVector<f64>,
+        steps: &[(DVector<f64>, f64)],
+    ) -> Option<ResidualsAlong> {
+        let others: Vec<Vec<f64>> = steps.iter().map(|(t, _)| self.values_at(t)).collect();
+        let (lead, followed) = self.data.predict_along(
+            self.hypothesis,
+            self.free,
+            &self.values_at(theta),
+            &others,
+            Rows::Train,
+        )?;
+        *self.simulations.borrow_mut() += 1 + followed.iter().flatten().count();
+        let residuals = |p: &Prediction| self.data.residuals(Some(p), Rows::Train);
+        let followed = followed.iter().map(|p| p.as_ref().map(residuals)).collect();
+        Some((residuals(&lead), followed))
     }
 }
 

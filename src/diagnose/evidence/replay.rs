@@ -2,10 +2,10 @@
 //! the controller against `position_reference` (inputs held between rows, as a DAQ holds them;
 //! an open-loop command acts from its row on, which need not be a controller sample).
 
-use crate::model::params::{input, output, param, N_INPUTS};
+use crate::model::params::{input, output, param, N_INPUTS, N_OUTPUTS};
 use crate::model::Parameters;
 use crate::recording::{Mode, Recording};
-use crate::simulator::{SimError, Simulator, DEFAULT_TOLERANCE};
+use crate::simulator::{Cohort, SimError, Simulator, DEFAULT_TOLERANCE};
 
 /// Modelled channels at every row of the recording.
 #[derive(Clone, Debug, Default)]
@@ -20,6 +20,27 @@ pub struct Trace {
 }
 
 impl Trace {
+    fn with_capacity(n: usize) -> Self {
+        Trace {
+            position: Vec::with_capacity(n),
+            pressure_a: Vec::with_capacity(n),
+            pressure_b: Vec::with_capacity(n),
+            supply_pressure: Vec::with_capacity(n),
+            spool_feedback: Vec::with_capacity(n),
+            command: Vec::with_capacity(n),
+        }
+    }
+
+    /// Appends one row of `sensed_outputs`, the pressures read at `sensed_a`, `sensed_b`.
+    fn push(&mut self, o: &[f64; N_OUTPUTS], sensed_a: usize, sensed_b: usize) {
+        self.position.push(o[output::POSITION]);
+        self.pressure_a.push(o[sensed_a]);
+        self.pressure_b.push(o[sensed_b]);
+        self.supply_pressure.push(o[output::SUPPLY_PRESSURE]);
+        self.spool_feedback.push(o[output::SPOOL_FEEDBACK]);
+        self.command.push(o[output::COMMAND]);
+    }
+
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
         Some(match name {
             "position" => &self.position,
@@ -78,63 +99,104 @@ pub enum Jacobians {
 /// period; a whole number of controller samples.
 const LEAD_IN_S: f64 = 0.2;
 
-/// A simulator at the recording's first row. From rest at the initial values; where the log
-/// starts with the rod in motion (`Recording::start`), from the motion the first row's inputs
-/// hold: open loop, the first command held for `LEAD_IN_S` from where the rod would have been;
-/// closed loop, the reference continued backwards along its first slope for `LEAD_IN_S`, which
-/// the controller follows into the first row; then the rod put where the first row says (the
-/// command kept: `Simulator::move_rod_to`). What a mid-run log cannot give is the rig's
-/// controller integral at its first row (the history of its errors; its difference decays with
-/// the integrator's time constant kp / ki, 5 s for the paper's gains): the replay adds what the
-/// diagnosis fitted (`fit_controller_integral`).
-/// Returns the simulator and the time of the first row on its clock.
-fn start(
-    rec: &Recording,
-    params: &Parameters,
-    held: &[f64; N_INPUTS],
-    controller_integral_v: f64,
-    jacobians: Jacobians,
-) -> Result<(Simulator, f64), SimError> {
-    let new_simulator = |p: Parameters| -> Result<Simulator, SimError> {
-        let mut sim = Simulator::new(p, *held, 0.0, DEFAULT_TOLERANCE)?;
-        if jacobians == Jacobians::EveryStep {
-            sim.jacobian_every_step();
-        }
-        Ok(sim)
-    };
-    let Some(v0) = rec.start.moving_m_s else {
-        return Ok((new_simulator(params.clone())?, 0.0));
-    };
+/// How a log that starts with the rod in motion is entered: the lead-in's first rod
+/// position, the reference's first value and slope it follows (closed loop), and where the
+/// rod is put at the first row.
+struct LeadIn {
+    from_m: f64,
+    reference: Option<(f64, f64)>,
+    to_m: f64,
+}
+
+fn lead_in(rec: &Recording, params: &Parameters, v0: f64) -> LeadIn {
     let y0 = params.get(param::INITIAL_POSITION);
     let half = 0.45 * params.get(param::CYLINDER_STROKE);
-    let mut p = params.clone();
     let reference = rec
         .channel("position_reference")
         .filter(|_| rec.mode == Mode::ClosedLoop);
-    let (r0, s) = reference
-        .and_then(|r| reference_start(&rec.time, r))
-        .unwrap_or((y0, v0));
-    p.set(
-        param::INITIAL_POSITION,
-        (y0 - v0 * LEAD_IN_S).clamp(-half, half),
-    )
-    .map_err(SimError::from)?;
-    let mut sim = new_simulator(p)?;
-    let dt = sim.sample_time();
+    LeadIn {
+        from_m: (y0 - v0 * LEAD_IN_S).clamp(-half, half),
+        reference: reference.map(|r| reference_start(&rec.time, r).unwrap_or((y0, v0))),
+        to_m: y0,
+    }
+}
+
+/// A simulator of `params` at rest at the initial values, or at the lead-in's start.
+fn member(
+    rec: &Recording,
+    params: &Parameters,
+    held: &[f64; N_INPUTS],
+    jacobians: Jacobians,
+) -> Result<(Simulator, Option<LeadIn>), SimError> {
+    let lead = rec.start.moving_m_s.map(|v0| lead_in(rec, params, v0));
+    let mut p = params.clone();
+    if let Some(l) = &lead {
+        p.set(param::INITIAL_POSITION, l.from_m)
+            .map_err(SimError::from)?;
+    }
+    let mut sim = Simulator::new(p, *held, 0.0, DEFAULT_TOLERANCE)?;
+    if jacobians == Jacobians::EveryStep {
+        sim.jacobian_every_step();
+    }
+    Ok((sim, lead))
+}
+
+/// The simulators of `params` (the leader first) at the recording's first row. From rest at
+/// the initial values; where the log starts with the rod in motion (`Recording::start`),
+/// from the motion the first row's inputs hold: open loop, the first command held for
+/// `LEAD_IN_S` from where the rod would have been; closed loop, the reference continued
+/// backwards along its first slope for `LEAD_IN_S`, which the controller follows into the
+/// first row; then the rod put where the first row says (the command kept:
+/// `Simulator::move_rod_to`). What a mid-run log cannot give is the rig's controller integral
+/// at its first row (the history of its errors; its difference decays with the integrator's
+/// time constant kp / ki, 5 s for the paper's gains): the replay adds what the diagnosis
+/// fitted (`fit_controller_integral`).
+/// Returns the cohort and the time of the first row on its clock.
+fn start(
+    rec: &Recording,
+    params: &[&Parameters],
+    held: &[f64; N_INPUTS],
+    controller_integral_v: f64,
+    jacobians: Jacobians,
+) -> Result<(Cohort, f64), SimError> {
+    let (leader, lead) = member(rec, params[0], held, jacobians)?;
+    let dt = leader.sample_time();
+    let mut leads = vec![lead];
+    let mut followers = Vec::with_capacity(params.len() - 1);
+    for p in &params[1..] {
+        let follower = member(rec, p, held, jacobians).ok();
+        let follower = follower.filter(|(sim, _)| sim.sample_time().to_bits() == dt.to_bits());
+        let (sim, lead) = follower.unzip();
+        followers.push(sim);
+        leads.push(lead.flatten());
+    }
+    let mut cohort = Cohort::new(leader, followers);
+    if rec.start.moving_m_s.is_none() {
+        return Ok((cohort, 0.0));
+    }
     let samples = (LEAD_IN_S / dt).round() as usize;
     for k in 0..samples {
-        if reference.is_some() {
-            let t_before = (samples - k) as f64 * dt;
-            sim.set_input(input::POSITION_REFERENCE, r0 - s * t_before)?;
+        let t_before = (samples - k) as f64 * dt;
+        cohort.each(|i, sim| match &leads[i] {
+            Some(LeadIn {
+                reference: Some((r0, s)),
+                ..
+            }) => sim.set_input(input::POSITION_REFERENCE, r0 - s * t_before),
+            _ => Ok(()),
+        })?;
+        cohort.step_to((k + 1) as f64 * dt)?;
+    }
+    cohort.each(|i, sim| {
+        if let Some(l) = &leads[i] {
+            sim.move_rod_to(l.to_m);
         }
-        sim.step_to((k + 1) as f64 * dt)?;
-    }
-    sim.move_rod_to(y0);
-    sim.add_to_controller_integral(controller_integral_v);
-    for (i, &v) in held.iter().enumerate() {
-        sim.set_input(i, v)?;
-    }
-    Ok((sim, samples as f64 * dt))
+        sim.add_to_controller_integral(controller_integral_v);
+        for (i, &v) in held.iter().enumerate() {
+            sim.set_input(i, v)?;
+        }
+        Ok(())
+    })?;
+    Ok((cohort, samples as f64 * dt))
 }
 
 /// How long a closed-loop log started in motion takes to forget how the replay's lead-in
@@ -239,47 +301,71 @@ fn replay_with_integral(
     controller_integral_v: f64,
     jacobians: Jacobians,
 ) -> Result<Trace, SimError> {
+    let mut traces = replay_cohort(rec, &[params], rows, controller_integral_v, jacobians)?;
+    Ok(traces.swap_remove(0).unwrap_or_default())
+}
+
+/// `replay_by` of `leader` and of each of `others`, the others taken along the leader's
+/// integration steps (`Cohort`): the leader's trace is `replay_by`'s bit for bit; each other
+/// one's is None where it could not be taken along (its own timing or accuracy differs), to
+/// be replayed alone. For finite differences of a fit's parameters: their differences then
+/// carry the parameters' effect alone, at the cost of the integration stages only.
+pub fn replay_along(
+    rec: &Recording,
+    leader: &Parameters,
+    others: &[&Parameters],
+    rows: usize,
+    jacobians: Jacobians,
+) -> Result<(Trace, Vec<Option<Trace>>), SimError> {
+    let mut all = vec![leader];
+    all.extend_from_slice(others);
+    let mut traces = replay_cohort(rec, &all, rows, rec.start.controller_integral_v, jacobians)?;
+    let lead = traces.remove(0).unwrap_or_default();
+    Ok((lead, traces))
+}
+
+/// The traces of `params` replayed as one cohort (the leader first, always Some).
+fn replay_cohort(
+    rec: &Recording,
+    params: &[&Parameters],
+    rows: usize,
+    controller_integral_v: f64,
+    jacobians: Jacobians,
+) -> Result<Vec<Option<Trace>>, SimError> {
     let t0 = rec.time[0];
     let inputs = InputChannels::of(rec);
     let mut held = [0.0; N_INPUTS];
     inputs.held_at(0, &mut held);
-    let (mut sim, first_row_at) = start(rec, params, &held, controller_integral_v, jacobians)?;
+    let (mut cohort, first_row_at) = start(rec, params, &held, controller_integral_v, jacobians)?;
     let n = rows.min(rec.len());
-    let mut tr = Trace {
-        position: Vec::with_capacity(n),
-        pressure_a: Vec::with_capacity(n),
-        pressure_b: Vec::with_capacity(n),
-        supply_pressure: Vec::with_capacity(n),
-        spool_feedback: Vec::with_capacity(n),
-        command: Vec::with_capacity(n),
-    };
+    let mut traces = vec![Trace::with_capacity(n); params.len()];
     // A transducer at the valve's port reads the line, not the chamber (model.md 12.3).
-    let sensed_a = if rec.sensed_at_port("pressure_a") {
-        output::PORT_PRESSURE_A
-    } else {
-        output::PRESSURE_A
+    let sensed = |channel: &str, chamber: usize, port: usize| {
+        if rec.sensed_at_port(channel) {
+            port
+        } else {
+            chamber
+        }
     };
-    let sensed_b = if rec.sensed_at_port("pressure_b") {
-        output::PORT_PRESSURE_B
-    } else {
-        output::PRESSURE_B
-    };
+    let sensed_a = sensed("pressure_a", output::PRESSURE_A, output::PORT_PRESSURE_A);
+    let sensed_b = sensed("pressure_b", output::PRESSURE_B, output::PORT_PRESSURE_B);
     for k in 0..n {
         inputs.held_at(k, &mut held);
-        for (i, &v) in held.iter().enumerate() {
-            sim.set_input(i, v)?;
-        }
-        sim.latch_valve_command_now();
-        let o = sim.sensed_outputs();
-        tr.position.push(o[output::POSITION]);
-        tr.pressure_a.push(o[sensed_a]);
-        tr.pressure_b.push(o[sensed_b]);
-        tr.supply_pressure.push(o[output::SUPPLY_PRESSURE]);
-        tr.spool_feedback.push(o[output::SPOOL_FEEDBACK]);
-        tr.command.push(o[output::COMMAND]);
+        cohort.each(|m, sim| {
+            for (i, &v) in held.iter().enumerate() {
+                sim.set_input(i, v)?;
+            }
+            sim.latch_valve_command_now();
+            traces[m].push(&sim.sensed_outputs(), sensed_a, sensed_b);
+            Ok(())
+        })?;
         if k + 1 < n {
-            sim.step_to(first_row_at + (rec.time[k + 1] - t0))?;
+            cohort.step_to(first_row_at + (rec.time[k + 1] - t0))?;
         }
     }
-    Ok(tr)
+    Ok(traces
+        .into_iter()
+        .enumerate()
+        .map(|(i, tr)| cohort.is_in(i).then_some(tr))
+        .collect())
 }
