@@ -1,6 +1,7 @@
 //! A diagnosis does not depend on how many threads run it: report.json is the same, byte for
-//! byte, on one thread and on two (the fits run in parallel; every result is ordered by what it
-//! is, never by when it finished).
+//! byte, on one thread and on two (the fits and the screens' groups run in parallel; every
+//! result is ordered by what it is, never by when it finished, and a group is fixed by its
+//! probes, not by the threads).
 use hydrowave::diagnose::{diagnose, output::report::report_json};
 use hydrowave::emulator::{suites, synthesize};
 use hydrowave::recording::Recording;
@@ -17,11 +18,17 @@ fn report_on(threads: usize, rec: &Recording) -> String {
 #[test]
 fn one_thread_and_two_write_the_same_report() {
     let dir = std::env::temp_dir().join(format!("hydrowave-threads-{}", std::process::id()));
-    // A wrong stated value beside an effect (suspects, a corrected fit) and two effects at once
-    // (the structure search).
-    for name in ["dead_time_and_wrong_pto_damping", "pair_dead_time_leakage"] {
+    // A wrong stated value beside an effect (suspects, a corrected fit), two effects at once
+    // (the structure search) and physics outside the vocabulary (the discovery's screens, whose
+    // probes are replayed in groups along the base's replay).
+    for name in [
+        "dead_time_and_wrong_pto_damping",
+        "pair_dead_time_leakage",
+        "outside_coil_warming",
+    ] {
         let spec = suites::trust_suite(8.0)
             .into_iter()
+            .chain(suites::outside_suite(8.0))
             .find(|s| s.name == name)
             .unwrap();
         let rec = Recording::read(&synthesize(&spec, &dir).unwrap()).unwrap();

@@ -384,35 +384,31 @@ impl<'a> Dataset<'a> {
             .collect()
     }
 
-    /// `predict_rows` of `h` at `values` and at each of `others`, the others' replays taken
-    /// along the first's integration steps (`replay::replay_along`): None where the first
-    /// fails, and an other None where it is refused or could not be taken along (the caller
-    /// replays it alone).
+    /// `predict_rows` of `lead` and of each of `others` replayed with `jacobians`, the others'
+    /// replays taken along the lead's integration steps (`replay::replay_along`): None where
+    /// the lead fails, and an other None where it is refused or could not be taken along (the
+    /// caller replays it alone).
     fn predict_along(
         &self,
-        h: &Hypothesis,
-        free: &[FitParameter],
-        values: &[f64],
-        others: &[Vec<f64>],
+        lead: ModelAt,
+        others: &[ModelAt],
         which: Rows,
+        jacobians: Jacobians,
     ) -> Option<(Prediction, Vec<Option<Prediction>>)> {
         if self.cancelled() {
             return None;
         }
-        let mut lead = Vec::with_capacity(self.parts.len());
+        let mut leading = Vec::with_capacity(self.parts.len());
         let mut followed: Vec<Option<Prediction>> = vec![Some(vec![]); others.len()];
         for p in &self.parts {
-            let params = apply(h, free, values, &p.rec.params)?;
-            let other_params: Vec<Option<Parameters>> = others
-                .iter()
-                .map(|v| apply(h, free, v, &p.rec.params))
-                .collect();
+            let params = lead.parameters(&p.rec.params)?;
+            let other_params: Vec<Option<Parameters>> =
+                others.iter().map(|m| m.parameters(&p.rec.params)).collect();
             let refused = other_params.iter().map(Option::is_none);
             let refs: Vec<&Parameters> = other_params.iter().flatten().collect();
             let rows = part_rows(p, which).end;
-            let (trace, mut traces) =
-                replay_along(p.rec, &params, &refs, rows, self.jacobians).ok()?;
-            lead.push(trace);
+            let (trace, mut traces) = replay_along(p.rec, &params, &refs, rows, jacobians).ok()?;
+            leading.push(trace);
             let mut along = traces.drain(..);
             for (slot, refused) in followed.iter_mut().zip(refused) {
                 let trace = if refused {
@@ -426,7 +422,22 @@ impl<'a> Dataset<'a> {
                 }
             }
         }
-        Some((lead, followed))
+        Some((leading, followed))
+    }
+
+    /// `replayed_residuals` of `lead` and of each of `others`, the others taken along the
+    /// lead's steps (`predict_along`); an other's None where it was not (replay it alone).
+    pub fn replayed_residuals_along(
+        &self,
+        lead: ModelAt,
+        others: &[ModelAt],
+        which: Rows,
+        jacobians: Jacobians,
+    ) -> Option<ResidualsAlong> {
+        let (leading, followed) = self.predict_along(lead, others, which, jacobians)?;
+        let residuals = |p: &Prediction| self.residuals(Some(p), which);
+        let followed = followed.iter().map(|p| p.as_ref().map(residuals)).collect();
+        Some((residuals(&leading), followed))
     }
 
     /// The residuals over `which` rows of `h` at `values` replayed with `jacobians`: a screen
@@ -671,8 +682,23 @@ pub fn to_theta(p: &FitParameter, value: f64) -> f64 {
     (2.0 * u - 1.0).atanh()
 }
 
-/// The residuals at a point and, where taken along its replay's steps, at each point beside it.
-type ResidualsAlong = (DVector<f64>, Vec<Option<DVector<f64>>>);
+/// The residuals of a replay and, where taken along its steps, of each replay beside it.
+pub type ResidualsAlong = (DVector<f64>, Vec<Option<DVector<f64>>>);
+
+/// One model of a replay taken along another's: a hypothesis with its free parameters at values.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelAt<'m> {
+    pub hypothesis: &'m Hypothesis,
+    pub free: &'m [FitParameter],
+    pub values: &'m [f64],
+}
+
+impl ModelAt<'_> {
+    /// The rig's parameters of this member on a recording stated as `base` (`apply`).
+    fn parameters(&self, base: &Parameters) -> Option<Parameters> {
+        apply(self.hypothesis, self.free, self.values, base)
+    }
+}
 
 /// One fit problem: a hypothesis and its free coordinates.
 struct Problem<'a> {
@@ -773,18 +799,23 @@ impl<'a> Problem<'a> {
         theta: &DVector<f64>,
         steps: &[(DVector<f64>, f64)],
     ) -> Option<ResidualsAlong> {
-        let others: Vec<Vec<f64>> = steps.iter().map(|(t, _)| self.values_at(t)).collect();
-        let (lead, followed) = self.data.predict_along(
-            self.hypothesis,
-            self.free,
-            &self.values_at(theta),
+        let values: Vec<Vec<f64>> = steps.iter().map(|(t, _)| self.values_at(t)).collect();
+        let model_at = |values| ModelAt {
+            hypothesis: self.hypothesis,
+            free: self.free,
+            values,
+        };
+        let at = self.values_at(theta);
+        let others: Vec<ModelAt> = values.iter().map(|v| model_at(v)).collect();
+        let along = self.data.replayed_residuals_along(
+            model_at(&at),
             &others,
             Rows::Train,
-        )?;
+            self.data.jacobians,
+        );
+        let (r0, followed) = along?;
         *self.simulations.borrow_mut() += 1 + followed.iter().flatten().count();
-        let residuals = |p: &Prediction| self.data.residuals(Some(p), Rows::Train);
-        let followed = followed.iter().map(|p| p.as_ref().map(residuals)).collect();
-        Some((residuals(&lead), followed))
+        Some((r0, followed))
     }
 }
 

@@ -16,7 +16,7 @@
 mod spectrum;
 
 use crate::diagnose::evidence::compare::{self, Comparison};
-use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, Rows};
+use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, ModelAt, Rows};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::Jacobians;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, typical_magnitude, TermForm};
@@ -159,50 +159,155 @@ impl ScreenBase {
     }
 }
 
-/// One Gauss-Newton step from coefficient 0 for `term` on top of `base` (a sinusoid: its sine and
-/// cosine parts, for amplitude and phase): one or two simulations of the training rows. None
-/// where a probe's simulation fails: its residual is no column of a Jacobian (a failed replay's
-/// residuals are one large constant, whose "drop" is the same for every failing term, and
-/// ranked them first).
-fn screen_one(data: &Dataset, base: &Fitted, sb: &ScreenBase, term: TermForm) -> Option<Screened> {
-    let h = extended(&base.hypothesis, &[term]);
-    let new = last_term_parameters(data, &h, base);
-    // A sinusoid's frequency starts at its peak (`enable` set it) and its phase is screened.
-    let (coef, phase) = (*new.first()?, new.get(2).copied());
-    let frequency = new.get(1).map(|&i| (i, term.frequency_hz()));
-    let probe = PROBE * typical_magnitude(term.balance);
-    let jac = |ph: f64| -> Option<nalgebra::DVector<f64>> {
-        let mut extra = vec![(coef, probe)];
-        extra.extend(frequency);
-        if let Some(i) = phase {
-            extra.push((i, ph));
+/// One term's screen: `term` added to `base` at a small coefficient (a sinusoid at phase 0 and
+/// a quarter period, for amplitude and phase), with what its Gauss-Newton step needs.
+struct Probes {
+    term: TermForm,
+    hypothesis: Hypothesis,
+    free: Vec<FitParameter>,
+    coef: usize,
+    phase: Option<usize>,
+    frequency: Option<(usize, f64)>,
+    probe: f64,
+    /// The free values of each probe replay: one, a sinusoid's two.
+    values: Vec<Vec<f64>>,
+}
+
+impl Probes {
+    fn of(data: &Dataset, base: &Fitted, term: TermForm) -> Option<Self> {
+        let hypothesis = extended(&base.hypothesis, &[term]);
+        let new = last_term_parameters(data, &hypothesis, base);
+        // A sinusoid's frequency starts at its peak (`enable` set it) and its phase is screened.
+        let (coef, phase) = (*new.first()?, new.get(2).copied());
+        let frequency = new.get(1).map(|&i| (i, term.frequency_hz()));
+        let probe = PROBE * typical_magnitude(term.balance);
+        let at = |ph: f64| {
+            let mut extra = vec![(coef, probe)];
+            extra.extend(frequency);
+            if let Some(i) = phase {
+                extra.push((i, ph));
+            }
+            values_for(data, &hypothesis, base, &extra)
+        };
+        let mut values = vec![at(0.0)];
+        if phase.is_some() {
+            values.push(at(0.5 * std::f64::consts::PI));
         }
-        let v = values_for(data, &h, base, &extra);
-        let r = data.replayed_residuals(&h, &data.free(&h), &v, sb.rows, sb.jacobians)?;
-        Some((r - sb.base_replayed()) / probe)
-    };
-    let j = jac(0.0)?;
-    let (a, gain_s) = step(&j, &sb.r0);
-    let (c, ph) = match phase {
-        None => (a, None),
-        Some(_) => {
-            let jc = jac(0.5 * std::f64::consts::PI)?;
-            let (b, _) = step(&jc, &sb.r0);
-            ((a * a + b * b).sqrt(), Some(b.atan2(a)))
-        }
-    };
-    let limit = 0.9 * coefficient_limit(&term, &data.parts[0].rec.params);
-    let mut extra = vec![(coef, c.clamp(-limit, limit))];
-    extra.extend(frequency);
-    if let (Some(i), Some(p)) = (phase, ph) {
-        extra.push((i, p));
+        Some(Probes {
+            term,
+            free: data.free(&hypothesis),
+            hypothesis,
+            coef,
+            phase,
+            frequency,
+            probe,
+            values,
+        })
     }
-    let gain = gain_s.max(0.0);
-    (gain.is_finite() && gain > 0.0).then(|| Screened {
-        gain,
-        term,
-        start: values_for(data, &h, base, &extra),
-    })
+
+    /// The term screened from its probes' residuals (in `values`' order): one Gauss-Newton step
+    /// from coefficient 0. None where a probe's replay failed: its residual is no column of a
+    /// Jacobian (a failed replay's residuals are one large constant, whose "drop" is the same
+    /// for every failing term, and ranked them first).
+    fn screened(
+        &self,
+        data: &Dataset,
+        base: &Fitted,
+        sb: &ScreenBase,
+        residuals: &[Option<nalgebra::DVector<f64>>],
+    ) -> Option<Screened> {
+        let column = |k: usize| -> Option<nalgebra::DVector<f64>> {
+            let r = residuals.get(k)?.as_ref()?;
+            Some((r - sb.base_replayed()) / self.probe)
+        };
+        let (a, gain_s) = step(&column(0)?, &sb.r0);
+        let (c, ph) = match self.phase {
+            None => (a, None),
+            Some(_) => {
+                let (b, _) = step(&column(1)?, &sb.r0);
+                ((a * a + b * b).sqrt(), Some(b.atan2(a)))
+            }
+        };
+        let limit = 0.9 * coefficient_limit(&self.term, &data.parts[0].rec.params);
+        let mut extra = vec![(self.coef, c.clamp(-limit, limit))];
+        extra.extend(self.frequency);
+        if let (Some(i), Some(p)) = (self.phase, ph) {
+            extra.push((i, p));
+        }
+        let gain = gain_s.max(0.0);
+        (gain.is_finite() && gain > 0.0).then(|| Screened {
+            gain,
+            term: self.term,
+            start: values_for(data, &self.hypothesis, base, &extra),
+        })
+    }
+
+    fn model_at(&self, k: usize) -> ModelAt<'_> {
+        ModelAt {
+            hypothesis: &self.hypothesis,
+            free: &self.free,
+            values: &self.values[k],
+        }
+    }
+}
+
+/// Probe replays one replay of the base leads (`Dataset::replayed_residuals_along`): each keeps
+/// its trace of the screened rows until all are done, and the base is replayed once per this
+/// many, a sixteenth of a replay per probe. A fixed number, so that which probes share a
+/// leader, and with it every result, does not depend on the number of threads.
+const PROBES_PER_LEAD: usize = 16;
+
+/// Each of `terms` screened over `sb`'s rows (None: not screened), in `terms`' order. The probe
+/// replays are taken along the base's replay: they differ from it by their term alone, at
+/// about half the cost of a replay made alone; one that cannot be taken along is made alone.
+fn screen_each(
+    data: &Dataset,
+    base: &Fitted,
+    sb: &ScreenBase,
+    terms: &[TermForm],
+) -> Vec<Option<Screened>> {
+    let probes: Vec<Option<Probes>> = terms.iter().map(|&t| Probes::of(data, base, t)).collect();
+    let replays: Vec<(usize, usize)> = probes
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| Some((i, p.as_ref()?)))
+        .flat_map(|(i, p)| (0..p.values.len()).map(move |k| (i, k)))
+        .collect();
+    let lead = ModelAt {
+        hypothesis: &base.hypothesis,
+        free: &base.free,
+        values: &base.values,
+    };
+    let residuals: Vec<Option<nalgebra::DVector<f64>>> = replays
+        .par_chunks(PROBES_PER_LEAD)
+        .flat_map_iter(|chunk| {
+            let members: Vec<ModelAt> = chunk
+                .iter()
+                .filter_map(|&(i, k)| Some(probes[i].as_ref()?.model_at(k)))
+                .collect();
+            let along = data.replayed_residuals_along(lead, &members, sb.rows, sb.jacobians);
+            let mut followed = along.map_or_else(|| vec![None; members.len()], |a| a.1);
+            let alone = |m: &ModelAt| {
+                data.replayed_residuals(m.hypothesis, m.free, m.values, sb.rows, sb.jacobians)
+            };
+            for (slot, m) in followed.iter_mut().zip(&members) {
+                if slot.is_none() {
+                    *slot = alone(m);
+                }
+            }
+            followed
+        })
+        .collect();
+    let mut at = 0;
+    probes
+        .iter()
+        .map(|p| {
+            let p = p.as_ref()?;
+            let own = &residuals[at..at + p.values.len()];
+            at += p.values.len();
+            p.screened(data, base, sb, own)
+        })
+        .collect()
 }
 
 /// The Gauss-Newton coefficient and the residual drop it predicts along `j`.
@@ -298,9 +403,11 @@ fn drifting_twins(
     let better = |twin: f64, steady: f64| {
         twin > TWIN_MARGIN * steady || total - steady > TWIN_MARGIN * (total - twin)
     };
-    let mut twins: Vec<Screened> = pairs
-        .par_iter()
-        .filter_map(|&(t, steady)| screen_one(data, base, sb, t).filter(|s| better(s.gain, steady)))
+    let twin_terms: Vec<TermForm> = pairs.iter().map(|p| p.0).collect();
+    let mut twins: Vec<Screened> = screen_each(data, base, sb, &twin_terms)
+        .into_iter()
+        .zip(&pairs)
+        .filter_map(|(s, &(_, steady))| s.filter(|s| better(s.gain, steady)))
         .collect();
     twins.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     twins.truncate(FITTED_TWINS);
@@ -346,9 +453,13 @@ fn refine_steps(
     screened: Vec<Screened>,
 ) -> Vec<Screened> {
     let refine = |s: Screened| -> Vec<Screened> {
-        let best = finer(s.term.form)
-            .par_iter()
-            .filter_map(|&form| screen_one(data, base, sb, TermForm { form, ..s.term }))
+        let forms: Vec<TermForm> = finer(s.term.form)
+            .into_iter()
+            .map(|form| TermForm { form, ..s.term })
+            .collect();
+        let best = screen_each(data, base, sb, &forms)
+            .into_iter()
+            .flatten()
             .max_by(|a, b| a.gain.total_cmp(&b.gain));
         match best {
             Some(b) if b.gain > s.gain => match s.term.form {
@@ -374,9 +485,9 @@ fn screen_terms(
     sb: &ScreenBase,
     terms: &[TermForm],
 ) -> Vec<Screened> {
-    let mut screened: Vec<Screened> = terms
-        .par_iter()
-        .filter_map(|&t| screen_one(data, base, sb, t))
+    let mut screened: Vec<Screened> = screen_each(data, base, sb, terms)
+        .into_iter()
+        .flatten()
         .collect();
     screened.sort_by(|a, b| b.gain.total_cmp(&a.gain));
     screened
