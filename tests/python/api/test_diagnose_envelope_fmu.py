@@ -1,5 +1,6 @@
 """hydrowave.diagnose, envelope and fmu: the CLI's results through the API, typed reports, the
 errors, and Ctrl-C in a diagnosis and a campaign."""
+import contextlib
 import json
 import os
 import signal
@@ -123,19 +124,26 @@ def test_an_ambiguous_report_proposes_a_test_that_plays_on_the_model_and_the_rig
     assert joint.probabilities.sum() == pytest.approx(1.0, abs=1e-9)
 
 
-def interrupt_after(seconds):
+@contextlib.contextmanager
+def interrupted_after(seconds):
+    """A SIGINT to this process after `seconds`, heard as Ctrl-C even where the test runner was
+    started with SIGINT ignored (as a background job of a non-interactive shell is: Python then
+    keeps it ignored, and no KeyboardInterrupt could come)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
-    return timer
+    try:
+        yield
+    finally:
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_ctrl_c_stops_a_diagnosis_and_writes_nothing(tmp_path):
     rec = hw.synthesize("triple_droop_overlap_dead_time", out=tmp_path, duration=30.0)
     heard = []
-    timer = interrupt_after(0.5)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt), interrupted_after(0.5):
         hw.diagnose(rec, out=tmp_path / "out", progress=lambda d, t, w: heard.append(d))
-    timer.join()
     assert not (tmp_path / "out").exists()
     assert not heard or heard[-1] < 100.0
 
@@ -171,10 +179,8 @@ def test_bad_campaigns_raise_campaign_error(campaign, words):
 
 def test_ctrl_c_stops_a_campaign():
     big = {**CAMPAIGN, "duration": 600.0, "sea": {**CAMPAIGN["sea"], "hs": [0.5, 1.0, 1.5, 2.0]}}
-    timer = interrupt_after(0.5)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt), interrupted_after(0.5):
         hw.envelope(big, progress=False)
-    timer.join()
 
 
 def test_envelope_on_a_dask_cluster_is_the_local_table():
