@@ -16,6 +16,7 @@
 //! **Visible**: the nominal residual exceeds `NONE_RATIO` x noise in some channel; **still
 //! missing**: the final model leaves more than `UNEXPLAINED_RATIO` x noise.
 
+use super::bar::{ratio_of_bic, Bar};
 use super::fit::{Dataset, Fitted};
 
 pub const NONE_RATIO: f64 = 1.5;
@@ -25,6 +26,10 @@ pub const HELDOUT_GAIN: f64 = 0.2;
 /// Scatters of a held-out mean square that a channel may lose and still count as no worse.
 pub const HELD_SLACK: f64 = 3.0;
 pub const SEPARATION: f64 = 0.5;
+/// The share of `HELDOUT_GAIN` a challenger must still be able to gain on the training rows
+/// for its fit to be finished (`bar_over`). A loose necessary condition of convincing, not the
+/// rule: the held-out rows are others, and a drifting effect gains more late than early.
+pub const TRAINING_SHARE_OF_GAIN: f64 = 0.25;
 /// Effects a structure may hold.
 pub const MAX_EFFECTS: usize = 3;
 /// The smallest relative change of a stated value that makes it a suspected mistake.
@@ -63,6 +68,18 @@ impl Comparison {
             && self.heldout_gain >= HELDOUT_GAIN
             && self.contribution >= SEPARATION
             && self.never_worse
+    }
+}
+
+/// What a challenger to `incumbent` with `k` free values must be able to reach for its fit to be
+/// finished: a BIC `BIC_MARGIN` below the incumbent's and below `best` (a challenger in hand
+/// that convinces), and `TRAINING_SHARE_OF_GAIN` of `HELDOUT_GAIN` off its training residual.
+pub fn bar_over(incumbent: &Fitted, k: usize, best: f64) -> Bar<'_> {
+    let bic = (incumbent.bic - BIC_MARGIN).min(best);
+    let by_bic = ratio_of_bic(bic, k, incumbent.bic, incumbent.k, incumbent.train.n);
+    Bar {
+        against: &incumbent.prediction,
+        ratio: by_bic.min(1.0 - TRAINING_SHARE_OF_GAIN * HELDOUT_GAIN),
     }
 }
 

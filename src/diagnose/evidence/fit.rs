@@ -4,9 +4,13 @@
 //! reached through a tanh map, so the optimiser works unconstrained.
 //!
 //! Memory is bounded by design: a fit only simulates each recording's analysis window (at most
-//! `MAX_ANALYSIS_ROWS` rows), and keeps `CACHED_RESIDUALS` residual vectors and one Jacobian of
-//! that size (26 MB for a fit of a long log at 1 kHz: 40 000 training rows, five channels).
+//! `MAX_ANALYSIS_ROWS` rows), and keeps `CACHED_RESIDUALS` residual vectors and two Jacobians of
+//! that size, the optimiser's and the last one taken (26 MB each for a fit of a long log at
+//! 1 kHz: 40 000 training rows, five channels).
 
+use crate::diagnose::evidence::bar::{
+    converged, out_of_reach, promised_reduction, Bar, HOPELESS_FROM_JACOBIAN,
+};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::{replay_along, replay_by, Jacobians, Trace};
 use crate::effects::{Effect, FitParameter, Scale};
@@ -14,7 +18,7 @@ use crate::model::Parameters;
 use crate::recording::Recording;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -708,6 +712,11 @@ struct Problem<'a> {
     theta: DVector<f64>,
     cache: RefCell<Vec<(DVector<f64>, DVector<f64>)>>,
     simulations: RefCell<usize>,
+    ceiling: Option<f64>,
+    /// The last Jacobian the descent took, and where: the interval's, when it ended there.
+    last_jacobian: RefCell<Option<(DVector<f64>, DMatrix<f64>)>>,
+    jacobians: Cell<usize>,
+    given_up: Cell<bool>,
 }
 
 impl<'a> Problem<'a> {
@@ -731,6 +740,36 @@ impl<'a> Problem<'a> {
             theta,
             cache: RefCell::new(Vec::new()),
             simulations: RefCell::new(0),
+            ceiling: None,
+            last_jacobian: RefCell::new(None),
+            jacobians: Cell::new(0),
+            given_up: Cell::new(false),
+        }
+    }
+
+    fn below(mut self, bar: Option<Bar>) -> Self {
+        self.ceiling = bar.map(|b| b.ceiling(self.data));
+        self
+    }
+
+    /// Whether the descent goes on from `theta`, where its Jacobian is `j` (`evidence::bar`):
+    /// not once it is done, nor once its bar is out of reach (then `given_up` is set).
+    fn goes_on(&self, theta: &DVector<f64>, j: &DMatrix<f64>) -> bool {
+        self.jacobians.set(self.jacobians.get() + 1);
+        let r = self.residuals_at(theta);
+        let (cost, promised) = (r.norm_squared(), promised_reduction(j, &r));
+        let hopeless = self.ceiling.is_some_and(|c| {
+            self.jacobians.get() >= HOPELESS_FROM_JACOBIAN && out_of_reach(c, cost, promised)
+        });
+        self.given_up.set(hopeless);
+        !hopeless && !converged(cost, promised, r.len())
+    }
+
+    /// The Jacobian at `theta`: the descent's last, when taken there.
+    fn jacobian_kept(&self, theta: &DVector<f64>) -> DMatrix<f64> {
+        match &*self.last_jacobian.borrow() {
+            Some((at, j)) if at == theta => j.clone(),
+            _ => self.jacobian_at(theta),
         }
     }
 
@@ -837,7 +876,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        Some(self.jacobian_at(&self.theta))
+        let j = self.jacobian_at(&self.theta);
+        *self.last_jacobian.borrow_mut() = Some((self.theta.clone(), j.clone()));
+        self.goes_on(&self.theta, &j).then_some(j)
     }
 }
 
@@ -1046,7 +1087,7 @@ pub const INTERVAL_METHOD: &str = "curvature of the fit (Gauss-Newton J^T J at t
 /// inside the search range).
 fn intervals(prob: &Problem, rss: f64, tau: f64) -> Vec<(f64, f64)> {
     let theta = prob.params();
-    let j = prob.jacobian_at(&theta);
+    let j = prob.jacobian_kept(&theta);
     let m = j.nrows() as f64;
     let k = j.ncols();
     let s2 = rss / (m - k as f64).max(1.0);
@@ -1094,6 +1135,16 @@ fn minimize(prob: Problem) -> Problem {
 /// training span is fitted coarse to fine: scan and descent on its first `COARSE_SPAN_S`, then
 /// one polishing step on all of it from there (`Dataset::coarse`, `polish`).
 pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<Fitted> {
+    fit_below(data, h, extra_starts, None)
+}
+
+/// `fit`, given up (None) as soon as its descent cannot end below `bar` (`evidence::bar`).
+pub fn fit_below(
+    data: &Dataset,
+    h: &Hypothesis,
+    extra_starts: &[Vec<f64>],
+    bar: Option<Bar>,
+) -> Option<Fitted> {
     let free = data.free(h);
     let base = data.parts[0].rec.params.clone();
     // A pair starts where its first member's fit ended: no scan.
@@ -1104,12 +1155,12 @@ pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<
     };
     let (prob, sims) = match data.coarse() {
         Some(coarse) => {
-            let (rough, coarse_sims) = descend(&coarse, h, &free, &starts)?;
+            let (rough, coarse_sims) = descend(&coarse, h, &free, &starts, bar)?;
             let start = rough.values_at(&rough.params());
             let rough_sims = coarse_sims + *rough.simulations.borrow();
             (polish(data, h, &free, &start), rough_sims)
         }
-        None => descend(data, h, &free, &starts)?,
+        None => descend(data, h, &free, &starts, bar)?,
     };
     evidence_of(data, h, &free, prob, sims)
 }
@@ -1121,6 +1172,7 @@ fn descend<'a>(
     h: &'a Hypothesis,
     free: &'a [FitParameter],
     starts: &[Vec<f64>],
+    bar: Option<Bar>,
 ) -> Option<(Problem<'a>, usize)> {
     let mut sims = 0;
     let mut costs: Vec<f64> = vec![];
@@ -1148,11 +1200,14 @@ fn descend<'a>(
             best = (c, mid);
         }
     }
-    let mut prob = Problem::new(data, h, free, &best.1);
+    let mut prob = Problem::new(data, h, free, &best.1).below(bar);
     if free.is_empty() {
         return Some((prob, sims));
     }
     prob = minimize(prob);
+    if prob.given_up.get() {
+        return None;
+    }
     // A coordinate that ran into its bound may have been led there by the others' start: one
     // more descent with it brought back inside, kept if it ends lower. A coordinate alone
     // has no others; its scan already started it across its range.
@@ -1163,8 +1218,8 @@ fn descend<'a>(
             .zip(theta.iter())
             .map(|(p, &t)| to_value(p, if t.abs() > PINNED_THETA { 0.0 } else { t }))
             .collect();
-        let mut retry = minimize(Problem::new(data, h, free, &again));
-        if retry.cost() < prob.cost() {
+        let mut retry = minimize(Problem::new(data, h, free, &again).below(bar));
+        if !retry.given_up.get() && retry.cost() < prob.cost() {
             std::mem::swap(&mut prob, &mut retry);
         }
         sims += *retry.simulations.borrow();
@@ -1187,6 +1242,7 @@ fn polish<'a>(
     let r = prob.residuals_at(&theta);
     let j = prob.jacobian_at(&theta);
     let (jtj, gradient) = (j.tr_mul(&j), j.tr_mul(&r));
+    *prob.last_jacobian.borrow_mut() = Some((theta.clone(), j));
     let cost = r.norm_squared();
     for damping in POLISH_DAMPING {
         let mut a = jtj.clone();

@@ -3,6 +3,7 @@
 //! are compared by the selection rules. Imports only the recording, the model and the effect
 //! vocabulary below it.
 
+pub mod bar;
 pub mod compare;
 pub mod findings;
 pub mod fit;

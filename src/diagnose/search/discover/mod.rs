@@ -16,7 +16,7 @@
 mod spectrum;
 
 use crate::diagnose::evidence::compare::{self, Comparison};
-use crate::diagnose::evidence::fit::{fit, Dataset, Fitted, ModelAt, Rows};
+use crate::diagnose::evidence::fit::{fit, fit_below, Dataset, Fitted, ModelAt, Rows};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::Jacobians;
 use crate::diagnose::evidence::terms::{self, coefficient_limit, typical_magnitude, TermForm};
@@ -536,14 +536,28 @@ fn next_member(
         .collect();
     let (fitted, mut effects) = effect_tries(data, base, singles);
     tries.append(&mut effects);
+    let to_beat = bic_to_beat(data, base, &fitted);
     let mut fits: Vec<Fitted> = tries
         .par_iter()
-        .filter_map(|(h, start)| fit(data, h, std::slice::from_ref(start)))
+        .filter_map(|(h, start)| {
+            let bar = compare::bar_over(base, data.free(h).len(), to_beat);
+            fit_below(data, h, std::slice::from_ref(start), Some(bar))
+        })
         .collect();
     fits.extend(fitted);
     fits.into_iter()
         .filter(|f| Comparison::of(data, f, base).convincing())
         .min_by(|a, b| a.bic.total_cmp(&b.bic))
+}
+
+/// The BIC a new member must end below to be chosen: the best of `fitted` that convinces over
+/// `base` (the lowest BIC is chosen); infinite when none does.
+fn bic_to_beat(data: &Dataset, base: &Fitted, fitted: &[Fitted]) -> f64 {
+    fitted
+        .iter()
+        .filter(|f| Comparison::of(data, f, base).convincing())
+        .map(|f| f.bic)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Each effect of the vocabulary not yet in `base` added to it, to be fitted from `base`'s
