@@ -9,7 +9,7 @@
 //!   get there, even granted `HOPELESS_SLACK` times the promise: its remaining iterations could
 //!   only make a loser.
 
-use super::fit::{Dataset, Prediction, Rows};
+use super::replay::Trace;
 use nalgebra::{DMatrix, DVector};
 
 /// How much more than its linear model promises a descent is granted before it is given up:
@@ -23,22 +23,12 @@ pub const HOPELESS_SLACK: f64 = 4.0;
 pub const HOPELESS_FROM_JACOBIAN: usize = 2;
 
 /// What a fit must end below: `ratio` times the training cost of the prediction it would
-/// replace (`against`), on whichever training rows it is fitted (all, or a coarse fit's
-/// first ones).
+/// replace (`against`, a `fit::Prediction`), on whichever training rows it is fitted (all, or
+/// a coarse fit's first ones).
 #[derive(Clone, Copy)]
 pub struct Bar<'p> {
-    pub against: &'p Prediction,
+    pub against: &'p Vec<Trace>,
     pub ratio: f64,
-}
-
-impl Bar<'_> {
-    /// The training cost a fit on `data` must end below.
-    pub fn ceiling(&self, data: &Dataset) -> f64 {
-        self.ratio
-            * data
-                .residuals(Some(self.against), Rows::Train)
-                .norm_squared()
-    }
 }
 
 /// The ratio of mean squares at which a fit of `k` free values on `n` rows scores `bic`,

@@ -747,8 +747,12 @@ impl<'a> Problem<'a> {
         }
     }
 
+    /// This descent with `bar`'s training cost on its own rows as its ceiling.
     fn below(mut self, bar: Option<Bar>) -> Self {
-        self.ceiling = bar.map(|b| b.ceiling(self.data));
+        self.ceiling = bar.map(|b| {
+            let against = self.data.residuals(Some(b.against), Rows::Train);
+            b.ratio * against.norm_squared()
+        });
         self
     }
 
