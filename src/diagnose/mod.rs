@@ -670,21 +670,22 @@ fn settle(
 
 /// Stage: what each part of the final model is worth on the held-out rows (`evidence::parts`),
 /// each part taken out of the final model as it is carried: with declared values held, the
-/// structures without a part are fitted with them held too, not taken from the stages' fits.
+/// structures without a part are fitted with them held too, not taken from the stages' fits
+/// (but for the baseline, fitted so: a single effect's structure without it).
 fn part_gains(
     data: &Dataset,
-    final_fit: &Fitted,
-    held: &Held,
+    settled: (&Fitted, &Held, &Fitted),
     pool: &[&Fitted],
     discovery: Option<&discover::Discovery>,
 ) -> Vec<evidence::parts::PartGain> {
+    let (final_fit, held, baseline) = settled;
     let carried = discovery.filter(|x| x.fit.hypothesis == final_fit.hypothesis);
     let terms_without = carried.map(|x| x.without.as_slice()).unwrap_or(&[]);
     if held.is_empty() {
         return evidence::parts::gains(data, final_fit, pool, terms_without);
     }
     let rest = hold_declared(data.clone(), held);
-    evidence::parts::gains(&rest, final_fit, &[], &[])
+    evidence::parts::gains(&rest, final_fit, &[baseline], &[])
 }
 
 /// Stage: leave one recording out. With several recordings, each is predicted from its own
@@ -876,8 +877,7 @@ fn diagnose_stages(
     fitted.extend(discoveries.iter().map(|d| &d.fit));
     let parts = part_gains(
         &data,
-        &final_fit,
-        &held_at_stated,
+        (&final_fit, &held_at_stated, &baseline_fit),
         &fitted,
         discovery.as_ref(),
     );

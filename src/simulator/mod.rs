@@ -422,7 +422,7 @@ impl Simulator {
         }
         self.s.command = sample.command;
         self.s.pid = sample.pid;
-        self.s.delay.push(self.s.time, sample.command);
+        self.s.delay.push_sample(self.s.time, sample.command);
     }
 
     /// Makes the open-loop valve command act from now on, between controller samples: what a

@@ -9,7 +9,7 @@
 //! 1 kHz: 40 000 training rows, five channels).
 
 use crate::diagnose::evidence::bar::{
-    converged, out_of_reach, promised_reduction, Bar, HOPELESS_FROM_JACOBIAN,
+    out_of_reach, promised_reduction, Bar, Pace, HOPELESS_FROM_JACOBIAN,
 };
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::replay::{replay_along, replay_by, Jacobians, Trace};
@@ -717,6 +717,7 @@ struct Problem<'a> {
     last_jacobian: RefCell<Option<(DVector<f64>, DMatrix<f64>)>>,
     jacobians: Cell<usize>,
     given_up: Cell<bool>,
+    pace: Cell<Pace>,
 }
 
 impl<'a> Problem<'a> {
@@ -744,6 +745,7 @@ impl<'a> Problem<'a> {
             last_jacobian: RefCell::new(None),
             jacobians: Cell::new(0),
             given_up: Cell::new(false),
+            pace: Cell::new(Pace::default()),
         }
     }
 
@@ -757,7 +759,7 @@ impl<'a> Problem<'a> {
     }
 
     /// Whether the descent goes on from `theta`, where its Jacobian is `j` (`evidence::bar`):
-    /// not once it is done, nor once its bar is out of reach (then `given_up` is set).
+    /// not once its pace ends it, nor once its bar is out of reach (then `given_up` is set).
     fn goes_on(&self, theta: &DVector<f64>, j: &DMatrix<f64>) -> bool {
         self.jacobians.set(self.jacobians.get() + 1);
         let r = self.residuals_at(theta);
@@ -766,7 +768,9 @@ impl<'a> Problem<'a> {
             self.jacobians.get() >= HOPELESS_FROM_JACOBIAN && out_of_reach(c, cost, promised)
         });
         self.given_up.set(hopeless);
-        !hopeless && !converged(cost, promised, r.len())
+        let pace = self.pace.get().next(cost, promised, r.len());
+        self.pace.set(pace);
+        !hopeless && !pace.ends()
     }
 
     /// The Jacobian at `theta`: the descent's last, when taken there.

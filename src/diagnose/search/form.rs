@@ -7,10 +7,13 @@
 //! over the Stribeck form by the rule every added part meets (`compare::Comparison`), and then
 //! every structure with friction is fitted on bristles, started at the values found here. Two
 //! more parameters are paid for only where the data asks for them: a closed loop that reaches
-//! the noise with either form keeps the rigid one.
+//! the noise with either form keeps the rigid one. A trial that cannot reach the bar of
+//! convincing (`compare::bar_over` the Stribeck fit) is given up at its second Jacobian: it
+//! could only be rejected, and on bristles each replay costs more (tier 2 rec07 of the
+//! independent recordings: 20 s of a 70 s diagnosis, alone on one core).
 
 use crate::diagnose::evidence::compare::{self, Comparison};
-use crate::diagnose::evidence::fit::{fit, Dataset, Fitted};
+use crate::diagnose::evidence::fit::{fit_below, Dataset, Fitted};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::effects::Effect;
 use crate::model::param;
@@ -70,7 +73,9 @@ pub fn bristle_friction(
     let starts: Vec<Vec<f64>> = STARTS.iter().map(|&(x, d)| start(x, d)).collect();
     let (travel, damping) = STARTS[1];
     let trial = on_bristles(recs, travel / coulomb_n, damping)?;
-    let fit = fit(&data.of_same(&trial), &h, &starts)?;
+    let on_trial = data.of_same(&trial);
+    let bar = compare::bar_over(stribeck, on_trial.free(&h).len(), f64::INFINITY);
+    let fit = fit_below(&on_trial, &h, &starts, Some(bar))?;
     if !Comparison::of(data, &fit, stribeck).convincing() {
         return Some(BristleTrial { fit, recs: None });
     }

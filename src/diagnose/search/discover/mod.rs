@@ -509,7 +509,9 @@ fn screen_library(data: &Dataset, base: &Fitted, all: &ScreenBase) -> (usize, Ve
 
 /// The best member to add to `base`: the library's terms screened, the most promising fitted,
 /// and every effect of the vocabulary not yet in; the one with the lowest BIC among those that
-/// convince over `base`.
+/// convince over `base`. A candidate that cannot reach the bar of being chosen
+/// (`compare::bar_over` `base` and the best effect fitted before) is given up on the way: it
+/// could only have lost.
 fn next_member(
     data: &Dataset,
     base: &Fitted,
