@@ -56,8 +56,9 @@ pub const CRAWL_SHARE: f64 = 0.01;
 
 /// Crawls in a row that end a descent: in tier 2 rec02 of the independent recordings a stated
 /// value's fit crawled 66 Jacobians (540 replays) for 1 % of its cost, and the retry from
-/// inside its bounds then went lower in 4; a descent that is getting somewhere gains a good
-/// part of its promise at one Jacobian in four.
+/// inside its bounds then went lower in 4. A crawl or three in a row is common on the way to
+/// an optimum (a third of that diagnosis's Jacobians); four ended no descent whose end moved a
+/// verdict of either independent tier or of the test suite.
 pub const CRAWLS_THAT_END: usize = 4;
 
 /// Whether a descent crawled from one Jacobian (at `cost`, promised `promised`) to the next
