@@ -674,11 +674,15 @@ fn settle(
 /// (but for the baseline, fitted so: a single effect's structure without it).
 fn part_gains(
     data: &Dataset,
-    settled: (&Fitted, &Held, &Fitted),
+    settled: &Settled,
     pool: &[&Fitted],
     discovery: Option<&discover::Discovery>,
 ) -> Vec<evidence::parts::PartGain> {
-    let (final_fit, held, baseline) = settled;
+    let Settled {
+        final_fit,
+        held,
+        baseline,
+    } = settled;
     let carried = discovery.filter(|x| x.fit.hypothesis == final_fit.hypothesis);
     let terms_without = carried.map(|x| x.without.as_slice()).unwrap_or(&[]);
     if held.is_empty() {
@@ -864,23 +868,18 @@ fn diagnose_stages(
         let fallback = selection.winner.clone().unwrap_or_else(|| nominal.clone());
         settled = settle(&data, &nominal, fallback, None).0;
     }
+    // The fits of structures (where a part's check finds its structure without the part), then
+    // with the suspects every fit the stages made (what the simulations are counted over).
+    let mut fitted: Vec<&Fitted> = vec![&nominal];
+    fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
+    fitted.extend(discoveries.iter().map(|d| &d.fit));
+    let parts = part_gains(&data, &settled, &fitted, discovery.as_ref());
     let Settled {
         final_fit,
         held: held_at_stated,
         baseline: baseline_fit,
     } = settled;
     let selection = selection.with_final(&final_fit);
-    // The fits of structures (where a part's check finds its structure without the part), then
-    // with the suspects every fit the stages made (what the simulations are counted over).
-    let mut fitted: Vec<&Fitted> = vec![&nominal];
-    fitted.extend(singles.iter().chain(&structures.tried).chain(&corrected));
-    fitted.extend(discoveries.iter().map(|d| &d.fit));
-    let parts = part_gains(
-        &data,
-        (&final_fit, &held_at_stated, &baseline_fit),
-        &fitted,
-        discovery.as_ref(),
-    );
     fitted.extend(all_suspects.iter().map(|s| &s.fit));
     fitted.extend(rejected_trial.as_ref());
     let leave_one_out = leave_one_out(recs, &final_fit);
