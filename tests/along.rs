@@ -3,6 +3,7 @@
 //! follower's trace is its own integration's to within the tolerance's position error, and a
 //! column of differences taken along is the column of replays made alone (a 2 % change, so
 //! that the alone column's own step-size noise, some 5e-8 m, is small beside it). A follower whose
+//! step fails its error test stays along (that interval integrated on its own); one whose
 //! timing differs (another dead time moves the command's breakpoints) is not taken along.
 use hydrowave::diagnose::evidence::replay::{replay, replay_along, Jacobians, Trace};
 use hydrowave::effects::Effect;
@@ -114,4 +115,55 @@ fn a_replay_of_another_timing_is_not_taken_along() {
         "another dead time, other breakpoints"
     );
     assert!(followed[1].is_some(), "the mass changes no breakpoint");
+}
+
+#[test]
+fn a_follower_whose_step_fails_stays_along_and_its_column_the_alone_column() {
+    // Tier 2 rec07 of the independent recordings (Coulomb friction and a 19 ms dead time, open
+    // loop) at its diagnosis's fit: the leader's steps failed the error test of every follower
+    // of that fit's Jacobian at some instant of the first 0.3 s (a breakaway), and each was then
+    // replayed alone. A follower now integrates such an interval on its own and follows again
+    // from the next one. Around the breakaway the response to a 1 % change is itself
+    // nonlinear by some 5 um (a 0.5 % change, doubled, differs by that much, taken along or
+    // alone), so the column is compared as a whole: the alone column's direction and size.
+    let csv = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/independent/tier2/rec07.csv");
+    let rec = Recording::read(&csv).unwrap();
+    let mut p0 = rec.params.clone();
+    for (name, value) in [
+        ("friction.coulomb", 253.0),
+        ("friction.static", 541.0),
+        ("valve.dead_time", 0.0186),
+        ("fluid.bulk_modulus", 1.29e9),
+        ("valve.discharge_coefficient", 0.704),
+    ] {
+        p0.set_by_name(name, value).unwrap();
+    }
+    let n = rec.len();
+    let lead = replay(&rec, &p0, n).unwrap();
+    let column = |t: &Trace| -> Vec<f64> {
+        t.position
+            .iter()
+            .zip(&lead.position)
+            .map(|(a, b)| a - b)
+            .collect()
+    };
+    let norm = |c: &[f64]| c.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for name in [
+        "friction.coulomb",
+        "fluid.bulk_modulus",
+        "load.mass",
+        "valve.omega_n",
+    ] {
+        let other = scaled(&p0, name, 1.01);
+        let (_, followed) = replay_along(&rec, &p0, &[&other], n, Jacobians::EveryStep).unwrap();
+        let along = followed[0]
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name} taken along"));
+        let (a, o) = (column(along), column(&replay(&rec, &other, n).unwrap()));
+        let cosine = a.iter().zip(&o).map(|(x, y)| x * y).sum::<f64>() / (norm(&a) * norm(&o));
+        assert!(cosine > 0.99, "{name}: cosine {cosine}");
+        let ratio = norm(&a) / norm(&o);
+        assert!((ratio - 1.0).abs() < 0.05, "{name}: size ratio {ratio}");
+    }
 }

@@ -1,7 +1,9 @@
 //! A diagnosis does not depend on how many threads run it: report.json is the same, byte for
 //! byte, on one thread and on two (the fits and the screens' groups run in parallel; every
 //! result is ordered by what it is, never by when it finished, and a group is fixed by its
-//! probes, not by the threads).
+//! probes, not by the threads), nor on whether it runs inside a pool's worker or on a thread
+//! of its own, as the command line's does (there a lone fit splits its Jacobian's columns
+//! between two groups, each led by its own replay of the base).
 use hydrowave::diagnose::{diagnose, output::report::report_json};
 use hydrowave::emulator::{suites, synthesize};
 use hydrowave::recording::Recording;
@@ -11,7 +13,12 @@ fn report_on(threads: usize, rec: &Recording) -> String {
         .num_threads(threads)
         .build()
         .unwrap();
-    let d = pool.install(|| diagnose(std::slice::from_ref(rec), &|_: &str| {}).unwrap());
+    pool.install(|| report_here(rec))
+}
+
+/// The report of a diagnosis run on the calling thread.
+fn report_here(rec: &Recording) -> String {
+    let d = diagnose(std::slice::from_ref(rec), &|_: &str| {}).unwrap();
     serde_json::to_string_pretty(&report_json(&d, rec)).unwrap()
 }
 
@@ -36,6 +43,12 @@ fn one_thread_and_two_write_the_same_report() {
         assert!(
             one == two,
             "{name}: the reports differ between 1 and 2 threads"
+        );
+        // The test's own thread is no pool worker: the global pool runs the stages.
+        assert!(rayon::current_thread_index().is_none());
+        assert!(
+            one == report_here(&rec),
+            "{name}: the report differs off the pool"
         );
     }
 }

@@ -1,10 +1,11 @@
 //! Trajectories taken in step: a leading simulator logs every smooth interval it integrates
 //! with the steps it accepted in it ([`Leading`]); another simulator, of other parameters, is
 //! taken along those same steps ([`Following`]) as long as its intervals are the leader's
-//! (the same controller samples and dead-time breakpoints) and each step passes its own error
-//! test. A finite difference of the two then measures the parameters' effect alone, without
-//! the step-size sequence's noise, at the cost of the stages only. A [`Cohort`] runs a leader
-//! and its followers together.
+//! (the same controller samples and dead-time breakpoints), each step that passes its own
+//! error test (the rest of an interval where one fails, with its own steps). A finite
+//! difference of the two then measures the parameters' effect alone, without the step-size
+//! sequence's noise, at the cost of the stages only. A [`Cohort`] runs a leader and its
+//! followers together.
 
 use super::{IntervalIntegrator, SimError, Simulator};
 use crate::model::{Drive, DrivenRig, Rig, N_STATES};
@@ -58,8 +59,11 @@ impl<'a> Following<'a> {
 }
 
 impl IntervalIntegrator for Following<'_> {
-    /// `NotFollowed` where this interval is not the leader's next one (bit for bit) or a step
-    /// fails: the follower's own timing or accuracy differs, so it is integrated on its own.
+    /// `NotFollowed` where this interval is not the leader's next one (bit for bit): the
+    /// follower's own timing differs, so it is integrated on its own. Where one of the leader's
+    /// steps fails the follower's error test (its state is where the leader's iteration matrix
+    /// does not fit it: friction breaking away at another instant), the follower integrates
+    /// the rest of that interval with its own steps and follows again from the next one.
     fn integrate(
         &mut self,
         rig: &Rig,
@@ -67,7 +71,7 @@ impl IntervalIntegrator for Following<'_> {
         solver: &Rosenbrock23<N_STATES>,
         x: &mut crate::model::State,
         span: (f64, f64),
-        _carried: &mut Carried<N_STATES>,
+        carried: &mut Carried<N_STATES>,
     ) -> Result<SolverStats, SolverError> {
         let same =
             |s: (f64, f64)| s.0.to_bits() == span.0.to_bits() && s.1.to_bits() == span.1.to_bits();
@@ -83,13 +87,18 @@ impl IntervalIntegrator for Following<'_> {
         };
         self.next += 1;
         let sys = DrivenRig { rig, drive };
-        solver.follow(&sys, x, span.0, &self.track.steps, start..end)
+        match solver.follow(&sys, x, span.0, &self.track.steps, start..end) {
+            Err(SolverError::NotFollowed { t }) => {
+                solver.integrate_with(&sys, x, t, span.1, carried)
+            }
+            followed => followed,
+        }
     }
 }
 
 /// Simulators run together: the leader integrates on its own; each follower, of other
 /// parameters, is taken along the leader's steps ([`Following`]) and dropped where it cannot
-/// be (its own timing or accuracy differs): the caller then runs it alone.
+/// be (its own timing differs, or its own integration fails): the caller then runs it alone.
 pub struct Cohort {
     leader: Simulator,
     followers: Vec<Option<Simulator>>,

@@ -18,6 +18,7 @@ use crate::model::Parameters;
 use crate::recording::Recording;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use rayon::prelude::*;
 use std::cell::{Cell, RefCell};
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -444,6 +445,12 @@ impl<'a> Dataset<'a> {
         Some((residuals(&leading), followed))
     }
 
+    /// The noise-normalised training residuals of `m` (a failed replay's are large).
+    fn train_residuals(&self, m: ModelAt) -> DVector<f64> {
+        let pred = self.predict_rows(m.hypothesis, m.free, m.values, Rows::Train);
+        self.residuals(pred.as_ref(), Rows::Train)
+    }
+
     /// The residuals over `which` rows of `h` at `values` replayed with `jacobians`: a screen
     /// differences two of these, a probe's and its base's replayed alike. None when the replay
     /// fails (a difference with a failed one measures nothing).
@@ -789,24 +796,41 @@ impl<'a> Problem<'a> {
             .collect()
     }
 
+    fn cached(&self, theta: &DVector<f64>) -> Option<DVector<f64>> {
+        let cache = self.cache.borrow();
+        cache
+            .iter()
+            .find(|(t, _)| t == theta)
+            .map(|(_, r)| r.clone())
+    }
+
     fn residuals_at(&self, theta: &DVector<f64>) -> DVector<f64> {
-        if let Some((_, r)) = self.cache.borrow().iter().find(|(t, _)| t == theta) {
-            return r.clone();
+        if let Some(r) = self.cached(theta) {
+            return r;
         }
+        let r = self
+            .data
+            .train_residuals(self.model_at(&self.values_at(theta)));
+        self.remember(theta, &r);
+        r
+    }
+
+    /// Counts a replay at `theta` with residuals `r`, kept for the descent's next asks.
+    fn remember(&self, theta: &DVector<f64>, r: &DVector<f64>) {
         *self.simulations.borrow_mut() += 1;
-        let pred = self.data.predict_rows(
-            self.hypothesis,
-            self.free,
-            &self.values_at(theta),
-            Rows::Train,
-        );
-        let r = self.data.residuals(pred.as_ref(), Rows::Train);
         let mut cache = self.cache.borrow_mut();
         if cache.len() == CACHED_RESIDUALS {
             cache.remove(0);
         }
         cache.push((theta.clone(), r.clone()));
-        r
+    }
+
+    fn model_at<'v>(&'v self, values: &'v [f64]) -> ModelAt<'v> {
+        ModelAt {
+            hypothesis: self.hypothesis,
+            free: self.free,
+            values,
+        }
     }
 
     fn cost(&self) -> f64 {
@@ -815,7 +839,8 @@ impl<'a> Problem<'a> {
 
     /// Forward differences, each coordinate's replay taken along the base's integration steps
     /// where there are enough of them to pay for replaying the base once more
-    /// (`ALONG_FROM_COLUMNS`); a column that could not be taken along is replayed alone.
+    /// (`ALONG_FROM_COLUMNS`); the columns that could not be taken along are replayed alone,
+    /// side by side.
     fn jacobian_at(&self, theta: &DVector<f64>) -> DMatrix<f64> {
         let steps: Vec<(DVector<f64>, f64)> = (0..theta.len())
             .map(|c| {
@@ -832,37 +857,77 @@ impl<'a> Problem<'a> {
             Some((r0, followed)) => (r0, followed),
             None => (self.residuals_at(theta), vec![None; steps.len()]),
         };
+        for (c, (t, _)) in steps.iter().enumerate() {
+            if followed[c].is_none() {
+                followed[c] = self.cached(t);
+            }
+        }
+        let alone: Vec<(usize, Vec<f64>)> = (0..steps.len())
+            .filter(|&c| followed[c].is_none())
+            .map(|c| (c, self.values_at(&steps[c].0)))
+            .collect();
+        let (data, hypothesis, free) = (self.data, self.hypothesis, self.free);
+        let replayed: Vec<DVector<f64>> = alone
+            .par_iter()
+            .map(|(_, values)| {
+                data.train_residuals(ModelAt {
+                    hypothesis,
+                    free,
+                    values,
+                })
+            })
+            .collect();
+        for ((c, _), r) in alone.iter().zip(replayed) {
+            self.remember(&steps[*c].0, &r);
+            followed[*c] = Some(r);
+        }
         let mut j = DMatrix::zeros(r0.len(), theta.len());
-        for (c, (t, h)) in steps.iter().enumerate() {
-            let r = followed[c].take().unwrap_or_else(|| self.residuals_at(t));
-            j.set_column(c, &((r - &r0) / *h));
+        for (c, r) in followed.iter().enumerate() {
+            if let Some(r) = r {
+                j.set_column(c, &((r - &r0) / steps[c].1));
+            }
         }
         j
     }
 
-    /// The residuals at `theta` and, where taken along its steps, at each of `steps`' points.
+    /// The residuals at `theta` and, where taken along its steps, at each of `steps`' points:
+    /// in `cohorts()` groups side by side, each led by its own replay of `theta` (a follower's
+    /// replay is its own whichever group it is in, so the split changes no number).
     fn residuals_along(
         &self,
         theta: &DVector<f64>,
         steps: &[(DVector<f64>, f64)],
     ) -> Option<ResidualsAlong> {
         let values: Vec<Vec<f64>> = steps.iter().map(|(t, _)| self.values_at(t)).collect();
-        let model_at = |values| ModelAt {
-            hypothesis: self.hypothesis,
-            free: self.free,
-            values,
-        };
         let at = self.values_at(theta);
-        let others: Vec<ModelAt> = values.iter().map(|v| model_at(v)).collect();
-        let along = self.data.replayed_residuals_along(
-            model_at(&at),
-            &others,
-            Rows::Train,
-            self.data.jacobians,
-        );
-        let (r0, followed) = along?;
+        let others: Vec<ModelAt> = values.iter().map(|v| self.model_at(v)).collect();
+        let per_group = others.len().div_ceil(cohorts());
+        let (data, lead) = (self.data, self.model_at(&at));
+        let groups: Vec<Option<ResidualsAlong>> = others
+            .par_chunks(per_group.max(1))
+            .map(|group| data.replayed_residuals_along(lead, group, Rows::Train, data.jacobians))
+            .collect();
+        let mut r0 = None;
+        let mut followed = Vec::with_capacity(others.len());
+        for g in groups {
+            let (lead, mut group) = g?;
+            r0.get_or_insert(lead);
+            followed.append(&mut group);
+        }
         *self.simulations.borrow_mut() += 1 + followed.iter().flatten().count();
-        Some((r0, followed))
+        Some((r0?, followed))
+    }
+}
+
+/// How many groups a Jacobian's columns taken along are split into: two where the fit runs
+/// on the diagnosis's own thread (a stage of one fit, the settling of the final model: the
+/// other core would idle), one inside a parallel stage, whose other fits keep the cores busy
+/// and where a second group's leader would only be a replay more.
+fn cohorts() -> usize {
+    if rayon::current_thread_index().is_none() {
+        2
+    } else {
+        1
     }
 }
 
@@ -991,12 +1056,41 @@ impl Fitted {
             .any(|&(i, _, (lo, hi))| i == index && lo <= 0.0 && hi >= 0.0)
     }
 
+    /// Whether effect `e`'s main parameter ended at the end of its range where the effect is
+    /// absent: the fit took the effect away.
+    fn fitted_away(&self, e: Effect) -> bool {
+        let main = e.parameters()[0].index;
+        self.free.iter().zip(&self.values).any(|(p, &v)| {
+            let theta = to_theta(p, v);
+            let absent = if e.absent_at_high() {
+                theta > 0.0
+            } else {
+                theta < 0.0
+            };
+            p.index == main && theta.abs() > PINNED_THETA && absent
+        })
+    }
+
+    /// The free parameters at a bound that say something: a declared value or a suspect's at
+    /// either end, an effect's own at the end where the effect is strongest, but not the shape
+    /// of an effect the fit took away (`fitted_away`): on tier 1 rec06 of the independent
+    /// recordings (a dead time alone) the pair with Coulomb friction ended at 1 N with its
+    /// static ratio at the top, which made the pair count for `other`.
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),
             _ => None,
         };
         let effects = self.hypothesis.effects();
+        let away: Vec<Effect> = effects
+            .iter()
+            .copied()
+            .filter(|&e| self.fitted_away(e))
+            .collect();
+        let shape_of_away = |i: usize| {
+            away.iter()
+                .any(|e| e.parameters()[1..].iter().any(|q| q.index == i))
+        };
         self.free
             .iter()
             .zip(&self.values)
@@ -1010,7 +1104,7 @@ impl Fitted {
                 let strong_end_is_low = effects
                     .iter()
                     .any(|e| e.absent_at_high() && e.parameters()[0].index == p.index);
-                let counts = either || lower == strong_end_is_low;
+                let counts = either || (lower == strong_end_is_low && !shape_of_away(p.index));
                 let scale = p.parameter_value(&self.params, 1.0);
                 let range = match p.ratio_to {
                     Some(_) => (p.lo * scale, p.hi * scale),
@@ -1307,4 +1401,47 @@ fn evidence_of(
         prediction,
         simulations: sims + 1,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::param;
+
+    /// Coulomb friction fitted at `coulomb_theta`, its static ratio at `ratio_theta`.
+    fn friction_at(coulomb_theta: f64, ratio_theta: f64) -> Fitted {
+        let free = Effect::CoulombFriction.parameters();
+        let values = vec![
+            to_value(&free[0], coulomb_theta),
+            to_value(&free[1], ratio_theta),
+        ];
+        Fitted {
+            hypothesis: Hypothesis::Effects(vec![Effect::CoulombFriction]),
+            ci95: values.iter().map(|&v| (v, v)).collect(),
+            free,
+            values,
+            params: Parameters::default(),
+            train: Score::default(),
+            held: Score::default(),
+            window: Score::default(),
+            bic: 0.0,
+            k: 2,
+            tau: 1.0,
+            prediction: Prediction::default(),
+            simulations: 0,
+        }
+    }
+
+    #[test]
+    fn the_shape_of_an_effect_fitted_away_reaches_no_bound() {
+        let top = 0.9999 * PINNED_THETA.max(5.0);
+        let reached =
+            |f: &Fitted| -> Vec<usize> { f.bounds_reached(&[]).iter().map(|b| b.index).collect() };
+        // Friction at 1 N (its absent end) with the static ratio at 4: nothing to report.
+        assert!(reached(&friction_at(-top, top)).is_empty());
+        // Friction inside its range with the ratio at 4: the ratio's strong end counts.
+        assert_eq!(reached(&friction_at(0.0, top)), [param::FRICTION_STATIC]);
+        // Friction at its strong end counts, whatever the ratio.
+        assert_eq!(reached(&friction_at(top, 0.0)), [param::FRICTION_COULOMB]);
+    }
 }

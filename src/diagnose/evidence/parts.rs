@@ -7,6 +7,7 @@ use crate::diagnose::evidence::fit::{self, Dataset, Fitted, Rows, Score};
 use crate::diagnose::evidence::hypothesis::Hypothesis;
 use crate::diagnose::evidence::terms::{form_name, TermForm};
 use crate::effects::Effect;
+use rayon::prelude::*;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PartKind {
@@ -80,20 +81,22 @@ pub fn gains(
     pool: &[&Fitted],
     terms_without: &[(TermForm, Fitted)],
 ) -> Vec<PartGain> {
-    let mut out = vec![];
-    for &e in f.hypothesis.effects() {
-        let Some(h) = without_effect(&f.hypothesis, e) else {
-            continue;
-        };
-        if let Some(w) = fit_of(data, &h, f, pool) {
-            out.push(PartGain::of(
+    // Each effect's structure without it is its own fit: they run side by side, collected in
+    // the effects' order (the same report with any number of threads).
+    let mut out: Vec<PartGain> = f
+        .hypothesis
+        .effects()
+        .par_iter()
+        .filter_map(|&e| {
+            let w = fit_of(data, &without_effect(&f.hypothesis, e)?, f, pool)?;
+            Some(PartGain::of(
                 e.name().into(),
                 PartKind::Effect,
                 &f.held,
                 &w.held,
-            ));
-        }
-    }
+            ))
+        })
+        .collect();
     for (t, w) in terms_without {
         let name = format!("{}:{}", t.balance.name(), form_name(t));
         out.push(PartGain::of(name, PartKind::Term, &f.held, &w.held));

@@ -307,7 +307,7 @@ fn replay_with_integral(
 
 /// `replay_by` of `leader` and of each of `others`, the others taken along the leader's
 /// integration steps (`Cohort`): the leader's trace is `replay_by`'s bit for bit; each other
-/// one's is None where it could not be taken along (its own timing or accuracy differs), to
+/// one's is None where it could not be taken along (its own timing differs), to
 /// be replayed alone. For finite differences of a fit's parameters: their differences then
 /// carry the parameters' effect alone, at the cost of the integration stages only.
 pub fn replay_along(
