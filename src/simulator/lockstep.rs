@@ -76,10 +76,16 @@ impl IntervalIntegrator for Following<'_> {
         let same =
             |s: (f64, f64)| s.0.to_bits() == span.0.to_bits() && s.1.to_bits() == span.1.to_bits();
         let Some(&(leader_span, end)) = self.track.intervals.get(self.next) else {
-            return Err(SolverError::NotFollowed { t: span.0 });
+            return Err(SolverError::NotFollowed {
+                t: span.0,
+                h: span.1 - span.0,
+            });
         };
         if !same(leader_span) {
-            return Err(SolverError::NotFollowed { t: span.0 });
+            return Err(SolverError::NotFollowed {
+                t: span.0,
+                h: span.1 - span.0,
+            });
         }
         let start = match self.next {
             0 => 0,
@@ -88,7 +94,9 @@ impl IntervalIntegrator for Following<'_> {
         self.next += 1;
         let sys = DrivenRig { rig, drive };
         match solver.follow(&sys, x, span.0, &self.track.steps, start..end) {
-            Err(SolverError::NotFollowed { t }) => {
+            Err(SolverError::NotFollowed { t, h }) => {
+                // The leader's step there is what the follower's own steps start from.
+                carried.set_h_next(h);
                 solver.integrate_with(&sys, x, t, span.1, carried)
             }
             followed => followed,

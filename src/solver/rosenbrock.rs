@@ -153,9 +153,10 @@ pub enum SolverError {
     #[error("singular iteration matrix at t = {t} s")]
     SingularMatrix { t: f64 },
     /// Only ever between a replay's own trajectories ([`Rosenbrock23::follow`]): the caller
-    /// integrates that one on its own instead.
+    /// integrates that one on its own instead, from `t` with steps of `h` (the leader's step
+    /// that failed; the interval's span where the interval is not the leader's).
     #[error("a step taken along another trajectory failed this one's error test at t = {t} s")]
-    NotFollowed { t: f64 },
+    NotFollowed { t: f64, h: f64 },
 }
 
 /// The accepted steps of one integration, each with the factorisation it was taken with,
@@ -320,7 +321,7 @@ impl<const N: usize> Rosenbrock23<N> {
             st.rhs_evaluations += 2;
             // `attempt` makes a non-finite error infinite, so no NaN passes.
             if err > FOLLOWED_ERROR_SLACK {
-                return Err(SolverError::NotFollowed { t });
+                return Err(SolverError::NotFollowed { t, h: *hs });
             }
             st.steps += 1;
             t += hs;

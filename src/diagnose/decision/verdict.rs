@@ -155,9 +155,16 @@ pub fn candidates<'a>(ev: &'a Evidence) -> Vec<Candidate<'a>> {
     }
     // A declared (uncertain) value at its bound is a finding about that value, said in the
     // report and never carried; the hypothesis keeps its weight. Its own parameters at a bound
-    // (an effect's range, a suspect's search range) make it count for `other`.
+    // (an effect's range, a suspect's search range) make it count for `other`, unless the
+    // evidence does not support it over its part: then it counts for that part whatever its
+    // added effect's values do, as the data does not need that effect (tier 2 rec04 of the
+    // independent recordings: droop with a 71 N friction beside it, its static ratio at 4,
+    // predicted what droop alone does, and took a ninth of the weight to `other`).
     let uncertain = data.uncertain_indices();
-    for c in out.iter_mut() {
+    for c in out
+        .iter_mut()
+        .filter(|c| !matches!(c.standing, Standing::CountsFor(_)))
+    {
         let own = c
             .fit
             .bounds_reached(&uncertain)
