@@ -1013,10 +1013,6 @@ impl Fitted {
         }
     }
 
-    /// The parameters that ended at a bound the data, not the physics, set: a declared
-    /// (`uncertain`) range or a suspect's search range at either end, an effect's range at the
-    /// end where the effect is strongest (its other end is the effect switched off, and a
-    /// ratio's lower end is a physical limit).
     /// Whether the fitted parameter `index` ended at either end of its range.
     pub fn at_either_bound(&self, index: usize) -> bool {
         self.free
@@ -1071,11 +1067,12 @@ impl Fitted {
         })
     }
 
-    /// The free parameters at a bound that say something: a declared value or a suspect's at
-    /// either end, an effect's own at the end where the effect is strongest, but not the shape
-    /// of an effect the fit took away (`fitted_away`): on tier 1 rec06 of the independent
-    /// recordings (a dead time alone) the pair with Coulomb friction ended at 1 N with its
-    /// static ratio at the top, which made the pair count for `other`.
+    /// The free parameters at a bound the data, not the physics, set: a declared value or a
+    /// suspect's at either end, an effect's own at the end where the effect is strongest (its
+    /// other end is the effect switched off, and a ratio's lower end is a physical limit), but
+    /// not the shape of an effect the fit took away (`fitted_away`): on tier 1 rec06 of the
+    /// independent recordings (a dead time alone) the pair with Coulomb friction ended at 1 N
+    /// with its static ratio at the top, which made the pair count for `other`.
     pub fn bounds_reached(&self, uncertain: &[usize]) -> Vec<BoundReached> {
         let suspect = match self.hypothesis {
             Hypothesis::Suspect(i) | Hypothesis::Corrected(i, _) => Some(i),
