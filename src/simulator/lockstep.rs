@@ -10,6 +10,12 @@
 use super::{IntervalIntegrator, SimError, Simulator};
 use crate::model::{Drive, DrivenRig, Rig, N_STATES};
 use crate::solver::{Carried, Rosenbrock23, SolverError, SolverStats, StepLog};
+use rayon::prelude::*;
+
+/// Rows a leader integrates (logging its steps) before its followers take them
+/// ([`Cohort::run_rows`]): the followers then run side by side, and the log of so many rows stays
+/// within a megabyte or so.
+const ROWS_AHEAD: usize = 32;
 
 /// What the leader integrated since the last `clear`: each interval's span and where its steps
 /// end in `steps`.
@@ -104,6 +110,20 @@ impl IntervalIntegrator for Following<'_> {
     }
 }
 
+/// `sim` advanced past row `k` of `n` to `time_of(k + 1)` with `with`; the last row stays.
+fn step_row<I: IntervalIntegrator>(
+    sim: &mut Simulator,
+    k: usize,
+    n: usize,
+    time_of: &impl Fn(usize) -> f64,
+    with: &mut I,
+) -> Result<(), SimError> {
+    match k + 1 < n {
+        true => sim.step_to_with(time_of(k + 1), with),
+        false => Ok(()),
+    }
+}
+
 /// Simulators run together: the leader integrates on its own; each follower, of other
 /// parameters, is taken along the leader's steps ([`Following`]) and dropped where it cannot
 /// be (its own timing differs, or its own integration fails): the caller then runs it alone.
@@ -138,6 +158,62 @@ impl Cohort {
             if slot.as_mut().is_some_and(|sim| f(i + 1, sim).is_err()) {
                 *slot = None;
             }
+        }
+        Ok(())
+    }
+
+    /// For each row `k` of `0..n`: `visit` each simulator still in with its own state (`states`,
+    /// the leader's first) and advance it to `time_of(k + 1)` (`Simulator::step_to`), but the
+    /// last row. The leader runs `ROWS_AHEAD` rows at a time, logging; then each follower takes
+    /// those rows along the log, side by side (rayon): a follower's arithmetic is the same
+    /// whatever runs beside it, so the traces do not depend on the number of threads. The
+    /// leader's error is the replay's; a follower's drops that follower.
+    pub fn run_rows<S: Send>(
+        &mut self,
+        n: usize,
+        states: &mut [S],
+        time_of: impl Fn(usize) -> f64 + Sync,
+        visit: impl Fn(&mut S, usize, &mut Simulator) -> Result<(), SimError> + Sync,
+    ) -> Result<(), SimError> {
+        let (lead_state, follower_states) = states
+            .split_first_mut()
+            .expect("a state for the leader at least");
+        let mut k0 = 0;
+        while k0 < n {
+            let rows = k0..(k0 + ROWS_AHEAD).min(n);
+            self.track.clear();
+            let alone = self.followers.iter().all(Option::is_none);
+            for k in rows.clone() {
+                visit(lead_state, k, &mut self.leader)?;
+                match alone {
+                    true if k + 1 < n => self.leader.step_to(time_of(k + 1))?,
+                    true => {}
+                    false => step_row(
+                        &mut self.leader,
+                        k,
+                        n,
+                        &time_of,
+                        &mut Leading(&mut self.track),
+                    )?,
+                }
+            }
+            let track = &self.track;
+            self.followers
+                .par_iter_mut()
+                .zip(follower_states.par_iter_mut())
+                .with_max_len(1)
+                .for_each(|(slot, state)| {
+                    let Some(sim) = slot.as_mut() else { return };
+                    let mut following = Following::new(track);
+                    let followed = rows.clone().try_for_each(|k| {
+                        visit(state, k, sim)?;
+                        step_row(sim, k, n, &time_of, &mut following)
+                    });
+                    if followed.is_err() {
+                        *slot = None;
+                    }
+                });
+            k0 = rows.end;
         }
         Ok(())
     }

@@ -349,20 +349,17 @@ fn replay_cohort(
     };
     let sensed_a = sensed("pressure_a", output::PRESSURE_A, output::PORT_PRESSURE_A);
     let sensed_b = sensed("pressure_b", output::PRESSURE_B, output::PORT_PRESSURE_B);
-    for k in 0..n {
+    let time_of = |k: usize| first_row_at + (rec.time[k] - t0);
+    cohort.run_rows(n, &mut traces, time_of, |trace, k, sim| {
+        let mut held = [0.0; N_INPUTS];
         inputs.held_at(k, &mut held);
-        cohort.each(|m, sim| {
-            for (i, &v) in held.iter().enumerate() {
-                sim.set_input(i, v)?;
-            }
-            sim.latch_valve_command_now();
-            traces[m].push(&sim.sensed_outputs(), sensed_a, sensed_b);
-            Ok(())
-        })?;
-        if k + 1 < n {
-            cohort.step_to(first_row_at + (rec.time[k + 1] - t0))?;
+        for (i, &v) in held.iter().enumerate() {
+            sim.set_input(i, v)?;
         }
-    }
+        sim.latch_valve_command_now();
+        trace.push(&sim.sensed_outputs(), sensed_a, sensed_b);
+        Ok(())
+    })?;
     Ok(traces
         .into_iter()
         .enumerate()
