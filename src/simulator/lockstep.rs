@@ -12,10 +12,11 @@ use crate::model::{Drive, DrivenRig, Rig, N_STATES};
 use crate::solver::{Carried, Rosenbrock23, SolverError, SolverStats, StepLog};
 use rayon::prelude::*;
 
-/// Rows a leader integrates (logging its steps) before its followers take them
-/// ([`Cohort::run_rows`]): the followers then run side by side, and the log of so many rows stays
-/// within a megabyte or so.
-const ROWS_AHEAD: usize = 32;
+/// Steps a leader logs (with their factorisations, a kilobyte and a half each) before its
+/// followers take them ([`Cohort::run_rows`]): few enough for the log to stay in the core's
+/// cache while each follower reads it. Counted in steps, not rows: a row of a 129 Hz log spans
+/// several steps.
+const STEPS_AHEAD: usize = 64;
 
 /// What the leader integrated since the last `clear`: each interval's span and where its steps
 /// end in `steps`.
@@ -164,9 +165,9 @@ impl Cohort {
 
     /// For each row `k` of `0..n`: `visit` each simulator still in with its own state (`states`,
     /// the leader's first) and advance it to `time_of(k + 1)` (`Simulator::step_to`), but the
-    /// last row. The leader runs `ROWS_AHEAD` rows at a time, logging; then each follower takes
-    /// those rows along the log, side by side (rayon): a follower's arithmetic is the same
-    /// whatever runs beside it, so the traces do not depend on the number of threads. The
+    /// last row. The leader runs ahead by `STEPS_AHEAD` steps, logging; then each follower
+    /// takes those rows along the log, side by side (rayon): a follower's arithmetic is the
+    /// same whatever runs beside it, so the traces do not depend on the number of threads. The
     /// leader's error is the replay's; a follower's drops that follower.
     pub fn run_rows<S: Send>(
         &mut self,
@@ -180,23 +181,7 @@ impl Cohort {
             .expect("a state for the leader at least");
         let mut k0 = 0;
         while k0 < n {
-            let rows = k0..(k0 + ROWS_AHEAD).min(n);
-            self.track.clear();
-            let alone = self.followers.iter().all(Option::is_none);
-            for k in rows.clone() {
-                visit(lead_state, k, &mut self.leader)?;
-                match alone {
-                    true if k + 1 < n => self.leader.step_to(time_of(k + 1))?,
-                    true => {}
-                    false => step_row(
-                        &mut self.leader,
-                        k,
-                        n,
-                        &time_of,
-                        &mut Leading(&mut self.track),
-                    )?,
-                }
-            }
+            let rows = k0..self.lead(k0, n, lead_state, &time_of, &visit)?;
             let track = &self.track;
             self.followers
                 .par_iter_mut()
@@ -216,6 +201,38 @@ impl Cohort {
             k0 = rows.end;
         }
         Ok(())
+    }
+
+    /// The leader's part of `run_rows` from row `k0`: rows visited and stepped, logged, until the
+    /// log holds `STEPS_AHEAD` steps (to the last row where no follower is in); the row it
+    /// stopped before.
+    fn lead<S>(
+        &mut self,
+        k0: usize,
+        n: usize,
+        state: &mut S,
+        time_of: &impl Fn(usize) -> f64,
+        visit: &impl Fn(&mut S, usize, &mut Simulator) -> Result<(), SimError>,
+    ) -> Result<usize, SimError> {
+        self.track.clear();
+        let alone = self.followers.iter().all(Option::is_none);
+        let mut k = k0;
+        while k < n && (alone || self.track.steps.len() < STEPS_AHEAD) {
+            visit(state, k, &mut self.leader)?;
+            match alone {
+                true if k + 1 < n => self.leader.step_to(time_of(k + 1))?,
+                true => {}
+                false => step_row(
+                    &mut self.leader,
+                    k,
+                    n,
+                    time_of,
+                    &mut Leading(&mut self.track),
+                )?,
+            }
+            k += 1;
+        }
+        Ok(k)
     }
 
     /// Advances every simulator still in to `t` (`Simulator::step_to`).
