@@ -338,7 +338,9 @@ fn replay_cohort(
     inputs.held_at(0, &mut held);
     let (mut cohort, first_row_at) = start(rec, params, &held, controller_integral_v, jacobians)?;
     let n = rows.min(rec.len());
-    let mut traces = vec![Trace::with_capacity(n); params.len()];
+    // Each simulator's trace and its inputs held from row to row (a missing cell keeps the row
+    // before's value): the simulators walk the rows apart (`Cohort::run_rows`).
+    let mut states = vec![(Trace::with_capacity(n), held); params.len()];
     // A transducer at the valve's port reads the line, not the chamber (model.md 12.3).
     let sensed = |channel: &str, chamber: usize, port: usize| {
         if rec.sensed_at_port(channel) {
@@ -350,9 +352,8 @@ fn replay_cohort(
     let sensed_a = sensed("pressure_a", output::PRESSURE_A, output::PORT_PRESSURE_A);
     let sensed_b = sensed("pressure_b", output::PRESSURE_B, output::PORT_PRESSURE_B);
     let time_of = |k: usize| first_row_at + (rec.time[k] - t0);
-    cohort.run_rows(n, &mut traces, time_of, |trace, k, sim| {
-        let mut held = [0.0; N_INPUTS];
-        inputs.held_at(k, &mut held);
+    cohort.run_rows(n, &mut states, time_of, |(trace, held), k, sim| {
+        inputs.held_at(k, held);
         for (i, &v) in held.iter().enumerate() {
             sim.set_input(i, v)?;
         }
@@ -360,9 +361,72 @@ fn replay_cohort(
         trace.push(&sim.sensed_outputs(), sensed_a, sensed_b);
         Ok(())
     })?;
-    Ok(traces
+    Ok(states
         .into_iter()
         .enumerate()
-        .map(|(i, tr)| cohort.is_in(i).then_some(tr))
+        .map(|(i, (tr, _))| cohort.is_in(i).then_some(tr))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SIDECAR: &str = r#"{"format": "hydrowave-recording/1", "mode": "open_loop",
+        "parameters": {"supply.pressure": 1.0e7},
+        "initial": {"position": 0.0, "pressure_a": 5.0e6, "pressure_b": 5.0e6},
+        "sensors": {"position": {"noise_std": 1e-5}}}"#;
+
+    /// 0.6 s at 1 kHz of a command stepping between +-2 V every 0.1 s, `holes` rows of it empty.
+    fn recording(holes: &[usize]) -> Recording {
+        let n = 600;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        let mut command: Vec<f64> = (0..n)
+            .map(|k| if (k / 100) % 2 == 0 { 2.0 } else { -2.0 })
+            .collect();
+        for &k in holes {
+            command[k] = f64::NAN;
+        }
+        let columns = vec![
+            ("time".to_string(), time),
+            ("position".to_string(), vec![0.0; n]),
+            ("valve_command".to_string(), command),
+        ];
+        Recording::from_columns("held", SIDECAR, columns).expect("a valid recording")
+    }
+
+    /// An empty command cell holds the row before's command, in a replay alone and in each
+    /// replay taken along: the cells just after each step (where the held value is the old
+    /// side's) replay exactly as that value written in.
+    #[test]
+    fn an_empty_input_cell_holds_the_row_before_alone_and_taken_along() {
+        let holes = [100, 101, 300];
+        let (holed, mut filled) = (recording(&holes), recording(&[]));
+        let command = filled.channels.get_mut("valve_command").expect("a column");
+        for &k in &holes {
+            command[k] = command[k - 1];
+        }
+        let lead = holed.params.clone();
+        let mut other = lead.clone();
+        other
+            .set_by_name("load.mass", 1.01 * lead.get_by_name("load.mass").unwrap())
+            .unwrap();
+        let rows = holed.len();
+        let run = |rec: &Recording| {
+            let (l, o) = replay_along(rec, &lead, &[&other], rows, Jacobians::EveryStep).unwrap();
+            let o = o.into_iter().next().flatten().expect("taken along");
+            (
+                l.position,
+                o.position,
+                replay(rec, &other, rows).unwrap().position,
+            )
+        };
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let (h, f) = (run(&holed), run(&filled));
+        assert_eq!(bits(&h.0), bits(&f.0), "leader");
+        assert_eq!(bits(&h.1), bits(&f.1), "follower");
+        assert_eq!(bits(&h.2), bits(&f.2), "alone");
+        let moved = f.0.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        assert!(moved > 1e-3, "the rod moves: {moved} m");
+    }
 }
