@@ -1,8 +1,9 @@
 //! Long logs are fitted coarse to fine (`Dataset::coarse`): the start and the descent on the
 //! first `COARSE_SPAN_S` of the training rows, replayed with kept Jacobians, then one polishing
-//! step on all of them. The values must be the ones a descent on every row finds, within
-//! their intervals, and the truth inside; short logs must not be touched.
-use hydrowave::diagnose::evidence::fit::{fit, Dataset, COARSE_FROM_S, COARSE_SPAN_S};
+//! step on all of them; the model a diagnosis carries is descended on all of them from there
+//! (`fit::finished`). The values must be the ones a descent on every row finds, within their
+//! intervals, and the truth inside; short logs must not be touched.
+use hydrowave::diagnose::evidence::fit::{finished, fit, Dataset, COARSE_FROM_S, COARSE_SPAN_S};
 use hydrowave::diagnose::evidence::hypothesis::Hypothesis;
 use hydrowave::diagnose::evidence::replay::Jacobians;
 use hydrowave::effects::Effect;
@@ -29,14 +30,15 @@ fn recording(name: &str, duration_s: f64, rate_hz: f64) -> Recording {
 
 #[test]
 fn only_a_long_training_span_is_cut_and_its_screen_sees_the_same_rows() {
-    // 30 s trains on 20 s: fitted whole, as every shared tier and suite recording is.
-    let short = [recording("short", 30.0, 200.0)];
+    // 15 s trains on 10 s: fitted whole, as every suite recording is.
+    let short = [recording("short", 15.0, 200.0)];
     assert!(Dataset::new(&short).coarse().is_none());
-    // 60 s trains on 40 s: the coarse fits and the first screen see its first 15 s.
-    let long = [recording("long", 60.0, 200.0)];
+    // 30 s (a shared tier recording's length) trains on 20 s: the coarse fits and the first
+    // screen see its first 8 s.
+    let long = [recording("long", 30.0, 200.0)];
     let data = Dataset::new(&long);
     assert!(data.parts[0].rec.time[data.parts[0].train.end - 1] > COARSE_FROM_S);
-    let coarse = data.coarse().expect("a 40 s training span is cut");
+    let coarse = data.coarse().expect("a 20 s training span is cut");
     assert_eq!(coarse.jacobians, Jacobians::Kept);
     for rows in [&coarse.parts[0].train, &data.parts[0].train_start] {
         let lasts = long[0].time[rows.end - 1] - long[0].time[rows.start];
@@ -50,7 +52,7 @@ fn only_a_long_training_span_is_cut_and_its_screen_sees_the_same_rows() {
 
 #[test]
 fn coarse_to_fine_finds_what_a_descent_on_every_row_finds() {
-    let long = [recording("agree", 60.0, 200.0)];
+    let long = [recording("agree", 30.0, 200.0)];
     let data = Dataset::new(&long);
     let mut whole = data.clone();
     whole.coarse_from_s = f64::INFINITY;
@@ -74,4 +76,23 @@ fn coarse_to_fine_finds_what_a_descent_on_every_row_finds() {
     // Its held-out prediction is as good as the reference's, to a few per cent of the noise.
     let (a, b) = (quick.held.max_ratio(), reference.held.max_ratio());
     assert!(a <= b * 1.05 + 0.02, "held-out {a} against {b} noise units");
+    // Carried, it is descended on every row: as low as the reference's descent there, never
+    // above where the polish left it, its value inside the reference's interval.
+    let (quick_rss, reference_rss) = (quick.train.rss, reference.train.rss);
+    let carried = finished(&data, quick);
+    assert!(
+        carried.train.rss <= quick_rss,
+        "{} > {quick_rss}",
+        carried.train.rss
+    );
+    assert!(
+        carried.train.rss <= reference_rss * 1.001,
+        "{} against the reference's {reference_rss}",
+        carried.train.rss
+    );
+    let (v_carried, _) = dead_time(&carried);
+    assert!(ci_ref.0 <= v_carried && v_carried <= ci_ref.1);
+    // Fitted whole, there is nothing to finish: the same fit back.
+    let again = finished(&whole, reference.clone());
+    assert_eq!(again.values, reference.values);
 }

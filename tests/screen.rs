@@ -61,13 +61,14 @@ fn a_screens_column_is_the_fits_column() {
     assert!((ratio - 1.0).abs() < 1e-3, "norm ratio {ratio}");
 }
 
-/// A 30 s log at 1 kHz trains on 20 000 rows: the first screen ranks by 10 000 of them (10 s);
-/// a 12 s log's half would last 4 s, under the minimum, so its first screen takes them all.
+/// A 30 s log at 1 kHz trains on 20 000 rows: the first screen ranks by the first 8 s of them
+/// (`COARSE_SPAN_S`, what its coarse fits see; half of them would last 10 s); a 12 s log's half
+/// would last 4 s, under the minimum, so its first screen takes them all.
 #[test]
 fn a_first_screen_takes_half_the_training_rows_where_that_lasts() {
     let long = [recording("screen_long", Effect::ValveDeadTime, 30.0)];
     let part = &Dataset::new(&long).parts[0];
-    assert_eq!((part.train.len(), part.train_start.len()), (20000, 10000));
+    assert_eq!((part.train.len(), part.train_start.len()), (20000, 8001));
     let lasts = long[0].time[part.train_start.end] - long[0].time[0];
     assert!(lasts >= SCREEN_START_MIN_S, "{lasts}");
     let short = [recording("screen_short", Effect::ValveDeadTime, 12.0)];

@@ -27,28 +27,30 @@ fn one_thread_and_two_write_the_same_report() {
     let dir = std::env::temp_dir().join(format!("hydrowave-threads-{}", std::process::id()));
     // A wrong stated value beside an effect (suspects, a corrected fit), two effects at once
     // (the structure search) and physics outside the vocabulary (the discovery's screens, whose
-    // probes are replayed in groups along the base's replay).
-    for name in [
-        "dead_time_and_wrong_pto_damping",
-        "pair_dead_time_leakage",
-        "outside_coil_warming",
+    // probes are replayed in groups along the base's replay); and a log long enough to be
+    // fitted coarse to fine, its carried model finished on every row (20 s trains on 13 s).
+    for (name, duration_s) in [
+        ("dead_time_and_wrong_pto_damping", 8.0),
+        ("pair_dead_time_leakage", 8.0),
+        ("outside_coil_warming", 8.0),
+        ("pair_dead_time_leakage", 20.0),
     ] {
-        let spec = suites::trust_suite(8.0)
+        let spec = suites::trust_suite(duration_s)
             .into_iter()
-            .chain(suites::outside_suite(8.0))
+            .chain(suites::outside_suite(duration_s))
             .find(|s| s.name == name)
             .unwrap();
         let rec = Recording::read(&synthesize(&spec, &dir).unwrap()).unwrap();
         let (one, two) = (report_on(1, &rec), report_on(2, &rec));
         assert!(
             one == two,
-            "{name}: the reports differ between 1 and 2 threads"
+            "{name} ({duration_s} s): the reports differ between 1 and 2 threads"
         );
         // The test's own thread is no pool worker: the global pool runs the stages.
         assert!(rayon::current_thread_index().is_none());
         assert!(
             one == report_here(&rec),
-            "{name}: the report differs off the pool"
+            "{name} ({duration_s} s): the report differs off the pool"
         );
     }
 }

@@ -652,6 +652,23 @@ fn settle(
     } else {
         baseline(data, nominal, &final_fit, &held)
     };
+    // The carried model and the one it is measured from, both descended on every row alike,
+    // unless that leaves a declared value it carries at a bound or undetermined.
+    let rest = hold_declared(data.clone(), &held);
+    let finish = |f: Fitted| {
+        let d = fit::finished(&rest, f.clone());
+        if Held::of(&rest, &d).is_empty() {
+            d
+        } else {
+            f
+        }
+    };
+    let final_fit = finish(final_fit);
+    let baseline_fit = if final_fit.hypothesis == nominal.hypothesis {
+        final_fit.clone()
+    } else {
+        finish(baseline_fit)
+    };
     let unsupported = final_fit
         .hypothesis
         .term_slots()

@@ -7,7 +7,7 @@
 //! sequence's noise, at the cost of the stages only. A [`Cohort`] runs a leader and its
 //! followers together.
 
-use super::{IntervalIntegrator, SimError, Simulator};
+use super::{IntervalIntegrator, RigOnly, SimError, Simulator};
 use crate::model::{Drive, DrivenRig, Rig, N_STATES};
 use crate::solver::{Carried, Rosenbrock23, SolverError, SolverStats, StepLog};
 use rayon::prelude::*;
@@ -82,18 +82,12 @@ impl IntervalIntegrator for Following<'_> {
     ) -> Result<SolverStats, SolverError> {
         let same =
             |s: (f64, f64)| s.0.to_bits() == span.0.to_bits() && s.1.to_bits() == span.1.to_bits();
-        let Some(&(leader_span, end)) = self.track.intervals.get(self.next) else {
+        let Some(&(_, end)) = self.track.intervals.get(self.next).filter(|i| same(i.0)) else {
             return Err(SolverError::NotFollowed {
                 t: span.0,
                 h: span.1 - span.0,
             });
         };
-        if !same(leader_span) {
-            return Err(SolverError::NotFollowed {
-                t: span.0,
-                h: span.1 - span.0,
-            });
-        }
         let start = match self.next {
             0 => 0,
             i => self.track.intervals[i - 1].1,
@@ -220,8 +214,7 @@ impl Cohort {
         while k < n && (alone || self.track.steps.len() < STEPS_AHEAD) {
             visit(state, k, &mut self.leader)?;
             match alone {
-                true if k + 1 < n => self.leader.step_to(time_of(k + 1))?,
-                true => {}
+                true => step_row(&mut self.leader, k, n, time_of, &mut RigOnly)?,
                 false => step_row(
                     &mut self.leader,
                     k,

@@ -62,11 +62,19 @@ const PATIENCE: usize = 12;
 const POLISH_DAMPING: [f64; 3] = [1e-3, 1e-1, 1e1];
 
 /// A training span longer than `COARSE_FROM_S` is fitted coarse to fine: its first
-/// `COARSE_SPAN_S` choose the start and carry the descent (a quarter or less of the
-/// integration), the whole span finishes it. Shorter logs (every synthetic suite and shared
-/// tier recording) are fitted on all their rows at once, as before.
-pub const COARSE_SPAN_S: f64 = 15.0;
-pub const COARSE_FROM_S: f64 = 30.0;
+/// `COARSE_SPAN_S` choose the start and carry the descent, the whole span finishes it (a
+/// polishing step per fit; a descent for the carried model, `finished`). 8 s is several periods
+/// of a lab's slowest test signals and many of the loop's time constants: a shared tier
+/// recording (20 s of training rows) is descended on its first 8 s. Shorter logs (every
+/// synthetic suite recording) are fitted on all their rows at once.
+pub const COARSE_SPAN_S: f64 = 8.0;
+pub const COARSE_FROM_S: f64 = 12.0;
+
+/// How far a carried model's finishing descent goes (`finished`): from a coarse optimum a few
+/// steps take the values where every row puts them, and a relative drop in cost below
+/// `FINISH_FTOL` moves them by far less than their intervals.
+const FINISH_PATIENCE: usize = 4;
+const FINISH_FTOL: f64 = 1e-4;
 
 /// Starts lie within tanh(2.5) = 0.987 of the range's middle-to-bound distance.
 const START_THETA: f64 = 2.5;
@@ -1232,7 +1240,8 @@ fn minimize(prob: Problem) -> Problem {
 
 /// Fits `h` on the training rows: scan, Levenberg-Marquardt, interval, evidence. A long
 /// training span is fitted coarse to fine: scan and descent on its first `COARSE_SPAN_S`, then
-/// one polishing step on all of it from there (`Dataset::coarse`, `polish`).
+/// one polishing step on all of it from there (`Dataset::coarse`, `polish`; `finished` takes
+/// the carried model further).
 pub fn fit(data: &Dataset, h: &Hypothesis, extra_starts: &[Vec<f64>]) -> Option<Fitted> {
     fit_below(data, h, extra_starts, None)
 }
@@ -1262,6 +1271,37 @@ pub fn fit_below(
         None => descend(data, h, &free, &starts, bar)?,
     };
     evidence_of(data, h, &free, prob, sims)
+}
+
+/// `f`, fitted coarse to fine on `data`, descended on every training row from where it ended:
+/// the model a diagnosis carries. One polishing step ranks hypotheses well (each a step from
+/// its optimum alike) but can leave the carried values short of theirs (tier 2 rec07, friction
+/// and dead time: position RMS 0.245 mm after the polish, 0.210 mm finished, 0.201 mm fitted
+/// on every row from the start).
+/// `f` itself where `data` is fitted whole, or where the descent ends no lower.
+pub fn finished(data: &Dataset, f: Fitted) -> Fitted {
+    if data.coarse().is_none() || f.free.is_empty() {
+        return f;
+    }
+    let whole = Dataset {
+        coarse_from_s: f64::INFINITY,
+        ..data.clone()
+    };
+    let free = whole.free(&f.hypothesis);
+    let prob = LevenbergMarquardt::new()
+        .with_patience(FINISH_PATIENCE)
+        .with_xtol(1e-4)
+        .with_ftol(FINISH_FTOL)
+        .minimize(Problem::new(&whole, &f.hypothesis, &free, &f.values))
+        .0;
+    let descended = evidence_of(&whole, &f.hypothesis, &free, prob, 0);
+    match descended {
+        Some(mut d) if free == f.free && d.train.rss < f.train.rss => {
+            d.simulations += f.simulations;
+            d
+        }
+        _ => f,
+    }
 }
 
 /// The best of `starts` (and the midpoints to its neighbours), descended from: the problem at
@@ -1327,9 +1367,10 @@ fn descend<'a>(
 }
 
 /// A coarse optimum finished on every training row: one damped Gauss-Newton step, kept where
-/// it lowers the cost. From a coarse optimum the rest of a descent moves the values by far less
-/// than their intervals, at many Jacobians of the whole span; this takes one (which the
-/// interval then reuses when the step is refused).
+/// it lowers the cost. From a coarse optimum the rest of a descent mostly moves the values by
+/// less than their intervals, at many Jacobians of the whole span; this takes one (which the
+/// interval then reuses when the step is refused), enough to rank the hypotheses, each a step
+/// from its optimum alike. The model carried is descended further (`finished`).
 fn polish<'a>(
     data: &'a Dataset<'a>,
     h: &'a Hypothesis,

@@ -42,6 +42,10 @@ impl Suspect {
 
     /// Whether its value moved far enough from the stated one to be a mistake in the test log:
     /// by `WRONG_VALUE_CHANGE` of itself, or of its range where that is linear (a stated zero).
+    /// A ratio counts with its whole 95 % interval beyond the tolerance: a value refitted just
+    /// across it is as likely within, and which side a few tenths of a percent fall on is the
+    /// fit's noise (tier 2 rec08: fluid.density at 1.0998 and 1.1009 times the stated one, from
+    /// the same data fitted coarse to fine or not).
     pub fn moved(&self) -> bool {
         // Hardware the sidecar lacks is suspected only where it is absent: its presence is
         // the change, whatever value it is fitted at.
@@ -51,11 +55,36 @@ impl Suspect {
         let (lo, hi, scale) = suspect_range(self.index, &self.fit.params);
         match scale {
             Scale::Log => {
-                (self.would_be / self.stated).ln().abs() >= compare::WRONG_VALUE_CHANGE.ln_1p()
+                let shift = |v: f64| (v / self.stated).ln();
+                let (a, b) = self.interval();
+                let inner = if shift(self.would_be) > 0.0 {
+                    shift(a)
+                } else {
+                    -shift(b)
+                };
+                inner >= compare::WRONG_VALUE_CHANGE.ln_1p()
             }
+            // The geometry a stated zero gets wrong (a rod through chamber A, the inclination)
+            // is fitted near its physical end, where the linearised interval is one-sided and
+            // spans the range (differential_declared_double_rod: cylinder.rod_a at 7e-5 m,
+            // "95 %" up to 0.035 m, where the stated model misses by 1650 noise units): the
+            // value alone tells.
             Scale::Linear => {
                 (self.would_be - self.stated).abs() >= compare::WRONG_VALUE_CHANGE * (hi - lo) / 2.0
             }
+        }
+    }
+
+    /// The 95 % interval of its value (containing it), or the value alone where it is pinned
+    /// at its search range's end (a one-sided curvature, whose interval spans the range).
+    fn interval(&self) -> (f64, f64) {
+        let k = self.fit.free.iter().position(|p| p.index == self.index);
+        match k {
+            Some(k) if !self.fit.at_either_bound(self.index) => {
+                let (a, b) = self.fit.ci95[k];
+                (a.min(self.would_be), b.max(self.would_be))
+            }
+            _ => (self.would_be, self.would_be),
         }
     }
 }
@@ -396,4 +425,63 @@ pub fn fit_corrected(data: &Dataset, suspect: &Suspect) -> Vec<Fitted> {
             fit(data, &h, &extra)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::param::FLUID_DENSITY;
+
+    /// fluid.density refitted at `ratio` times its stated value, its 95 % interval `half` of
+    /// that value either way (cut to the search range, as the fit's is).
+    fn density_at(ratio: f64, half: f64) -> Suspect {
+        let stated = Parameters::default();
+        let s = stated.get(FLUID_DENSITY);
+        let (lo, hi, _) = suspect_range(FLUID_DENSITY, &stated);
+        let v = s * ratio;
+        let mut params = stated.clone();
+        params.set(FLUID_DENSITY, v).unwrap();
+        let hypothesis = Hypothesis::Suspect(FLUID_DENSITY);
+        let fit = Fitted {
+            free: hypothesis.free(&stated),
+            hypothesis,
+            values: vec![v],
+            ci95: vec![((v * (1.0 - half)).max(lo), (v * (1.0 + half)).min(hi))],
+            params,
+            train: Default::default(),
+            held: Default::default(),
+            window: Default::default(),
+            bic: 0.0,
+            k: 1,
+            tau: 1.0,
+            prediction: vec![],
+            simulations: 1,
+        };
+        Suspect {
+            fit,
+            index: FLUID_DENSITY,
+            stated: s,
+            would_be: v,
+            explains_percent: 99.5,
+        }
+    }
+
+    #[test]
+    fn a_ratio_is_a_wrong_stated_value_only_with_its_whole_interval_beyond_the_tolerance() {
+        // Tier 2 rec08's density, fitted coarse to fine and not: both within the tolerance.
+        assert!(!density_at(1.1009, 0.01).moved());
+        assert!(!density_at(1.0998, 0.01).moved());
+        assert!(!density_at(1.15, 0.06).moved());
+        assert!(!density_at(1.0 / 1.15, 0.06).moved());
+        // Clear of it, either way.
+        assert!(density_at(1.15, 0.03).moved());
+        assert!(density_at(1.0 / 1.15, 0.03).moved());
+        assert!(density_at(0.6, 0.2).moved());
+        // At its search range's end the interval is one-sided and spans the range: the value
+        // alone tells.
+        let stated = Parameters::default();
+        let (_, hi, _) = suspect_range(FLUID_DENSITY, &stated);
+        assert!(density_at(hi / stated.get(FLUID_DENSITY), 0.9).moved());
+        assert!(!density_at(1.05, 0.0).moved());
+    }
 }
