@@ -79,7 +79,7 @@ fn coarse_to_fine_finds_what_a_descent_on_every_row_finds() {
     // Carried, it is descended on every row: as low as the reference's descent there, never
     // above where the polish left it, its value inside the reference's interval.
     let (quick_rss, reference_rss) = (quick.train.rss, reference.train.rss);
-    let carried = finished(&data, quick);
+    let carried = finished(&data, &quick).unwrap_or(quick);
     assert!(
         carried.train.rss <= quick_rss,
         "{} > {quick_rss}",
@@ -92,7 +92,6 @@ fn coarse_to_fine_finds_what_a_descent_on_every_row_finds() {
     );
     let (v_carried, _) = dead_time(&carried);
     assert!(ci_ref.0 <= v_carried && v_carried <= ci_ref.1);
-    // Fitted whole, there is nothing to finish: the same fit back.
-    let again = finished(&whole, reference.clone());
-    assert_eq!(again.values, reference.values);
+    // Fitted whole, there is nothing to finish: the fit stays as it is.
+    assert!(finished(&whole, &reference).is_none());
 }

@@ -656,12 +656,9 @@ fn settle(
     // unless that leaves a declared value it carries at a bound or undetermined.
     let rest = hold_declared(data.clone(), &held);
     let finish = |f: Fitted| {
-        let d = fit::finished(&rest, f.clone());
-        if Held::of(&rest, &d).is_empty() {
-            d
-        } else {
-            f
-        }
+        fit::finished(&rest, &f)
+            .filter(|d| Held::of(&rest, d).is_empty())
+            .unwrap_or(f)
     };
     let final_fit = finish(final_fit);
     let baseline_fit = if final_fit.hypothesis == nominal.hypothesis {

@@ -63,8 +63,8 @@ const POLISH_DAMPING: [f64; 3] = [1e-3, 1e-1, 1e1];
 
 /// A training span longer than `COARSE_FROM_S` is fitted coarse to fine: its first
 /// `COARSE_SPAN_S` choose the start and carry the descent, the whole span finishes it (a
-/// polishing step per fit; a descent for the carried model, `finished`). 8 s is several periods
-/// of a lab's slowest test signals and many of the loop's time constants: a shared tier
+/// polishing step per fit; a descent for the carried model, `finished`). 8 s is four periods
+/// of a 0.5 Hz test signal and many of the loop's time constants: a shared tier
 /// recording (20 s of training rows) is descended on its first 8 s. Shorter logs (every
 /// synthetic suite recording) are fitted on all their rows at once.
 pub const COARSE_SPAN_S: f64 = 8.0;
@@ -279,20 +279,23 @@ impl<'a> Dataset<'a> {
         }
     }
 
+    /// Whether a training span lasts longer than `coarse_from_s`: the data is fitted coarse to
+    /// fine (`coarse`).
+    pub fn fitted_coarse(&self) -> bool {
+        self.parts.iter().any(|p| {
+            p.train
+                .end
+                .checked_sub(1)
+                .map_or(0.0, |last| p.rec.time[last] - p.rec.time[p.train.start])
+                > self.coarse_from_s
+        })
+    }
+
     /// The same data with each training span cut to its first `COARSE_SPAN_S` and replayed with
     /// kept Jacobians, when one lasts longer than `coarse_from_s` (else None: the data is fitted
     /// as it is).
     pub fn coarse(&self) -> Option<Dataset<'a>> {
-        let span = |p: &Part, rows: &Range<usize>| {
-            rows.end
-                .checked_sub(1)
-                .map_or(0.0, |last| p.rec.time[last] - p.rec.time[rows.start])
-        };
-        if !self
-            .parts
-            .iter()
-            .any(|p| span(p, &p.train) > self.coarse_from_s)
-        {
+        if !self.fitted_coarse() {
             return None;
         }
         let mut coarse = self.clone();
@@ -1278,30 +1281,24 @@ pub fn fit_below(
 /// its optimum alike) but can leave the carried values short of theirs (tier 2 rec07, friction
 /// and dead time: position RMS 0.245 mm after the polish, 0.210 mm finished, 0.201 mm fitted
 /// on every row from the start).
-/// `f` itself where `data` is fitted whole, or where the descent ends no lower.
-pub fn finished(data: &Dataset, f: Fitted) -> Fitted {
-    if data.coarse().is_none() || f.free.is_empty() {
-        return f;
-    }
+/// None where `data` is fitted whole, or where the descent ends no lower.
+pub fn finished(data: &Dataset, f: &Fitted) -> Option<Fitted> {
     let whole = Dataset {
         coarse_from_s: f64::INFINITY,
         ..data.clone()
     };
     let free = whole.free(&f.hypothesis);
+    if !data.fitted_coarse() || f.free.is_empty() || free != f.free {
+        return None;
+    }
     let prob = LevenbergMarquardt::new()
         .with_patience(FINISH_PATIENCE)
         .with_xtol(1e-4)
         .with_ftol(FINISH_FTOL)
         .minimize(Problem::new(&whole, &f.hypothesis, &free, &f.values))
         .0;
-    let descended = evidence_of(&whole, &f.hypothesis, &free, prob, 0);
-    match descended {
-        Some(mut d) if free == f.free && d.train.rss < f.train.rss => {
-            d.simulations += f.simulations;
-            d
-        }
-        _ => f,
-    }
+    let d = evidence_of(&whole, &f.hypothesis, &free, prob, f.simulations)?;
+    (d.train.rss < f.train.rss).then_some(d)
 }
 
 /// The best of `starts` (and the midpoints to its neighbours), descended from: the problem at

@@ -473,6 +473,7 @@ mod tests {
         assert!(!density_at(1.0998, 0.01).moved());
         assert!(!density_at(1.15, 0.06).moved());
         assert!(!density_at(1.0 / 1.15, 0.06).moved());
+        assert!(!density_at(1.05, 0.0).moved());
         // Clear of it, either way.
         assert!(density_at(1.15, 0.03).moved());
         assert!(density_at(1.0 / 1.15, 0.03).moved());
@@ -482,6 +483,5 @@ mod tests {
         let stated = Parameters::default();
         let (_, hi, _) = suspect_range(FLUID_DENSITY, &stated);
         assert!(density_at(hi / stated.get(FLUID_DENSITY), 0.9).moved());
-        assert!(!density_at(1.05, 0.0).moved());
     }
 }
