@@ -188,6 +188,9 @@ pub struct Simulator {
     /// Reference values of one chunk of controller samples; derived data, a pure function of the
     /// sample index, so it never needs saving with the state.
     reference_cache: RefCell<Option<ReferenceChunk>>,
+    /// Integrator steps (accepted and rejected, since it started) beyond which this simulator
+    /// refuses to step (`limit_work`); None: only the work bound of each `step_to`.
+    work_limit: Option<u64>,
 }
 
 /// (chunk index, (r, dr/dt) of each of its samples).
@@ -239,6 +242,7 @@ impl Simulator {
             },
             rig,
             reference_cache: RefCell::new(None),
+            work_limit: None,
         };
         let sample = sim.command_at_sample();
         sim.apply_command(sample);
@@ -439,6 +443,19 @@ impl Simulator {
         }
     }
 
+    /// Refuses (`TooManySteps`) every step once the integrator has taken `steps` in all since
+    /// this simulator started, accepted and rejected: for a replay that is to be a small change
+    /// of one whose work is known, and that has become something else (a probe that made the
+    /// model unstable takes ever shorter steps until each `step_to`'s own bound stops it).
+    pub fn limit_work(&mut self, steps: u64) {
+        self.work_limit = Some(steps);
+    }
+
+    /// Integrator steps taken since this simulator started, accepted and rejected.
+    pub fn work_done(&self) -> u64 {
+        self.s.stats.steps + self.s.stats.rejected
+    }
+
     /// Advances to `t_end`, taking every controller sample on the way. On error the simulator
     /// is left at the last instant it reached, which `time()` reports.
     pub fn step_to(&mut self, t_end: f64) -> Result<(), SimError> {
@@ -460,6 +477,9 @@ impl Simulator {
         }
         let samples = ceil_count((t_end - self.s.time) / self.sample_time()) + 1;
         let mut budget = WORK_BASE.saturating_add(WORK_PER_SAMPLE.saturating_mul(samples));
+        if let Some(limit) = self.work_limit {
+            budget = budget.min(limit.saturating_sub(self.work_done()));
+        }
         while self.s.time < t_end - SAMPLE_SNAP_S {
             if self.sample_due() {
                 let sample = self.command_at_sample();

@@ -12,7 +12,7 @@ use crate::diagnose::evidence::bar::{
     out_of_reach, promised_reduction, Bar, Pace, HOPELESS_FROM_JACOBIAN,
 };
 use crate::diagnose::evidence::hypothesis::Hypothesis;
-use crate::diagnose::evidence::replay::{replay_along, replay_by, Jacobians, Trace};
+use crate::diagnose::evidence::replay::{replay_along, replay_by, replay_within, Jacobians, Trace};
 use crate::effects::{Effect, FitParameter, Scale};
 use crate::model::Parameters;
 use crate::recording::Recording;
@@ -377,25 +377,53 @@ impl<'a> Dataset<'a> {
         values: &[f64],
         which: Rows,
     ) -> Option<Prediction> {
-        self.predict_rows_by(h, free, values, which, self.jacobians)
+        let m = ModelAt {
+            hypothesis: h,
+            free,
+            values,
+        };
+        self.predict_rows_by(m, which, self.jacobians, None)
     }
 
+    /// `predict_rows` replayed with `jacobians`; where `work` is given, part i's replay refused
+    /// beyond `work[i]` integrator steps (`replay::replay_within`).
     fn predict_rows_by(
         &self,
-        h: &Hypothesis,
-        free: &[FitParameter],
-        values: &[f64],
+        m: ModelAt,
         which: Rows,
         jacobians: Jacobians,
+        work: Option<&[u64]>,
     ) -> Option<Prediction> {
         if self.cancelled() {
             return None;
         }
         self.parts
             .iter()
-            .map(|p| {
-                let params = apply(h, free, values, &p.rec.params)?;
-                replay_by(p.rec, &params, part_rows(p, which).end, jacobians).ok()
+            .enumerate()
+            .map(|(i, p)| {
+                let params = m.parameters(&p.rec.params)?;
+                let rows = part_rows(p, which).end;
+                match work {
+                    None => replay_by(p.rec, &params, rows, jacobians).ok(),
+                    Some(w) => replay_within(p.rec, &params, rows, jacobians, *w.get(i)?).ok(),
+                }
+            })
+            .collect()
+    }
+
+    /// The integrator steps each part's replay in `pred` took per row it replayed, times `ratio`,
+    /// over `which` rows: the work bound of a replay that is to be a small change of it (none
+    /// where `pred` does not say its work).
+    pub fn work_bound(&self, pred: &Prediction, which: Rows, ratio: f64) -> Vec<u64> {
+        self.parts
+            .iter()
+            .zip(pred)
+            .map(|(p, trace)| {
+                if trace.work == 0 {
+                    return u64::MAX;
+                }
+                let per_row = trace.work as f64 / trace.position.len().max(1) as f64;
+                (ratio * per_row * part_rows(p, which).end as f64).ceil() as u64
             })
             .collect()
     }
@@ -473,7 +501,25 @@ impl<'a> Dataset<'a> {
         which: Rows,
         jacobians: Jacobians,
     ) -> Option<DVector<f64>> {
-        let pred = self.predict_rows_by(h, free, values, which, jacobians)?;
+        let m = ModelAt {
+            hypothesis: h,
+            free,
+            values,
+        };
+        let pred = self.predict_rows_by(m, which, jacobians, None)?;
+        Some(self.residuals(Some(&pred), which))
+    }
+
+    /// `replayed_residuals` of `m`, None where part i's replay takes more than `work[i]`
+    /// integrator steps (`work_bound`).
+    pub fn replayed_residuals_within(
+        &self,
+        m: ModelAt,
+        which: Rows,
+        jacobians: Jacobians,
+        work: &[u64],
+    ) -> Option<DVector<f64>> {
+        let pred = self.predict_rows_by(m, which, jacobians, Some(work))?;
         Some(self.residuals(Some(&pred), which))
     }
 

@@ -17,6 +17,8 @@ pub struct Trace {
     pub spool_feedback: Vec<f64>,
     /// The clamped valve command the model applied (V).
     pub command: Vec<f64>,
+    /// The integrator steps the replay took, accepted and rejected (`Simulator::work_done`).
+    pub work: u64,
 }
 
 impl Trace {
@@ -28,6 +30,7 @@ impl Trace {
             supply_pressure: Vec::with_capacity(n),
             spool_feedback: Vec::with_capacity(n),
             command: Vec::with_capacity(n),
+            work: 0,
         }
     }
 
@@ -234,8 +237,12 @@ pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64
     const STEPS: usize = 5;
     const SMALL_V: f64 = 1e-4;
     let measured = rec.channel("position")?;
+    let how = Replayed {
+        jacobians: Jacobians::EveryStep,
+        work_limit: None,
+    };
     let with = |volts: f64| {
-        replay_with_integral(rec, params, rec.len(), volts, Jacobians::EveryStep)
+        replay_with_integral(rec, params, rec.len(), volts, how)
             .ok()
             .map(|t| t.position)
     };
@@ -288,8 +295,34 @@ pub fn replay_by(
         params,
         rows,
         rec.start.controller_integral_v,
-        jacobians,
+        Replayed {
+            jacobians,
+            work_limit: None,
+        },
     )
+}
+
+/// `replay_by`, refused (`TooManySteps`) once it has taken more than `work_limit` integrator
+/// steps in all (`Simulator::limit_work`).
+pub fn replay_within(
+    rec: &Recording,
+    params: &Parameters,
+    rows: usize,
+    jacobians: Jacobians,
+    work_limit: u64,
+) -> Result<Trace, SimError> {
+    let how = Replayed {
+        jacobians,
+        work_limit: Some(work_limit),
+    };
+    replay_with_integral(rec, params, rows, rec.start.controller_integral_v, how)
+}
+
+/// How the simulators of a replay integrate: their Jacobians, and the work each may take.
+#[derive(Clone, Copy, Debug)]
+struct Replayed {
+    jacobians: Jacobians,
+    work_limit: Option<u64>,
 }
 
 /// `replay` with the rig controller's integral at the first row given (a mid-run closed-loop
@@ -299,9 +332,9 @@ fn replay_with_integral(
     params: &Parameters,
     rows: usize,
     controller_integral_v: f64,
-    jacobians: Jacobians,
+    how: Replayed,
 ) -> Result<Trace, SimError> {
-    let mut traces = replay_cohort(rec, &[params], rows, controller_integral_v, jacobians)?;
+    let mut traces = replay_cohort(rec, &[params], rows, controller_integral_v, how)?;
     Ok(traces.swap_remove(0).unwrap_or_default())
 }
 
@@ -319,7 +352,11 @@ pub fn replay_along(
 ) -> Result<(Trace, Vec<Option<Trace>>), SimError> {
     let mut all = vec![leader];
     all.extend_from_slice(others);
-    let mut traces = replay_cohort(rec, &all, rows, rec.start.controller_integral_v, jacobians)?;
+    let how = Replayed {
+        jacobians,
+        work_limit: None,
+    };
+    let mut traces = replay_cohort(rec, &all, rows, rec.start.controller_integral_v, how)?;
     let lead = traces.remove(0).unwrap_or_default();
     Ok((lead, traces))
 }
@@ -330,13 +367,20 @@ fn replay_cohort(
     params: &[&Parameters],
     rows: usize,
     controller_integral_v: f64,
-    jacobians: Jacobians,
+    how: Replayed,
 ) -> Result<Vec<Option<Trace>>, SimError> {
     let t0 = rec.time[0];
     let inputs = InputChannels::of(rec);
     let mut held = [0.0; N_INPUTS];
     inputs.held_at(0, &mut held);
-    let (mut cohort, first_row_at) = start(rec, params, &held, controller_integral_v, jacobians)?;
+    let (mut cohort, first_row_at) =
+        start(rec, params, &held, controller_integral_v, how.jacobians)?;
+    if let Some(limit) = how.work_limit {
+        cohort.each(|_, sim| {
+            sim.limit_work(limit);
+            Ok(())
+        })?;
+    }
     let n = rows.min(rec.len());
     // Each simulator's trace and its inputs held from row to row (a missing cell keeps the row
     // before's value): the simulators walk the rows apart (`Cohort::run_rows`).
@@ -359,6 +403,7 @@ fn replay_cohort(
         }
         sim.latch_valve_command_now();
         trace.push(&sim.sensed_outputs(), sensed_a, sensed_b);
+        trace.work = sim.work_done();
         Ok(())
     })?;
     Ok(states
@@ -428,5 +473,32 @@ mod tests {
         assert_eq!(bits(&h.2), bits(&f.2), "alone");
         let moved = f.0.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         assert!(moved > 1e-3, "the rod moves: {moved} m");
+    }
+
+    /// A replay within a work bound above its own work is the replay unbounded, bit for bit;
+    /// below it, refused as too many steps, and no sooner than the bound.
+    #[test]
+    fn a_replay_within_its_work_bound_is_unchanged_and_beyond_it_refused() {
+        let rec = recording(&[]);
+        let rows = rec.len();
+        let free = replay(&rec, &rec.params, rows).unwrap();
+        assert!(
+            free.work > rows as u64,
+            "steps: {} over {rows} rows",
+            free.work
+        );
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let within = replay_within(&rec, &rec.params, rows, Jacobians::EveryStep, free.work);
+        let within = within.unwrap();
+        assert_eq!(bits(&within.position), bits(&free.position));
+        assert_eq!(within.work, free.work);
+        let short = free.work / 2;
+        match replay_within(&rec, &rec.params, rows, Jacobians::EveryStep, short) {
+            Err(SimError::Solver(crate::solver::SolverError::TooManySteps { .. })) => {}
+            other => panic!("expected too many steps, got {other:?}"),
+        }
+        let part = replay(&rec, &rec.params, rows / 2).unwrap();
+        let half = replay_within(&rec, &rec.params, rows / 2, Jacobians::EveryStep, part.work);
+        assert!(half.is_ok(), "the first half takes its own work: {half:?}");
     }
 }

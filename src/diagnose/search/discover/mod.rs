@@ -39,6 +39,12 @@ const FITTED_TWINS: usize = 2;
 const TWIN_MARGIN: f64 = 1.2;
 /// The screen's probe, a share of the term's coefficient limit.
 const PROBE: f64 = 0.02;
+/// A probe replayed alone (it could not be taken along its base's steps) may take this many
+/// times its base's integrator steps per row: a probe is a small change of its base, and one
+/// that makes the model unstable takes ever shorter steps until each row's own bound stops it
+/// (the real fatigue rig's drifting velocity term in the force balance: 4 million steps, 4.7 s,
+/// to fail at 35 s of 55, its base 11 steps per row).
+const PROBE_WORK: f64 = 10.0;
 /// Two terms whose effects on the training residual have a cosine beyond this act alike on
 /// the recording: the data cannot give each its own coefficient, so they are one term.
 pub const ALIKE: f64 = 0.98;
@@ -121,6 +127,8 @@ struct ScreenBase {
     jacobians: Jacobians,
     r0: nalgebra::DVector<f64>,
     replayed: Option<nalgebra::DVector<f64>>,
+    /// The work bound of each part's probe replayed alone (`PROBE_WORK`).
+    work: Vec<u64>,
 }
 
 impl ScreenBase {
@@ -131,6 +139,7 @@ impl ScreenBase {
             jacobians: Jacobians::EveryStep,
             r0: data.residuals(Some(&base.prediction), Rows::Train),
             replayed: None,
+            work: data.work_bound(&base.prediction, Rows::Train, PROBE_WORK),
         }
     }
 
@@ -150,6 +159,7 @@ impl ScreenBase {
                 rows,
                 jacobians,
             )?),
+            work: data.work_bound(&base.prediction, rows, PROBE_WORK),
         })
     }
 
@@ -259,7 +269,8 @@ const PROBES_PER_LEAD: usize = 16;
 
 /// Each of `terms` screened over `sb`'s rows (None: not screened), in `terms`' order. The probe
 /// replays are taken along the base's replay: they differ from it by their term alone, at
-/// about half the cost of a replay made alone; one that cannot be taken along is made alone.
+/// about half the cost of a replay made alone; one that cannot be taken along is made alone,
+/// within `PROBE_WORK` of its base's work.
 fn screen_each(
     data: &Dataset,
     base: &Fitted,
@@ -287,9 +298,8 @@ fn screen_each(
                 .collect();
             let along = data.replayed_residuals_along(lead, &members, sb.rows, sb.jacobians);
             let mut followed = along.map_or_else(|| vec![None; members.len()], |a| a.1);
-            let alone = |m: &ModelAt| {
-                data.replayed_residuals(m.hypothesis, m.free, m.values, sb.rows, sb.jacobians)
-            };
+            let alone =
+                |m: &ModelAt| data.replayed_residuals_within(*m, sb.rows, sb.jacobians, &sb.work);
             for (slot, m) in followed.iter_mut().zip(&members) {
                 if slot.is_none() {
                     *slot = alone(m);
