@@ -660,11 +660,12 @@ fn settle(
             .filter(|d| Held::of(&rest, d).is_empty())
             .unwrap_or(f)
     };
-    let final_fit = finish(final_fit);
-    let baseline_fit = if final_fit.hypothesis == nominal.hypothesis {
-        final_fit.clone()
+    // Side by side: each descent's Jacobian then leads its columns in one group, not two.
+    let (final_fit, baseline_fit) = if final_fit.hypothesis == nominal.hypothesis {
+        let f = finish(final_fit);
+        (f.clone(), f)
     } else {
-        finish(baseline_fit)
+        rayon::join(|| finish(final_fit), || finish(baseline_fit))
     };
     let unsupported = final_fit
         .hypothesis

@@ -1356,28 +1356,39 @@ fn descend<'a>(
     starts: &[Vec<f64>],
     bar: Option<Bar>,
 ) -> Option<(Problem<'a>, usize)> {
-    let mut sims = 0;
-    let mut costs: Vec<f64> = vec![];
-    for s in starts {
-        let prob = Problem::new(data, h, free, s);
-        costs.push(prob.cost());
-        sims += *prob.simulations.borrow();
-    }
+    // Each start's cost is one replay of its own: side by side, the same numbers in any order.
+    let scanned: Vec<(f64, usize)> = starts
+        .par_iter()
+        .map(|s| {
+            let prob = Problem::new(data, h, free, s);
+            let cost = prob.cost();
+            let sims = *prob.simulations.borrow();
+            (cost, sims)
+        })
+        .collect();
+    let costs: Vec<f64> = scanned.iter().map(|c| c.0).collect();
+    let mut sims: usize = scanned.iter().map(|c| c.1).sum();
     // Refine around the best scan column: the midpoints (in fit coordinates) to its neighbours,
     // so that a plateau between scan points (a dead band wider than every command) is not
     // where the descent starts.
     let i_best = (0..costs.len()).min_by(|&a, &b| costs[a].total_cmp(&costs[b]))?;
+    let mids: Vec<Vec<f64>> = [i_best.wrapping_sub(1), i_best + 1]
+        .iter()
+        .filter_map(|&j| starts.get(j))
+        .map(|other| {
+            free.iter()
+                .zip(starts[i_best].iter().zip(other))
+                .map(|(p, (&a, &b))| to_value(p, 0.5 * (to_theta(p, a) + to_theta(p, b))))
+                .collect()
+        })
+        .collect();
+    let mid_costs: Vec<f64> = mids
+        .par_iter()
+        .map(|mid| Problem::new(data, h, free, mid).cost())
+        .collect();
+    sims += mids.len();
     let mut best = (costs[i_best], starts[i_best].clone());
-    for j in [i_best.wrapping_sub(1), i_best + 1] {
-        let Some(other) = starts.get(j) else { continue };
-        let mid: Vec<f64> = free
-            .iter()
-            .zip(starts[i_best].iter().zip(other))
-            .map(|(p, (&a, &b))| to_value(p, 0.5 * (to_theta(p, a) + to_theta(p, b))))
-            .collect();
-        let prob = Problem::new(data, h, free, &mid);
-        let c = prob.cost();
-        sims += *prob.simulations.borrow();
+    for (mid, c) in mids.into_iter().zip(mid_costs) {
         if c < best.0 {
             best = (c, mid);
         }

@@ -658,10 +658,15 @@ fn members(f: &Fitted) -> Vec<Member> {
 /// over the model lacking it.
 fn drop_one(data: &Dataset, mut f: Fitted) -> Fitted {
     loop {
-        let weak = members(&f).into_iter().find_map(|m| {
-            let rest = without(data, &f, m)?;
-            (!Comparison::of(data, &f, &rest).convincing()).then_some(rest)
-        });
+        // Every member's refit side by side; the first in order that `f` does not convince over.
+        let rests: Vec<Option<Fitted>> = members(&f)
+            .par_iter()
+            .map(|&m| without(data, &f, m))
+            .collect();
+        let weak = rests
+            .into_iter()
+            .flatten()
+            .find(|rest| !Comparison::of(data, &f, rest).convincing());
         match weak {
             Some(rest) if !rest.hypothesis.terms().is_empty() => f = rest,
             _ => return f,
@@ -757,7 +762,7 @@ fn finish(data: &Dataset, current: &Fitted, nominal: &Fitted) -> Option<Discover
     let without: Vec<(TermForm, Fitted)> = fit
         .hypothesis
         .terms()
-        .iter()
+        .par_iter()
         .map(|&t| {
             let rest = without(data, &fit, Member::Term(t)).unwrap_or_else(|| base.clone());
             (t, rest)
@@ -842,7 +847,7 @@ fn term_columns(data: &Dataset, f: &Fitted) -> Vec<(TermForm, nalgebra::DVector<
     let base = values_for(data, &f.hypothesis, f, &[]);
     f.hypothesis
         .term_slots()
-        .into_iter()
+        .into_par_iter()
         .filter_map(|(t, slot)| {
             let u = free.iter().position(|p| p.index == slot + 1)?;
             let delta = PROBE * typical_magnitude(t.balance);
