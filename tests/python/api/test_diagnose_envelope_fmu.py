@@ -1,11 +1,8 @@
 """hydrowave.diagnose, envelope and fmu: the CLI's results through the API, typed reports, the
 errors, and Ctrl-C in a diagnosis and a campaign."""
-import contextlib
 import json
 import os
-import signal
 import subprocess
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +11,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 import hydrowave as hw
+from ctrl_c import interrupted_after
 
 ROOT = Path(__file__).resolve().parents[3]
 CLI = os.environ.get("HYDROWAVE_BIN", str(ROOT / "target" / "release" / "hydrowave"))
@@ -122,21 +120,6 @@ def test_an_ambiguous_report_proposes_a_test_that_plays_on_the_model_and_the_rig
     assert second.name == "position_only_friction_next.csv" and second.sidecar["mode"] == "open_loop"
     joint = hw.diagnose([first, second], out=tmp_path / "r2", progress=False)
     assert joint.probabilities.sum() == pytest.approx(1.0, abs=1e-9)
-
-
-@contextlib.contextmanager
-def interrupted_after(seconds):
-    """A SIGINT to this process after `seconds`, heard as Ctrl-C even where the test runner was
-    started with SIGINT ignored (as a background job of a non-interactive shell is: Python then
-    keeps it ignored, and no KeyboardInterrupt could come)."""
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        yield
-    finally:
-        timer.join()
-        signal.signal(signal.SIGINT, previous)
 
 
 def test_ctrl_c_stops_a_diagnosis_and_writes_nothing(tmp_path):

@@ -1,7 +1,6 @@
 """hydrowave.Rig and simulate: the same numbers as the CLI, references and inputs of every kind,
 units, the CLI's errors, progress, Ctrl-C and a thread pool (the GIL released)."""
 import os
-import signal
 import subprocess
 import threading
 import warnings
@@ -13,6 +12,7 @@ import pandas as pd
 import pytest
 
 import hydrowave as hw
+from ctrl_c import interrupted_after
 
 ROOT = Path(__file__).resolve().parents[3]
 CLI = os.environ.get("HYDROWAVE_BIN", str(ROOT / "target" / "release" / "hydrowave"))
@@ -158,12 +158,9 @@ def test_progress_callback_hears_the_simulated_time():
 
 def test_ctrl_c_stops_a_long_run_and_the_next_run_is_clean():
     rig = hw.Rig()
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
     heard = []
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt), interrupted_after(0.3):
         rig.simulate(20_000.0, reference=hw.Jonswap(), output_interval=0.1, progress=lambda d, t, w: heard.append(d))
-    timer.join()
     # It stopped early: far from the 20000 s asked for.
     assert heard and heard[-1] < 20_000.0
     again = rig.simulate(1.0, reference=hw.Regular(), progress=False)
