@@ -1356,18 +1356,24 @@ fn descend<'a>(
     starts: &[Vec<f64>],
     bar: Option<Bar>,
 ) -> Option<(Problem<'a>, usize)> {
-    // Each start's cost is one replay of its own: side by side, the same numbers in any order.
-    let scanned: Vec<(f64, usize)> = starts
-        .par_iter()
-        .map(|s| {
-            let prob = Problem::new(data, h, free, s);
-            let cost = prob.cost();
-            let sims = *prob.simulations.borrow();
-            (cost, sims)
-        })
-        .collect();
-    let costs: Vec<f64> = scanned.iter().map(|c| c.0).collect();
-    let mut sims: usize = scanned.iter().map(|c| c.1).sum();
+    // Each point's cost is one replay of its own: side by side, the same numbers in any order;
+    // with the simulations they took.
+    let costs_of = |points: &[Vec<f64>]| -> (Vec<f64>, usize) {
+        let scanned: Vec<(f64, usize)> = points
+            .par_iter()
+            .map(|s| {
+                let prob = Problem::new(data, h, free, s);
+                let cost = prob.cost();
+                let sims = *prob.simulations.borrow();
+                (cost, sims)
+            })
+            .collect();
+        (
+            scanned.iter().map(|c| c.0).collect(),
+            scanned.iter().map(|c| c.1).sum(),
+        )
+    };
+    let (costs, mut sims) = costs_of(starts);
     // Refine around the best scan column: the midpoints (in fit coordinates) to its neighbours,
     // so that a plateau between scan points (a dead band wider than every command) is not
     // where the descent starts.
@@ -1382,11 +1388,8 @@ fn descend<'a>(
                 .collect()
         })
         .collect();
-    let mid_costs: Vec<f64> = mids
-        .par_iter()
-        .map(|mid| Problem::new(data, h, free, mid).cost())
-        .collect();
-    sims += mids.len();
+    let (mid_costs, mid_sims) = costs_of(&mids);
+    sims += mid_sims;
     let mut best = (costs[i_best], starts[i_best].clone());
     for (mid, c) in mids.into_iter().zip(mid_costs) {
         if c < best.0 {

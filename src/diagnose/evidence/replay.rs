@@ -237,10 +237,7 @@ pub fn fit_controller_integral(rec: &Recording, params: &Parameters, from_s: f64
     const STEPS: usize = 5;
     const SMALL_V: f64 = 1e-4;
     let measured = rec.channel("position")?;
-    let how = Replayed {
-        jacobians: Jacobians::EveryStep,
-        work_limit: None,
-    };
+    let how = Replayed::unbounded(Jacobians::EveryStep);
     let with = |volts: f64| {
         replay_with_integral(rec, params, rec.len(), volts, how)
             .ok()
@@ -295,10 +292,7 @@ pub fn replay_by(
         params,
         rows,
         rec.start.controller_integral_v,
-        Replayed {
-            jacobians,
-            work_limit: None,
-        },
+        Replayed::unbounded(jacobians),
     )
 }
 
@@ -323,6 +317,16 @@ pub fn replay_within(
 struct Replayed {
     jacobians: Jacobians,
     work_limit: Option<u64>,
+}
+
+impl Replayed {
+    /// With `jacobians`, each simulator bounded only by its own `step_to` bound.
+    fn unbounded(jacobians: Jacobians) -> Self {
+        Replayed {
+            jacobians,
+            work_limit: None,
+        }
+    }
 }
 
 /// `replay` with the rig controller's integral at the first row given (a mid-run closed-loop
@@ -352,10 +356,7 @@ pub fn replay_along(
 ) -> Result<(Trace, Vec<Option<Trace>>), SimError> {
     let mut all = vec![leader];
     all.extend_from_slice(others);
-    let how = Replayed {
-        jacobians,
-        work_limit: None,
-    };
+    let how = Replayed::unbounded(jacobians);
     let mut traces = replay_cohort(rec, &all, rows, rec.start.controller_integral_v, how)?;
     let lead = traces.remove(0).unwrap_or_default();
     Ok((lead, traces))
